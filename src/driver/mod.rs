@@ -1,0 +1,2 @@
+//! The std driver: the seed's cases, the three-stage pipeline, output writers (VTK, CSV, PNG, JSON)
+//! and progress reporting.

@@ -1,0 +1,1 @@
+//! C ABI for the `eos` module.
