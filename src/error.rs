@@ -252,7 +252,11 @@ impl fmt::Display for Error {
                 f,
                 "Mie-Grueneisen compression mu = {mu} beyond the limit mu_max = {mu_max} of seed eq. (6)"
             ),
-            Error::NeighbourOverflow { particle, needed, capacity } => write!(
+            Error::NeighbourOverflow {
+                particle,
+                needed,
+                capacity,
+            } => write!(
                 f,
                 "neighbour list of particle {particle} needs {needed} entries, capacity is {capacity}"
             ),

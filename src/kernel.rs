@@ -205,7 +205,10 @@ mod tests {
             let e = 1e-6 * h;
             if r > e && r < SUPPORT * h - e {
                 let fd = (k.w_dw::<D>(r + e, h).0 - k.w_dw::<D>(r - e, h).0) / (2.0 * e);
-                assert!((fd - dw).abs() <= 1e-6 * (1.0 + dw.abs()) / h.powi(D as i32 + 1), "D={D} r={r} fd={fd} dw={dw}");
+                assert!(
+                    (fd - dw).abs() <= 1e-6 * (1.0 + dw.abs()) / h.powi(D as i32 + 1),
+                    "D={D} r={r} fd={fd} dw={dw}"
+                );
             }
         }
         // Gradient vanishes at the origin.
@@ -224,7 +227,11 @@ mod tests {
             p[c] += e;
             m[c] -= e;
             let fd = (k.w_grad::<D>(&p, h).0 - k.w_grad::<D>(&m, h).0) / (2.0 * e);
-            assert!((fd - g[c]).abs() < 1e-6 * (1.0 + g[c].abs()), "component {c}: {fd} vs {}", g[c]);
+            assert!(
+                (fd - g[c]).abs() < 1e-6 * (1.0 + g[c].abs()),
+                "component {c}: {fd} vs {}",
+                g[c]
+            );
             assert!(g[c] < 0.0, "gradient must point against the separation");
         }
     }
@@ -283,9 +290,9 @@ mod tests {
                 }
             }
             assert!((s0 - 1.0).abs() < 1e-6, "D={D} sum {s0}");
-            for a in 0..D {
+            for m in s1 {
                 // The odd moment of an even kernel about an offset centre: lattice error only.
-                assert!((s1[a] + 0.0).abs() < 1e-6, "D={D} first moment {}", s1[a]);
+                assert!(m.abs() < 1e-6, "D={D} first moment {m}");
             }
         }
         lattice::<_, 2>(CubicSpline);

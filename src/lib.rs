@@ -34,15 +34,15 @@
 #[cfg(feature = "std")]
 extern crate std;
 
-pub mod error;
-pub mod math;
-pub mod kernel;
-pub mod eos;
-pub mod sph;
 pub mod bem;
 pub mod coupling;
-pub mod ffi;
 #[cfg(feature = "std")]
 pub mod driver;
+pub mod eos;
+pub mod error;
+pub mod ffi;
+pub mod kernel;
+pub mod math;
+pub mod sph;
 
 pub use error::{Error, Result, Status};

@@ -24,7 +24,9 @@ impl IdealGas {
     pub fn new(p: IdealGasParams) -> Result<Self> {
         finite(p.gamma, "gamma")?;
         if p.gamma <= 1.0 {
-            return Err(Error::InvalidParameter { what: "ideal gas gamma must be > 1" });
+            return Err(Error::InvalidParameter {
+                what: "ideal gas gamma must be > 1",
+            });
         }
         Ok(IdealGas { p })
     }
@@ -83,14 +85,18 @@ impl AdiabaticGas {
         positive(p.k, "adiabatic constant K")?;
         finite(p.gamma, "gamma")?;
         if p.gamma <= 1.0 {
-            return Err(Error::InvalidParameter { what: "adiabatic gamma must be > 1" });
+            return Err(Error::InvalidParameter {
+                what: "adiabatic gamma must be > 1",
+            });
         }
         Ok(AdiabaticGas { p })
     }
 
     /// The seed's eq. (15) gas.
     pub fn seed_bubble() -> Self {
-        AdiabaticGas { p: AdiabaticGasParams::SEED_BUBBLE }
+        AdiabaticGas {
+            p: AdiabaticGasParams::SEED_BUBBLE,
+        }
     }
 
     /// The parameters.

@@ -96,10 +96,14 @@ impl Jwl {
         positive(p.d_cj, "JWL detonation velocity")?;
         positive(p.p_cj, "JWL CJ pressure")?;
         if !p.e0.is_finite() || p.e0 < 0.0 {
-            return Err(Error::InvalidParameter { what: "JWL e0 must be finite and >= 0" });
+            return Err(Error::InvalidParameter {
+                what: "JWL e0 must be finite and >= 0",
+            });
         }
         if p.r1 == p.r2 {
-            return Err(Error::InvalidParameter { what: "JWL R1 must differ from R2" });
+            return Err(Error::InvalidParameter {
+                what: "JWL R1 must differ from R2",
+            });
         }
         Ok(Jwl { p })
     }
@@ -111,7 +115,9 @@ impl Jwl {
 
     /// PETN 1.77 preset.
     pub fn petn() -> Self {
-        Jwl { p: JwlParams::PETN_1_77 }
+        Jwl {
+            p: JwlParams::PETN_1_77,
+        }
     }
 
     /// The parameters.
@@ -182,7 +188,11 @@ mod tests {
         for (jwl, target) in [(Jwl::tnt(), 21.00e9), (Jwl::petn(), 33.51e9)] {
             let (rho, e, _) = jwl.cj_state();
             let p = jwl.pressure_from_density_energy(rho, e).unwrap();
-            std::println!("JWL CJ identity: p = {:.4} GPa, target {:.2} GPa", p / 1e9, target / 1e9);
+            std::println!(
+                "JWL CJ identity: p = {:.4} GPa, target {:.2} GPa",
+                p / 1e9,
+                target / 1e9
+            );
             assert!((p / target - 1.0).abs() < 1e-3);
         }
     }
@@ -198,7 +208,13 @@ mod tests {
     #[test]
     fn sound_speed_matches_finite_difference() {
         let j = Jwl::tnt();
-        for &(rho, e) in &[(1630.0, 4.29e6), (2228.0, 6.0e6), (100.0, 2.0e6), (1.0, 1.0e6), (0.05, 3.0e5)] {
+        for &(rho, e) in &[
+            (1630.0, 4.29e6),
+            (2228.0, 6.0e6),
+            (100.0, 2.0e6),
+            (1.0, 1.0e6),
+            (0.05, 3.0e5),
+        ] {
             let (_, c) = j.pressure_sound_speed(rho, e).unwrap();
             let fd = fd_sound_speed(&j, rho, e);
             assert!((c / fd - 1.0).abs() < 1e-5, "rho={rho}: {c} vs {fd}");
@@ -228,7 +244,10 @@ mod tests {
     fn bad_input_is_an_error() {
         let j = Jwl::tnt();
         assert!(j.pressure_from_density_energy(f64::NAN, 1.0).is_err());
-        assert!(matches!(j.pressure_from_density_energy(-1.0, 1.0), Err(Error::NonPositive { .. })));
+        assert!(matches!(
+            j.pressure_from_density_energy(-1.0, 1.0),
+            Err(Error::NonPositive { .. })
+        ));
         assert!(j.pressure_from_density_energy(1.0, f64::INFINITY).is_err());
         let mut bad = JwlParams::TNT;
         bad.r2 = -1.0;

@@ -101,11 +101,20 @@ impl MieGruneisen {
     pub fn new(p: MieGruneisenParams) -> Result<Self> {
         positive(p.rho0, "Mie-Grueneisen rho0")?;
         positive(p.c0, "Mie-Grueneisen C0")?;
-        for (x, w) in [(p.s1, "S1"), (p.s2, "S2"), (p.s3, "S3"), (p.gamma0, "gamma0"), (p.a, "a"), (p.p_min, "p_min")] {
+        for (x, w) in [
+            (p.s1, "S1"),
+            (p.s2, "S2"),
+            (p.s3, "S3"),
+            (p.gamma0, "gamma0"),
+            (p.a, "a"),
+            (p.p_min, "p_min"),
+        ] {
             finite(x, w)?;
         }
         if p.gamma0 < 0.0 {
-            return Err(Error::InvalidParameter { what: "Mie-Grueneisen gamma0 must be >= 0" });
+            return Err(Error::InvalidParameter {
+                what: "Mie-Grueneisen gamma0 must be >= 0",
+            });
         }
         let mu_max = match first_root(p.s1, p.s2, p.s3) {
             Some(eta) => eta / (1.0 - eta),
@@ -140,7 +149,12 @@ impl MieGruneisen {
         let hi0 = first_root(p.s1, p.s2, p.s3).unwrap_or(1.0);
         let (mut lo, mut hi) = (0.0, hi0);
         if g(hi) < 0.0 {
-            return Err(Error::OutOfRange { what: "particle speed", value: up, min: 0.0, max: f64::INFINITY });
+            return Err(Error::OutOfRange {
+                what: "particle speed",
+                value: up,
+                min: 0.0,
+                max: f64::INFINITY,
+            });
         }
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
@@ -162,14 +176,19 @@ impl MieGruneisen {
             return Ok((k * mu, k));
         }
         if mu >= self.mu_max {
-            return Err(Error::CompressionLimit { mu, mu_max: self.mu_max });
+            return Err(Error::CompressionLimit {
+                mu,
+                mu_max: self.mu_max,
+            });
         }
         let b = 1.0 - 0.5 * p.gamma0;
         let num = k * mu * (1.0 + b * mu - 0.5 * p.a * mu * mu);
         let dnum = k * (1.0 + 2.0 * b * mu - 1.5 * p.a * mu * mu);
         let m1 = mu + 1.0;
         let den = 1.0 - (p.s1 - 1.0) * mu - p.s2 * mu * mu / m1 - p.s3 * mu * mu * mu / (m1 * m1);
-        let dden = -(p.s1 - 1.0) - p.s2 * (mu * mu + 2.0 * mu) / (m1 * m1) - p.s3 * (mu * mu * mu + 3.0 * mu * mu) / (m1 * m1 * m1);
+        let dden = -(p.s1 - 1.0)
+            - p.s2 * (mu * mu + 2.0 * mu) / (m1 * m1)
+            - p.s3 * (mu * mu * mu + 3.0 * mu * mu) / (m1 * m1 * m1);
         let d2 = den * den;
         Ok((num / d2, dnum / d2 - 2.0 * num * dden / (d2 * den)))
     }
@@ -203,7 +222,9 @@ impl Eos for MieGruneisen {
         let mu = rho / p.rho0 - 1.0;
         let g = p.gamma0 + p.a * mu;
         if g == 0.0 {
-            return Err(Error::InvalidParameter { what: "Mie-Grueneisen with zero Grueneisen term cannot invert for energy" });
+            return Err(Error::InvalidParameter {
+                what: "Mie-Grueneisen with zero Grueneisen term cannot invert for energy",
+            });
         }
         let (pc, _) = self.cold(mu)?;
         Ok((pr - pc) / (g * p.rho0))
@@ -231,7 +252,11 @@ mod tests {
             let rho = p.rho0 * us / (us - up);
             let eh = 0.5 * ph * (1.0 / p.rho0 - 1.0 / rho);
             let pe = w.pressure_from_density_energy(rho, eh).unwrap();
-            std::println!("up = {up:6.0} m/s: Us = {us:7.1} m/s, p_H = {:.4} GPa, eq.6 = {:.4} GPa", ph / 1e9, pe / 1e9);
+            std::println!(
+                "up = {up:6.0} m/s: Us = {us:7.1} m/s, p_H = {:.4} GPa, eq.6 = {:.4} GPa",
+                ph / 1e9,
+                pe / 1e9
+            );
             assert!((pe / ph - 1.0).abs() < 1e-9);
         }
         // physics.md §2: the Steinberg set gives Us ≈ 3.49 km/s at up = 1 km/s.
@@ -241,7 +266,11 @@ mod tests {
 
     #[test]
     fn continuous_at_zero_compression() {
-        let w = MieGruneisen::new(MieGruneisenParams { p_min: -1e12, ..MieGruneisenParams::WATER }).unwrap();
+        let w = MieGruneisen::new(MieGruneisenParams {
+            p_min: -1e12,
+            ..MieGruneisenParams::WATER
+        })
+        .unwrap();
         for &e in &[0.0, 100.0, 1e4] {
             let d = 1e-9;
             let (pl, cl) = w.pressure_sound_speed(1000.0 * (1.0 - d), e).unwrap();
@@ -258,8 +287,18 @@ mod tests {
 
     #[test]
     fn sound_speed_matches_finite_difference() {
-        let w = MieGruneisen::new(MieGruneisenParams { p_min: -1e12, ..MieGruneisenParams::WATER }).unwrap();
-        for &(rho, e) in &[(1000.0, 200.0), (1100.0, 1e4), (1500.0, 2e5), (1800.0, 6e5), (990.0, 50.0)] {
+        let w = MieGruneisen::new(MieGruneisenParams {
+            p_min: -1e12,
+            ..MieGruneisenParams::WATER
+        })
+        .unwrap();
+        for &(rho, e) in &[
+            (1000.0, 200.0),
+            (1100.0, 1e4),
+            (1500.0, 2e5),
+            (1800.0, 6e5),
+            (990.0, 50.0),
+        ] {
             let (_, c) = w.pressure_sound_speed(rho, e).unwrap();
             let fd = fd_sound_speed(&w, rho, e);
             assert!((c / fd - 1.0).abs() < 1e-5, "rho={rho}: {c} vs {fd}");
@@ -269,7 +308,12 @@ mod tests {
     #[test]
     fn compression_limit_is_an_error_not_infinity() {
         // The "+S2" set some codes carry (physics.md §2 sign warning) has a pole at finite μ.
-        let stiff = MieGruneisen::new(MieGruneisenParams { s2: 1.986, s3: 1.2268, ..MieGruneisenParams::WATER }).unwrap();
+        let stiff = MieGruneisen::new(MieGruneisenParams {
+            s2: 1.986,
+            s3: 1.2268,
+            ..MieGruneisenParams::WATER
+        })
+        .unwrap();
         let mu_max = stiff.compression_limit();
         assert!(mu_max.is_finite() && mu_max > 0.0);
         // The cubic vanishes there: independent check of the root.
@@ -277,8 +321,13 @@ mod tests {
         let f = 1.0 - 2.56 * eta - 1.986 * eta * eta - 1.2268 * eta * eta * eta;
         assert!(f.abs() < 1e-9);
         let rho = 1000.0 * (1.0 + mu_max * 1.001);
-        assert!(matches!(stiff.pressure_from_density_energy(rho, 0.0), Err(Error::CompressionLimit { .. })));
-        let ok = stiff.pressure_from_density_energy(1000.0 * (1.0 + 0.9 * mu_max), 0.0).unwrap();
+        assert!(matches!(
+            stiff.pressure_from_density_energy(rho, 0.0),
+            Err(Error::CompressionLimit { .. })
+        ));
+        let ok = stiff
+            .pressure_from_density_energy(1000.0 * (1.0 + 0.9 * mu_max), 0.0)
+            .unwrap();
         assert!(ok.is_finite() && ok > 0.0);
         // The Steinberg set has no pole in (0, 1).
         assert!(MieGruneisen::water().compression_limit().is_infinite());

@@ -51,7 +51,10 @@ pub(crate) fn check_state(rho: f64, e: f64) -> Result<()> {
         return Err(Error::NonFinite { what: "density" });
     }
     if rho <= 0.0 {
-        return Err(Error::NonPositive { what: "density", value: rho });
+        return Err(Error::NonPositive {
+            what: "density",
+            value: rho,
+        });
     }
     finite(e, "specific internal energy")?;
     Ok(())
@@ -64,7 +67,12 @@ pub(crate) fn sound_speed_from_c2(c2: f64) -> Result<f64> {
         return Err(Error::NonFinite { what: "sound speed" });
     }
     if c2 < 0.0 {
-        return Err(Error::OutOfRange { what: "squared sound speed", value: c2, min: 0.0, max: f64::INFINITY });
+        return Err(Error::OutOfRange {
+            what: "squared sound speed",
+            value: c2,
+            min: 0.0,
+            max: f64::INFINITY,
+        });
     }
     Ok(crate::math::sqrt(c2))
 }

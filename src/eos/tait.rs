@@ -24,7 +24,12 @@ pub struct TaitParams {
 
 impl TaitParams {
     /// Water with c0 = 1480 m/s, δ = 7 (B0 = ρ0 c0²/7; physics.md §2).
-    pub const WATER: TaitParams = TaitParams { rho0: 1000.0, b0: 1000.0 * 1480.0 * 1480.0 / 7.0, gamma: 7.0, p_background: 0.0 };
+    pub const WATER: TaitParams = TaitParams {
+        rho0: 1000.0,
+        b0: 1000.0 * 1480.0 * 1480.0 / 7.0,
+        gamma: 7.0,
+        p_background: 0.0,
+    };
 }
 
 /// A validated Tait equation of state.
@@ -43,7 +48,11 @@ impl Tait {
         positive(p.gamma, "Tait exponent")?;
         finite(p.p_background, "Tait background pressure")?;
         let g = p.gamma;
-        let int_gamma = if g == (g as i32) as f64 && g <= 16.0 { Some(g as i32) } else { None };
+        let int_gamma = if g == (g as i32) as f64 && g <= 16.0 {
+            Some(g as i32)
+        } else {
+            None
+        };
         Ok(Tait { p, int_gamma })
     }
 
@@ -79,7 +88,12 @@ impl Tait {
         finite(p, "pressure")?;
         let x = (p - self.p.p_background) / self.p.b0 + 1.0;
         if x <= 0.0 {
-            return Err(Error::OutOfRange { what: "Tait pressure", value: p, min: self.p.p_background - self.p.b0, max: f64::INFINITY });
+            return Err(Error::OutOfRange {
+                what: "Tait pressure",
+                value: p,
+                min: self.p.p_background - self.p.b0,
+                max: f64::INFINITY,
+            });
         }
         Ok(self.p.rho0 * powf(x, 1.0 / self.p.gamma))
     }
@@ -126,8 +140,14 @@ mod tests {
         let (_, c) = t.pressure_sound_speed(1030.0, 0.0).unwrap();
         assert!((c / fd_sound_speed(&t, 1030.0, 0.0) - 1.0).abs() < 1e-6);
         // Non-integer exponent path agrees with the integer one at δ = 7.
-        let g = Tait::new(TaitParams { gamma: 7.0 + 1e-12, ..TaitParams::WATER }).unwrap();
-        assert!((g.pressure_from_density(1010.0).unwrap() / t.pressure_from_density(1010.0).unwrap() - 1.0).abs() < 1e-9);
+        let g = Tait::new(TaitParams {
+            gamma: 7.0 + 1e-12,
+            ..TaitParams::WATER
+        })
+        .unwrap();
+        assert!(
+            (g.pressure_from_density(1010.0).unwrap() / t.pressure_from_density(1010.0).unwrap() - 1.0).abs() < 1e-9
+        );
         assert!(t.density_from_pressure(-4e8).is_err());
     }
 }

@@ -11,6 +11,8 @@
 //!
 //! One file per area: [`status`], [`kernel`], [`eos`], [`sph`], [`bem`], [`coupling`].
 
+#![allow(dead_code)] // the checked-view helpers below are used by the per-area files as they land
+
 pub mod bem;
 pub mod coupling;
 pub mod eos;
@@ -54,7 +56,9 @@ pub(crate) unsafe fn slice_ref<'a, T>(ptr: *const T, len: usize, what: &'static 
         return Err(Error::NullPointer { what });
     }
     if !ptr.is_aligned() {
-        return Err(Error::InvalidParameter { what: "misaligned pointer" });
+        return Err(Error::InvalidParameter {
+            what: "misaligned pointer",
+        });
     }
     // SAFETY: non-null, aligned, and the caller guarantees `len` valid elements.
     Ok(unsafe { core::slice::from_raw_parts(ptr, len) })
@@ -73,7 +77,9 @@ pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, what: &'static st
         return Err(Error::NullPointer { what });
     }
     if !ptr.is_aligned() {
-        return Err(Error::InvalidParameter { what: "misaligned pointer" });
+        return Err(Error::InvalidParameter {
+            what: "misaligned pointer",
+        });
     }
     // SAFETY: non-null, aligned, and the caller guarantees `len` exclusive elements.
     Ok(unsafe { core::slice::from_raw_parts_mut(ptr, len) })
@@ -89,7 +95,9 @@ pub(crate) unsafe fn out_mut<'a, T>(ptr: *mut T, what: &'static str) -> Result<&
         return Err(Error::NullPointer { what });
     }
     if !ptr.is_aligned() {
-        return Err(Error::InvalidParameter { what: "misaligned pointer" });
+        return Err(Error::InvalidParameter {
+            what: "misaligned pointer",
+        });
     }
     // SAFETY: checked non-null and aligned; exclusivity is the caller's contract.
     Ok(unsafe { &mut *ptr })
@@ -105,7 +113,9 @@ pub(crate) unsafe fn in_ref<'a, T>(ptr: *const T, what: &'static str) -> Result<
         return Err(Error::NullPointer { what });
     }
     if !ptr.is_aligned() {
-        return Err(Error::InvalidParameter { what: "misaligned pointer" });
+        return Err(Error::InvalidParameter {
+            what: "misaligned pointer",
+        });
     }
     // SAFETY: checked non-null and aligned.
     Ok(unsafe { &*ptr })
