@@ -46,3 +46,20 @@ pub mod math;
 pub mod sph;
 
 pub use error::{Error, Result, Status};
+
+/// Panic handler for bare-metal builds without `std` (e.g. `thumbv7em-none-eabihf`), so that
+/// `libundex.a` links into C firmware that cannot supply a Rust one. The core never panics on caller
+/// input (errors are returned); reaching this is a bug, and the handler parks the core. A Rust
+/// application with its own handler turns this one off with feature `external-panic-handler`.
+#[cfg(all(
+    not(feature = "std"),
+    not(feature = "external-panic-handler"),
+    not(test),
+    target_os = "none"
+))]
+#[panic_handler]
+fn panic(_info: &core::panic::PanicInfo<'_>) -> ! {
+    loop {
+        core::hint::spin_loop();
+    }
+}
