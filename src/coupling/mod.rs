@@ -8,7 +8,10 @@
 //! * [`gas`] — the bubble gas at the BEM → SPH hand-off: ρ_g = W/V_g (seed eq. 14),
 //!   P_g = 1.39e5 (W/V_g)^1.25 (seed eq. 15), and the seed's linear interpolation of the gas velocity
 //!   from the surrounding water.
+//! * [`lattice`] — the jet-stage particle lattice split into gas and water, and the Bernoulli pressure
+//!   of the potential flow.
 
 pub mod gas;
 pub mod interface;
+pub mod lattice;
 pub mod meridian;
