@@ -198,6 +198,17 @@ mod tests {
     }
 
     #[test]
+    fn petn_1_50_set_is_self_consistent() {
+        // The PETN 1.50 set is tagged "recalled" in physics.md, so it is no hard target by itself, but
+        // its A, B, R1, R2, ω must reproduce its own P_CJ = 22.0 GPa through the CJ identity.
+        let j = Jwl::new(JwlParams::PETN_1_50).unwrap();
+        let (rho, e, _) = j.cj_state();
+        let p = j.pressure_from_density_energy(rho, e).unwrap();
+        std::println!("PETN 1.50 CJ identity: {:.3} GPa vs 22.0 GPa", p / 1e9);
+        assert!((p / 22.0e9 - 1.0).abs() < 5e-3);
+    }
+
+    #[test]
     fn liu_tnt_cj_state() {
         // Liu et al. 2003 / physics.md §5: ρ_CJ = 2228 kg/m³, u_CJ = 1859 m/s.
         let (rho, _, u) = Jwl::tnt().cj_state();
