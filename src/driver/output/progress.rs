@@ -182,12 +182,14 @@ impl StageProgress {
         }
         self.finished = true;
         if let Some(bar) = self.bar.take() {
-            bar.finish_with_message(msg.to_string());
+            // Cleared and replaced by a plain line: a finished indicatif bar leaves the cursor on its
+            // own line, where the next output would continue.
+            bar.finish_and_clear();
             if let Ok(mut active) = ACTIVE_BAR.lock() {
                 *active = None;
             }
         }
-        if self.mode == ProgressMode::Plain {
+        if self.mode != ProgressMode::Off {
             eprintln!("[{}] done in {:.1} s  {msg}", self.name, elapsed.as_secs_f64());
         }
         elapsed
