@@ -81,7 +81,8 @@ fn main() -> OutputResult<()> {
             .collect();
         let phi = vec![-r * 10.0; rz.len()];
         csv.row(&[t * 1e3, r, rz[0][1], rz[40][1]])?;
-        (t_ms.push(t * 1e3), r_eq.push(r));
+        t_ms.push(t * 1e3);
+        r_eq.push(r);
         if k % 20 == 0 {
             meridians.write_vtp(t, VtpWriter::polyline(to_xyz(&rz)).scalar("phi", &phi))?;
             let s = SurfaceOfRevolution::new(&rz, 48)?;
