@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use undex::driver::output::csv::read_csv;
-use undex::driver::output::{CsvWriter, Handoff, Json, JsonObject, OutputError, PipelineSummary};
+use undex::driver::output::{CsvWriter, Handoff, History, Json, JsonObject, OutputError, PipelineSummary};
 
 const PYTHON: &str = "/usr/bin/python3";
 
@@ -176,4 +176,25 @@ print('python json array ok')
 "#,
         &bench,
     );
+}
+
+#[test]
+fn history_keeps_columns_and_file_in_step() {
+    let dir = scratch("history");
+    let path = dir.join("h.csv");
+    let mut h = History::create(&path, &["t_ms", "r_eq_m"]).unwrap();
+    for i in 0..10 {
+        h.push(&[i as f64, 0.1 * i as f64]).unwrap();
+    }
+    assert!(h.push(&[1.0]).is_err());
+    let e = h.column("nope").unwrap_err();
+    println!("{e}");
+    assert!(e.to_string().contains("t_ms, r_eq_m"));
+    assert_eq!(h.len(), 10);
+    assert_eq!(h.column("r_eq_m").unwrap()[9], 0.9);
+    assert_eq!(h.last("t_ms"), Some(9.0));
+    h.flush().unwrap();
+    let (_, rows) = read_csv(&path).unwrap();
+    let col: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+    assert_eq!(col, h.column("r_eq_m").unwrap());
 }

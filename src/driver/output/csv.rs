@@ -149,6 +149,80 @@ impl Drop for CsvWriter {
     }
 }
 
+/// A time history kept in memory as columns (for plots and summaries) and written to a CSV file as
+/// it grows: [`CsvWriter`] plus a copy of every row.
+///
+/// ```no_run
+/// # use undex::driver::output::{History, LinePlot};
+/// # fn main() -> Result<(), undex::driver::output::OutputError> {
+/// let mut h = History::create("output/demo/bem_history.csv", &["t_ms", "r_eq_m"])?;
+/// h.push(&[0.267, 0.041])?;
+/// h.push(&[1.0, 0.082])?;
+/// LinePlot::new("R_eq").line("BEM", h.column("t_ms")?, h.column("r_eq_m")?).write("output/demo/r_eq.png")?;
+/// # Ok(()) }
+/// ```
+#[derive(Debug)]
+pub struct History {
+    csv: CsvWriter,
+    data: Vec<Vec<f64>>,
+}
+
+impl History {
+    /// Creates the CSV file with these columns (see [`CsvWriter::create`]).
+    pub fn create(path: impl AsRef<Path>, columns: &[&str]) -> OutputResult<Self> {
+        let csv = CsvWriter::create(path, columns)?;
+        Ok(History {
+            data: vec![Vec::new(); columns.len()],
+            csv,
+        })
+    }
+
+    /// Appends a row to the file and to the columns (nothing is added if its length is wrong).
+    pub fn push(&mut self, values: &[f64]) -> OutputResult<()> {
+        self.csv.row(values)?;
+        for (col, &v) in self.data.iter_mut().zip(values) {
+            col.push(v);
+        }
+        Ok(())
+    }
+
+    /// The values of column `name` so far; an error names the columns if there is no such column.
+    pub fn column(&self, name: &str) -> OutputResult<&[f64]> {
+        match self.csv.columns.iter().position(|c| c == name) {
+            Some(i) => Ok(&self.data[i]),
+            None => Err(OutputError::invalid(
+                format!("column {name:?} of {}", self.csv.path.display()),
+                format!("no such column (columns: {})", self.csv.columns.join(", ")),
+            )),
+        }
+    }
+
+    /// The last value of column `name`, if there is such a column and a row.
+    pub fn last(&self, name: &str) -> Option<f64> {
+        self.column(name).ok().and_then(|c| c.last().copied())
+    }
+
+    /// The number of rows.
+    pub fn len(&self) -> usize {
+        self.csv.rows
+    }
+
+    /// Whether there is no row yet.
+    pub fn is_empty(&self) -> bool {
+        self.csv.rows == 0
+    }
+
+    /// The column names.
+    pub fn columns(&self) -> &[String] {
+        &self.csv.columns
+    }
+
+    /// Writes the buffered rows to the file.
+    pub fn flush(&mut self) -> OutputResult<()> {
+        self.csv.flush()
+    }
+}
+
 /// Parses a file written by [`CsvWriter`] back into its column names and rows (`nan`, `inf`, `-inf`
 /// included). Meant for tests and small post-processing; errors name the line that does not parse.
 pub fn read_csv(path: impl AsRef<Path>) -> OutputResult<(Vec<String>, Vec<Vec<f64>>)> {

@@ -5,7 +5,20 @@
 //! integers stay integers). **NaN and ±∞, which JSON cannot represent, are written as `null`**, so a
 //! quantity that a run could not measure reads as `null`. Strings are escaped per RFC 8259.
 //!
-//! [`PipelineSummary`] is the `summary.json` of the three-stage pipeline (issue 5's keys).
+//! [`PipelineSummary`] is the `summary.json` of the three-stage pipeline (issue 5's keys); other
+//! summaries (the BEM `bubble` example's, benchmark records) are built directly as a [`JsonObject`]:
+//!
+//! ```no_run
+//! # use undex::driver::output::JsonObject;
+//! # fn main() -> Result<(), undex::driver::output::OutputError> {
+//! JsonObject::new()
+//!     .with("r_max_m", 0.2698)
+//!     .with("t_r_max_ms", 21.1)
+//!     .with("t_jet_ms", 43.5)
+//!     .with("jet_speed_mps", f64::NAN) // written as null
+//!     .write("output/bubble/near_wall/summary.json")?;
+//! # Ok(()) }
+//! ```
 
 use super::{fmt_f64, write_atomic, OutputResult};
 use std::io::Write;
@@ -246,6 +259,12 @@ impl From<bool> for Json {
 impl From<&str> for Json {
     fn from(s: &str) -> Self {
         Json::String(s.to_string())
+    }
+}
+
+impl From<&String> for Json {
+    fn from(s: &String) -> Self {
+        Json::String(s.clone())
     }
 }
 

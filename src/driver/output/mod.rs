@@ -54,7 +54,7 @@
 //!
 //! * [`vtk`] — [`VtuWriter`] (particles), [`VtpWriter`] (polylines, polygons), [`SurfaceOfRevolution`],
 //!   [`PvdCollection`], [`FrameSeries`].
-//! * [`csv`] — [`CsvWriter`].
+//! * [`csv`] — [`CsvWriter`], [`History`] (CSV plus in-memory columns for plots).
 //! * [`json`] — [`Json`], [`JsonObject`], [`PipelineSummary`].
 //! * [`plot`] — [`LinePlot`] (PNG with the vendored DejaVu Sans subset, so text works on any machine).
 //! * [`progress`] — [`StageProgress`], [`RunLog`].
@@ -65,7 +65,7 @@ pub mod plot;
 pub mod progress;
 pub mod vtk;
 
-pub use csv::CsvWriter;
+pub use csv::{CsvWriter, History};
 pub use json::{Handoff, Json, JsonObject, PipelineSummary};
 pub use plot::{LinePlot, SeriesStyle};
 pub use progress::{RunLog, StageProgress};

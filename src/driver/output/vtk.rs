@@ -3,9 +3,9 @@
 //!
 //! The files follow the VTK XML file format (Kitware, "VTK File Formats", VTK 9 user's guide), version
 //! 1.0 with `header_type="UInt64"` and `byte_order="LittleEndian"`. Arrays are written inline, either
-//! as ASCII text or (the default, [`VtkEncoding::Base64`]) as `format="binary"`: base64 of an 8-byte
-//! little-endian byte count followed by the raw little-endian values, the uncompressed inline layout
-//! that VTK's own writer produces. Floating-point data are `Float64`, integer data `Int32`, cell
+//! as ASCII text or (the default, [`VtkEncoding::Base64`]) as `format="binary"`: one base64 block of an
+//! 8-byte little-endian byte count followed by the raw little-endian values (VTK's uncompressed inline
+//! binary layout; `tests/output_vtk_readback.rs` reads both encodings back with VTK 9). Floating-point data are `Float64`, integer data `Int32`, cell
 //! connectivity and offsets `Int64`. Each file also carries its time as a one-value `FieldData` array
 //! `TimeValue` [s], which ParaView shows as the dataset's time.
 //!
