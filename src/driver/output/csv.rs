@@ -6,9 +6,9 @@
 //! in exponent form (`1.5e-7`) outside 1e-4 ≤ |x| < 1e15. **NaN is written as `nan`, ±∞ as `inf` and
 //! `-inf`** — numpy (`loadtxt`, `genfromtxt`), pandas and gnuplot read them as such.
 //!
-//! Rows go through a buffer that is flushed when [`FLUSH_INTERVAL`] has passed since the last flush,
-//! on [`CsvWriter::flush`] and when the writer is dropped, so a crashed run loses at most the last
-//! fraction of a second.
+//! Rows go through a buffer that is flushed with the first row written [`FLUSH_INTERVAL`] or more after
+//! the previous flush, on [`CsvWriter::flush`] and when the writer is dropped (also during a panic's
+//! unwinding), so a killed run loses at most the rows of the last half second.
 
 use super::{push_f64, OutputError, OutputResult};
 use std::fs::{File, OpenOptions};
@@ -18,7 +18,8 @@ use std::prelude::rust_2021::*;
 use std::time::{Duration, Instant};
 use std::{format, vec};
 
-/// The longest time rows stay in the buffer before they are written to the file.
+/// How long rows may stay in the buffer: the first row after this much time since the last flush
+/// flushes them all.
 pub const FLUSH_INTERVAL: Duration = Duration::from_millis(500);
 
 /// Writes a CSV time history row by row.

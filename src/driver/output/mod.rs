@@ -36,8 +36,8 @@
 //!   file are in **seconds**.
 //! * **Coordinates**: VTK points are 3-D. Axisymmetric data in the meridian plane, (r, z), and planar
 //!   2-D data, (x, y), are mapped to (x, y, 0) by [`vtk::to_xyz`]; vectors alike, (u_r, u_z) → (u_x,
-//!   u_y, 0). So in ParaView the **axis of symmetry is the y axis** and z (the seed's vertical
-//!   coordinate, gravity along −z) is drawn upward as y. Surfaces of revolution
+//!   u_y, 0). So in ParaView the **axis of symmetry is the y axis** and the vertical z (pointing up,
+//!   gravity along −z, as in `reference/physics.md`) is drawn upward as y. Surfaces of revolution
 //!   ([`vtk::SurfaceOfRevolution`]) turn the meridian about that y axis, (r, z, θ) → (r cos θ, z,
 //!   r sin θ), so their θ = 0 line lies on the meridian and on the particles of the same run. (ParaView's
 //!   *Reflect* filter about x = 0 shows the full plane of an axisymmetric particle set.)
@@ -47,8 +47,9 @@
 //! * **Crash safety**: whole-file writers (`.vtu`, `.vtp`, `.pvd`, `.json`, `.png`) write a temporary
 //!   file next to the target and rename it, so a file is either the old or the new complete version. A
 //!   `.pvd` collection is rewritten after every frame and lists only frames that were written
-//!   completely, so a crashed run still leaves a valid collection. CSV writers flush at least every
-//!   [`csv::FLUSH_INTERVAL`] and when dropped.
+//!   completely, so a crashed run still leaves a valid collection. CSV writers flush with the first row
+//!   that comes [`csv::FLUSH_INTERVAL`] or more after the previous flush, on `flush()` and when dropped
+//!   (also while a panic unwinds).
 //!
 //! # Modules
 //!
