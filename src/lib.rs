@@ -29,6 +29,8 @@
 //! internally and say so.
 #![no_std]
 #![deny(missing_docs)]
+// Units are written in brackets after each quantity ("[kg/m³]"), which rustdoc would read as links.
+#![allow(rustdoc::broken_intra_doc_links)]
 #![forbid(unsafe_op_in_unsafe_fn)]
 
 #[cfg(feature = "std")]
