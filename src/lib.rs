@@ -45,6 +45,7 @@ pub mod error;
 pub mod ffi;
 pub mod kernel;
 pub mod math;
+pub mod similitude;
 pub mod sph;
 
 pub use error::{Error, Result, Status};
