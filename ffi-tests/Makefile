@@ -1,0 +1,70 @@
+# C test harness for the undex C ABI.
+#
+#   make -C ffi-tests          build libundex.a (cargo build --lib), every test_*.c, and run them all
+#   make -C ffi-tests header   only check that include/undex.h compiles on its own (C11 and C++11)
+#   make -C ffi-tests clean
+#
+# Every test_*.c in this directory is picked up automatically. Each is compiled with strict warnings
+# and AddressSanitizer + UndefinedBehaviorSanitizer, linked against the Rust static library and the
+# native libraries that `cargo rustc --lib -- --print native-static-libs` reports, and run with
+# sanitizer options that make any finding fatal.
+
+ROOT             := $(abspath $(CURDIR)/..)
+CARGO            ?= cargo
+CARGO_TARGET_DIR ?= $(ROOT)/target
+PROFILE          ?= debug
+LIB              := $(CARGO_TARGET_DIR)/$(PROFILE)/libundex.a
+CARGO_FLAGS      := $(if $(filter release,$(PROFILE)),--release,)
+# From `cargo rustc --lib -- --print native-static-libs` (x86_64-unknown-linux-gnu).
+NATIVE_LIBS      ?= -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
+
+CC       ?= cc
+CXX      ?= c++
+SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+WARN     := -Wall -Wextra -Wpedantic -Werror
+CFLAGS   := -std=c11 $(WARN) $(SAN) -g -O1 -I$(ROOT)/include -I$(CURDIR)
+LDFLAGS  := $(SAN)
+LDLIBS   := $(LIB) $(NATIVE_LIBS) -lm
+
+export ASAN_OPTIONS  := halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_init_order=1:check_initialization_order=1
+export UBSAN_OPTIONS := halt_on_error=1:abort_on_error=1:print_stacktrace=1
+
+BUILD := $(CURDIR)/build
+SRCS  := $(sort $(wildcard $(CURDIR)/test_*.c))
+BINS  := $(patsubst $(CURDIR)/%.c,$(BUILD)/%,$(SRCS))
+HDRS  := $(wildcard $(CURDIR)/*.h) $(ROOT)/include/undex.h
+
+.PHONY: all check header lib clean FORCE
+
+all: check
+
+# cargo decides whether the library is stale; the tests relink only when its file changes.
+lib $(LIB): FORCE
+	cd $(ROOT) && $(CARGO) build --lib $(CARGO_FLAGS)
+
+$(BUILD):
+	mkdir -p $@
+
+$(BUILD)/%: $(CURDIR)/%.c $(HDRS) $(LIB) | $(BUILD)
+	$(CC) $(CFLAGS) $< -o $@ $(LDFLAGS) $(LDLIBS)
+
+# The header must stand alone: C11 and C++11, pedantic, no warnings.
+header: | $(BUILD)
+	printf '#include "undex.h"\nint main(void) { return (int)UNDEX_STATUS_OK; }\n' > $(BUILD)/header_c.c
+	$(CC) -std=c11 $(WARN) -I$(ROOT)/include -fsyntax-only $(BUILD)/header_c.c
+	printf '#include "undex.h"\nint main() { return static_cast<int>(UNDEX_STATUS_OK); }\n' > $(BUILD)/header_cxx.cpp
+	$(CXX) -std=c++11 $(WARN) -I$(ROOT)/include -fsyntax-only $(BUILD)/header_cxx.cpp
+
+check: header $(BINS)
+	@pass=0; fail=0; failed=""; \
+	for t in $(BINS); do \
+	  name=$$(basename $$t); \
+	  echo "== $$name"; \
+	  if $$t; then echo "PASS $$name"; pass=$$((pass + 1)); \
+	  else echo "FAIL $$name (exit status $$?)"; fail=$$((fail + 1)); failed="$$failed $$name"; fi; \
+	done; \
+	echo "ffi-tests: $$pass passed, $$fail failed$${failed:+ ($$failed )}"; \
+	test $$fail -eq 0 && test $$pass -gt 0
+
+clean:
+	rm -rf $(BUILD)
