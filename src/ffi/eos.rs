@@ -18,6 +18,25 @@
 //! Parameters are validated on every call (they arrive from C by pointer); presets come from
 //! `undex_<eos>_params_<name>(&out)`. Results are written only on success; no NaN or infinity is
 //! ever written (a non-finite result is `UNDEX_STATUS_NON_FINITE`).
+//!
+//! The same calls from Rust (what a C host does through `include/undex.h`):
+//!
+//! ```
+//! use undex::eos::JwlParams;
+//! use undex::ffi::eos::{undex_jwl_params_tnt, undex_jwl_pressure};
+//! use undex::Status;
+//!
+//! let mut tnt = JwlParams::PETN_1_50; // overwritten by the preset
+//! let mut p = 0.0; // [Pa]
+//! // SAFETY: valid pointers to live locals.
+//! unsafe {
+//!     assert_eq!(undex_jwl_params_tnt(&mut tnt), Status::Ok);
+//!     // ρ = 1630 kg/m³, e = 4.29 MJ/kg (per unit mass).
+//!     assert_eq!(undex_jwl_pressure(&tnt, 1630.0, 4.29e6, &mut p), Status::Ok);
+//!     assert!(p > 8.0e9 && p < 9.0e9);
+//!     assert_eq!(undex_jwl_pressure(&tnt, -1.0, 4.29e6, &mut p), Status::NonPositive);
+//! }
+//! ```
 
 use super::{guard, in_ref, out_mut, slice_mut, slice_ref};
 use crate::eos::{
