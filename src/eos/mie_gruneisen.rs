@@ -68,20 +68,45 @@ pub struct MieGruneisen {
     mu_max: f64,
 }
 
-/// Smallest root in (0, 1) of f(η) = 1 − S1η − S2η² − S3η³, if any (bisection on a fine scan: the
-/// cubic can have up to three roots and we need the first).
+/// Smallest root in (0, 1) of f(η) = 1 − S1η − S2η² − S3η³, if any. The cubic can have up to three
+/// roots and we need the first: (0, 1) is split at the stationary points of f (the roots of the
+/// quadratic f′), so that f is monotone on each piece and the first piece whose right end has f ≤ 0
+/// brackets exactly the first root, which bisection then finds to machine precision. A few hundred
+/// flops, so validating a parameter set per call stays cheap.
 fn first_root(s1: f64, s2: f64, s3: f64) -> Option<f64> {
     let f = |x: f64| 1.0 - x * (s1 + x * (s2 + x * s3));
-    let n = 4096;
-    let mut x0 = 0.0;
-    let mut f0 = f(0.0);
-    for i in 1..=n {
-        let x1 = i as f64 / n as f64;
-        let f1 = f(x1);
-        if f1 <= 0.0 && f0 > 0.0 {
-            let (mut lo, mut hi) = (x0, x1);
+    // Stationary points: 3 S3 η² + 2 S2 η + S1 = 0 (numerically stable quadratic formula).
+    let (a, b, c) = (3.0 * s3, 2.0 * s2, s1);
+    let mut st = [f64::NAN; 2];
+    if a != 0.0 {
+        let disc = b * b - 4.0 * a * c;
+        if disc >= 0.0 {
+            let q = -0.5 * (b + if b >= 0.0 { 1.0 } else { -1.0 } * crate::math::sqrt(disc));
+            st = [q / a, c / q];
+        }
+    } else if b != 0.0 {
+        st[0] = -c / b;
+    }
+    if st[1] < st[0] {
+        st.swap(0, 1);
+    }
+    let mut ends = [1.0; 3];
+    let mut n = 0;
+    for x in st {
+        if x > 0.0 && x < 1.0 {
+            ends[n] = x;
+            n += 1;
+        }
+    }
+    let mut lo = 0.0; // f(0) = 1 > 0
+    for &end in &ends[..=n] {
+        if f(end) <= 0.0 {
+            let mut hi = end;
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
                 if f(mid) > 0.0 {
                     lo = mid;
                 } else {
@@ -90,8 +115,7 @@ fn first_root(s1: f64, s2: f64, s3: f64) -> Option<f64> {
             }
             return Some(lo);
         }
-        x0 = x1;
-        f0 = f1;
+        lo = end;
     }
     None
 }
@@ -343,5 +367,34 @@ mod tests {
         assert!((w.pressure_from_density_energy(1000.0, e).unwrap() - 101325.0).abs() < 1e-6);
         assert!(w.pressure_from_density_energy(0.0, 0.0).is_err());
         assert!(w.pressure_from_density_energy(1000.0, f64::NAN).is_err());
+    }
+
+    #[test]
+    fn first_root_matches_a_brute_force_scan() {
+        // Oracle: the first sign change of f on a fine grid (to the grid spacing), for cubics with
+        // none, one and three roots in (0, 1), and the two sets of the physics.md §2 sign warning.
+        let sets = [
+            (2.56, -1.986, 0.2268),
+            (2.56, 1.986, 1.2268),
+            (-1.0, 0.0, 0.0),
+            (8.25, -18.75, 12.5), // f = −12.5 (η − 0.2)(η − 0.5)(η − 0.8): three roots, first 0.2
+            (6.0, -27.5, 36.0),
+            (0.5, 0.5, 0.0), // root exactly at η = 1
+            (0.0, 0.0, 4.0),
+        ];
+        assert!((first_root(8.25, -18.75, 12.5).unwrap() - 0.2).abs() < 1e-12);
+        for (s1, s2, s3) in sets {
+            let f = |x: f64| 1.0 - x * (s1 + x * (s2 + x * s3));
+            let n = 1_000_000;
+            let brute = (1..n).map(|i| i as f64 / n as f64).find(|&x| f(x) <= 0.0);
+            let got = first_root(s1, s2, s3);
+            std::println!("S = ({s1}, {s2}, {s3}): first root {got:?}, scan {brute:?}");
+            match (got, brute) {
+                (Some(g), Some(b)) => assert!((g - b).abs() <= 1.0 / n as f64, "{g} vs {b}"),
+                (None, None) => {}
+                (Some(g), None) => assert!(g > 1.0 - 1.0 / n as f64, "root {g} the scan did not see"),
+                (None, Some(b)) => panic!("missed the root near {b}"),
+            }
+        }
     }
 }
