@@ -418,8 +418,8 @@ UndexStatus undex_jwl_params_petn_1_50(struct UndexJwlParams *out);
  * Validates a Mie–Grüneisen parameter set (seed eqs. 5–6): ρ0, C0 > 0; S1, S2, S3, γ0, a, p_min
  * finite; γ0 ≥ 0. Returns `UNDEX_STATUS_OK` or the first failure.
  *
- * Every Mie–Grüneisen call validates its parameters, which includes a scan for the compression limit
- * (a few thousand polynomial evaluations); hosts that call per cell should use
+ * Every Mie–Grüneisen call validates its parameters, which includes finding the compression limit (a
+ * bisection, a few hundred flops); hosts that call per cell are faster with
  * `undex_mie_gruneisen_pressure_sound_speed_batch`, which validates once per batch.
  *
  * # Safety
