@@ -501,7 +501,7 @@ impl SurfaceOfRevolution {
             .rings
             .iter()
             .zip(values)
-            .flat_map(|(&(_, m), &v)| core::iter::repeat(v).take(m))
+            .flat_map(|(&(_, m), &v)| core::iter::repeat_n(v, m))
             .collect())
     }
 
@@ -512,7 +512,7 @@ impl SurfaceOfRevolution {
             .rings
             .iter()
             .zip(values)
-            .flat_map(|(&(_, m), &v)| core::iter::repeat(v).take(m))
+            .flat_map(|(&(_, m), &v)| core::iter::repeat_n(v, m))
             .collect())
     }
 
