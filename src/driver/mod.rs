@@ -5,4 +5,5 @@
 //!   (`.vtu` particles, `.vtp` surfaces, `.pvd` collections), CSV time histories, PNG plots, the JSON
 //!   summary, per-stage progress bars and the run log. The file layout is described there.
 
+pub mod cases;
 pub mod output;
