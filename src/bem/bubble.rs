@@ -1,0 +1,738 @@
+//! Bubble state and time stepping (seed eqs. 12–13; physics.md §4, §6), nondimensional.
+//!
+//! Scales: length R_max, pressure Δp = p∞ − p_v, velocity √(Δp/ρ), time R_max √(ρ/Δp)
+//! (see [`super::scaling`] for the conversion from SI). On the bubble, with z up,
+//!
+//! * kinematic condition (seed eq. 12): Dx/Dt = ∇φ = (∂φ/∂s) t + (∂φ/∂n) n, the tangential
+//!   derivative from the cubic spline of φ in arclength (clamped φ' = 0 at the poles), the normal one
+//!   from the BEM solve;
+//! * dynamic condition (seed eq. 13 in material form, z up; the seed's "+gz" needs z down):
+//!   Dφ/Dt = 1 + ½|∇φ|² − ε (V_ref/V)^λ − δ² (z − z_ref).
+//!
+//! Classical fourth-order Runge–Kutta with Δt = Δφ / (1 + ½ max|u|² + ε (V_ref/V)^λ)
+//! (physics.md §6); Longuet-Higgins & Cokelet (1976) five-point smoothing (−1, 4, 10, 4, −1)/16 with
+//! mirrored ghost nodes at the axis and redistribution of the nodes to equal arclength every few
+//! steps. After every step the velocity of the new state is solved for (and reused as the first
+//! Runge–Kutta stage of the next step), so the [`Diagnostics`] always describe the current state.
+
+use super::solver::{assemble, dirichlet_with_factors, solve_workspace_len, Wall};
+use super::spline::{spline_eval, spline_node_derivative, spline_second_derivatives, spline_segment, End};
+use super::surface::{build_surface, surface_scratch_len, Surface};
+use crate::error::{finite, positive, Error, Result};
+use crate::math::{abs, cbrt, cos, powf, sin, sqrt, PI};
+
+/// Nondimensional parameters of a bubble run (physics.md §4) and the numerical controls.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BemParams {
+    /// Strength ε = p_g0/Δp: gas pressure ε (V_ref/V)^λ [-].
+    pub epsilon: f64,
+    /// Polytropic exponent λ of the gas [-] (1.25 explosion products, 1.4 benchmarks; > 1).
+    pub lambda: f64,
+    /// Buoyancy parameter δ = √(ρ g R_max/Δp) [-] (0: no gravity).
+    pub delta: f64,
+    /// Height z_ref where the undisturbed pressure equals p∞ (the inception point) [-].
+    pub z_ref: f64,
+    /// Reference volume V_ref at which the gas pressure is ε [-] (usually the initial volume).
+    pub v_ref: f64,
+    /// Height of the rigid wall z_w when `has_wall` ≠ 0 [-].
+    pub wall_z: f64,
+    /// Potential increment Δφ of the time-step rule [-] (≈ 0.01–0.03).
+    pub dphi: f64,
+    /// Largest time step [-].
+    pub dt_max: f64,
+    /// The jet detector fires when the jet tip is closer than this to the opposite side [-].
+    pub jet_distance: f64,
+    /// Smallest admissible gap between a node and the wall; below it the step fails with
+    /// `FilmClosed` [-].
+    pub film_gap: f64,
+    /// 1: rigid plane wall at `wall_z`; 0: free field.
+    pub has_wall: u32,
+    /// Apply the five-point smoothing every this many steps (0: never).
+    pub smooth_every: u32,
+    /// Redistribute the nodes to equal arclength every this many steps (0: never).
+    pub redistribute_every: u32,
+    /// Reserved, set to 0.
+    pub reserved: u32,
+}
+
+impl BemParams {
+    /// Benchmark parameters: strength ε, exponent λ, initial radius `r0` (so V_ref = 4/3 π r0³),
+    /// no gravity, free field, default numerics (Δφ = 0.01, smoothing and redistribution every 5
+    /// steps, jet distance 0.05, film gap 10⁻³).
+    pub fn benchmark(epsilon: f64, lambda: f64, r0: f64) -> Self {
+        BemParams {
+            epsilon,
+            lambda,
+            delta: 0.0,
+            z_ref: 0.0,
+            v_ref: 4.0 / 3.0 * PI * r0 * r0 * r0,
+            wall_z: 0.0,
+            dphi: 0.01,
+            dt_max: 0.01,
+            jet_distance: 0.05,
+            film_gap: 1e-3,
+            has_wall: 0,
+            smooth_every: 5,
+            redistribute_every: 5,
+            reserved: 0,
+        }
+    }
+
+    /// The wall as a [`Wall`].
+    pub fn wall(&self) -> Wall {
+        if self.has_wall != 0 {
+            Wall::Plane(self.wall_z)
+        } else {
+            Wall::None
+        }
+    }
+
+    /// Validates the parameters.
+    pub fn validate(&self) -> Result<()> {
+        finite(self.epsilon, "epsilon")?;
+        if self.epsilon < 0.0 {
+            return Err(Error::NonPositive {
+                what: "epsilon",
+                value: self.epsilon,
+            });
+        }
+        finite(self.lambda, "lambda")?;
+        if self.lambda <= 1.0 {
+            return Err(Error::InvalidParameter {
+                what: "polytropic exponent lambda must be > 1",
+            });
+        }
+        finite(self.delta, "delta")?;
+        if self.delta < 0.0 {
+            return Err(Error::NonPositive {
+                what: "delta",
+                value: self.delta,
+            });
+        }
+        finite(self.z_ref, "z_ref")?;
+        positive(self.v_ref, "v_ref")?;
+        finite(self.wall_z, "wall_z")?;
+        positive(self.dphi, "dphi")?;
+        positive(self.dt_max, "dt_max")?;
+        positive(self.jet_distance, "jet_distance")?;
+        finite(self.film_gap, "film_gap")?;
+        if self.film_gap < 0.0 {
+            return Err(Error::NonPositive {
+                what: "film_gap",
+                value: self.film_gap,
+            });
+        }
+        Ok(())
+    }
+
+    /// Gas pressure ε (V_ref/V)^λ at volume `v` [-].
+    #[inline]
+    pub fn gas_pressure(&self, v: f64) -> f64 {
+        if self.epsilon == 0.0 {
+            0.0
+        } else {
+            self.epsilon * powf(self.v_ref / v, self.lambda)
+        }
+    }
+
+    /// Gas internal energy ε V_ref (V_ref/V)^{λ−1}/(λ − 1) at volume `v` [-] (units Δp R_max³).
+    #[inline]
+    pub fn gas_energy(&self, v: f64) -> f64 {
+        if self.epsilon == 0.0 {
+            0.0
+        } else {
+            self.epsilon * self.v_ref * powf(self.v_ref / v, self.lambda - 1.0) / (self.lambda - 1.0)
+        }
+    }
+}
+
+/// Diagnostics of the current state (nondimensional; [`super::scaling::Scaling`] converts them).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Diagnostics {
+    /// Time [-].
+    pub t: f64,
+    /// Bubble volume V [-].
+    pub volume: f64,
+    /// Equivalent radius (3V/4π)^{1/3} [-].
+    pub r_eq: f64,
+    /// Height of the centroid [-].
+    pub z_centroid: f64,
+    /// Height of the top pole (node 0) [-].
+    pub z_top: f64,
+    /// Height of the bottom pole (node N) [-].
+    pub z_bottom: f64,
+    /// Vertical velocity of the top pole [-].
+    pub w_top: f64,
+    /// Vertical velocity of the bottom pole [-].
+    pub w_bottom: f64,
+    /// Axial Kelvin impulse I_z = 2π ∫ φ n_z r ds, n into the bubble (Blake 1988) [units ρ R⁴ √(Δp/ρ)].
+    pub kelvin_z: f64,
+    /// Kinetic energy of the water ½ ∮ φ ∂φ/∂n dS [units Δp R_max³].
+    pub e_kinetic: f64,
+    /// Potential energy V − δ² ∫ (z − z_ref) dV (work against the hydrostatic far field) [-].
+    pub e_potential: f64,
+    /// Internal energy of the gas [-].
+    pub e_gas: f64,
+    /// e_kinetic + e_potential + e_gas [-].
+    pub e_total: f64,
+    /// Gas pressure ε (V_ref/V)^λ [-].
+    pub p_gas: f64,
+    /// Smallest node–wall gap (+∞ in free field) [-].
+    pub wall_gap: f64,
+    /// Distance between the poles along the axis z_top − z_bottom [-].
+    pub pole_distance: f64,
+    /// Largest node speed |u| [-].
+    pub max_speed: f64,
+}
+
+/// Time-stepping state of one bubble (plain scalars, so a C host can hold it).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BubbleState {
+    /// Number of nodes n = N + 1 (N panels).
+    pub n_nodes: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Time [-].
+    pub t: f64,
+    /// Last time step [-].
+    pub dt: f64,
+    /// Time at which the jet detector fired [-] (valid when `jet_fired` ≠ 0).
+    pub t_jet: f64,
+    /// Speed of the jet tip when the detector fired [-].
+    pub jet_speed: f64,
+    /// Largest pole speed seen so far [-].
+    pub peak_pole_speed: f64,
+    /// Diagnostics of the current state.
+    pub diag: Diagnostics,
+    /// 1 when the workspace holds the velocity of the current nodes (set by [`step`] and
+    /// [`refresh`]); set it to 0 after changing the nodes by hand.
+    pub velocity_valid: u32,
+    /// 1 once the jet detector has fired.
+    pub jet_fired: u32,
+    /// Jet direction when fired: −1 downwards (from the top pole), +1 upwards (from the bottom pole).
+    pub jet_direction: i32,
+    /// Reserved, 0.
+    pub reserved: u32,
+}
+
+impl BubbleState {
+    /// A fresh state for `n_nodes` nodes at time 0.
+    pub fn new(n_nodes: usize) -> Self {
+        BubbleState {
+            n_nodes,
+            ..Default::default()
+        }
+    }
+}
+
+/// Workspace (f64 elements) [`step`] needs for `n` nodes.
+pub const fn workspace_len(n: usize) -> usize {
+    solve_workspace_len(n) + 17 * n
+}
+
+/// Writes a sphere of radius `radius` centred on the axis at height `zc`, with uniform potential
+/// `phi0`, into the node arrays (length n ≥ 5; nodes equally spaced in polar angle from the top).
+pub fn init_sphere(radius: f64, zc: f64, phi0: f64, r: &mut [f64], z: &mut [f64], phi: &mut [f64]) -> Result<()> {
+    positive(radius, "radius")?;
+    finite(zc, "zc")?;
+    finite(phi0, "phi0")?;
+    let n = r.len();
+    if n < 5 {
+        return Err(Error::OutOfRange {
+            what: "number of BEM nodes",
+            value: n as f64,
+            min: 5.0,
+            max: f64::INFINITY,
+        });
+    }
+    if z.len() != n || phi.len() != n {
+        return Err(Error::LengthMismatch {
+            what: "BEM node arrays",
+            expected: n,
+            got: z.len().min(phi.len()),
+        });
+    }
+    for i in 0..n {
+        let th = PI * i as f64 / (n - 1) as f64;
+        r[i] = radius * sin(th);
+        z[i] = zc + radius * cos(th);
+        phi[i] = phi0;
+    }
+    r[0] = 0.0;
+    r[n - 1] = 0.0;
+    Ok(())
+}
+
+/// Mutable views into the stepping workspace.
+struct Work<'a> {
+    g: &'a mut [f64],
+    h: &'a mut [f64],
+    piv: &'a mut [f64],
+    s: &'a mut [f64],
+    mr: &'a mut [f64],
+    mz: &'a mut [f64],
+    zeta: &'a mut [f64],
+    _rhs: &'a mut [f64],
+    scratch: &'a mut [f64],
+    mphi: &'a mut [f64],
+    q: &'a mut [f64],
+    y0: &'a mut [f64],
+    acc: &'a mut [f64],
+    k1: &'a mut [f64],
+    k: &'a mut [f64],
+    tmp: &'a mut [f64],
+}
+
+fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
+    let need = workspace_len(n);
+    if ws.len() < need {
+        return Err(Error::WorkspaceTooSmall {
+            needed: need,
+            got: ws.len(),
+        });
+    }
+    // same leading layout as solver::split so that dirichlet_with_factors can be reused
+    let (g, rest) = ws.split_at_mut(n * n);
+    let (h, rest) = rest.split_at_mut(n * n);
+    let (piv, rest) = rest.split_at_mut(n);
+    let (s, rest) = rest.split_at_mut(n);
+    let (mr, rest) = rest.split_at_mut(n);
+    let (mz, rest) = rest.split_at_mut(n);
+    let (zeta, rest) = rest.split_at_mut(n);
+    let (rhs, rest) = rest.split_at_mut(n);
+    let (scratch, rest) = rest.split_at_mut(surface_scratch_len(n));
+    let (mphi, rest) = rest.split_at_mut(n);
+    let (q, rest) = rest.split_at_mut(n);
+    let (y0, rest) = rest.split_at_mut(3 * n);
+    let (acc, rest) = rest.split_at_mut(3 * n);
+    let (k1, rest) = rest.split_at_mut(3 * n);
+    let (k, rest) = rest.split_at_mut(3 * n);
+    let (tmp, _) = rest.split_at_mut(n);
+    Ok(Work {
+        g,
+        h,
+        piv,
+        s,
+        mr,
+        mz,
+        zeta,
+        _rhs: rhs,
+        scratch,
+        mphi,
+        q,
+        y0,
+        acc,
+        k1,
+        k,
+        tmp,
+    })
+}
+
+/// Result of one evaluation of the right-hand side.
+#[derive(Clone, Copy)]
+struct Eval {
+    volume: f64,
+    moment: f64,
+    max_u2: f64,
+    p_gas: f64,
+    gap: f64,
+}
+
+fn wall_gap(p: &BemParams, z: &[f64]) -> f64 {
+    if p.has_wall == 0 {
+        return f64::INFINITY;
+    }
+    let n = z.len();
+    let side = if 0.5 * (z[0] + z[n - 1]) >= p.wall_z { 1.0 } else { -1.0 };
+    let mut g = f64::INFINITY;
+    for &zi in z.iter() {
+        g = g.min((zi - p.wall_z) * side);
+    }
+    g
+}
+
+/// Evaluates the velocities (u_r, u_z) and Dφ/Dt of the state (r, z, φ) into `kout` (3n).
+fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, kout: &mut [f64]) -> Result<Eval> {
+    let n = r.len();
+    for i in 0..n {
+        if !(r[i].is_finite() && z[i].is_finite() && phi[i].is_finite()) {
+            return Err(Error::NonFinite { what: "BEM node state" });
+        }
+    }
+    let gap = wall_gap(p, z);
+    if gap < p.film_gap {
+        return Err(Error::FilmClosed { gap });
+    }
+    if z[0] - z[n - 1] <= 0.0 {
+        return Err(Error::FilmClosed { gap: z[0] - z[n - 1] });
+    }
+    build_surface(r, z, w.s, w.mr, w.mz, w.scratch)?;
+    let surf = Surface {
+        r,
+        z,
+        s: w.s,
+        mr: w.mr,
+        mz: w.mz,
+    };
+    let (volume, moment) = surf.volume_moment();
+    if !(volume > 0.0) {
+        return Err(Error::NonPositive {
+            what: "bubble volume",
+            value: volume,
+        });
+    }
+    assemble(&surf, p.wall(), w.g, w.h, w.zeta);
+    super::linalg::lu_factor(w.g, n, w.piv)?;
+    dirichlet_with_factors(w.g, w.h, w.piv, n, phi, w.q)?;
+    spline_second_derivatives(w.s, phi, End::Clamped(0.0), End::Clamped(0.0), w.mphi, w.scratch)?;
+    let p_gas = p.gas_pressure(volume);
+    let mut max_u2: f64 = 0.0;
+    let d2 = p.delta * p.delta;
+    for i in 0..n {
+        let (tr, tz) = surf.node_tangent(i);
+        let (nr, nz) = (tz, -tr);
+        let ps = if i == 0 || i == n - 1 {
+            0.0
+        } else {
+            spline_node_derivative(w.s, phi, w.mphi, i)
+        };
+        let mut ur = ps * tr + w.q[i] * nr;
+        let uz = ps * tz + w.q[i] * nz;
+        if i == 0 || i == n - 1 {
+            ur = 0.0;
+        }
+        let u2 = ur * ur + uz * uz;
+        max_u2 = max_u2.max(u2);
+        kout[i] = ur;
+        kout[n + i] = uz;
+        kout[2 * n + i] = 1.0 + 0.5 * u2 - p_gas - d2 * (z[i] - p.z_ref);
+    }
+    Ok(Eval {
+        volume,
+        moment,
+        max_u2,
+        p_gas,
+        gap,
+    })
+}
+
+fn check_nodes(st: &BubbleState, r: &[f64], z: &[f64], phi: &[f64]) -> Result<usize> {
+    let n = st.n_nodes;
+    if n < 5 {
+        return Err(Error::OutOfRange {
+            what: "number of BEM nodes",
+            value: n as f64,
+            min: 5.0,
+            max: f64::INFINITY,
+        });
+    }
+    for (len, what) in [(r.len(), "r"), (z.len(), "z"), (phi.len(), "phi")] {
+        if len != n {
+            return Err(Error::LengthMismatch {
+                what,
+                expected: n,
+                got: len,
+            });
+        }
+    }
+    Ok(n)
+}
+
+/// Fills the diagnostics from the surface in the workspace (of the state just evaluated).
+fn diagnostics(p: &BemParams, st: &mut BubbleState, r: &[f64], z: &[f64], phi: &[f64], w: &Work<'_>, e: Eval) {
+    let n = r.len();
+    let surf = Surface {
+        r,
+        z,
+        s: w.s,
+        mr: w.mr,
+        mz: w.mz,
+    };
+    let mut kel = 0.0;
+    let mut ek = 0.0;
+    for j in 0..n - 1 {
+        let h = surf.seg_len(j);
+        for &(x, wt) in super::quad::GL4.iter() {
+            let u = x * h;
+            let (rr, _, dr, dz) = surf.point(j, u);
+            let jac = sqrt(dr * dr + dz * dz);
+            let nz = -dr / jac;
+            let f = u / h;
+            let ph = phi[j] * (1.0 - f) + phi[j + 1] * f;
+            let qq = w.q[j] * (1.0 - f) + w.q[j + 1] * f;
+            kel += 2.0 * PI * ph * nz * rr * jac * wt * h;
+            ek += PI * ph * qq * rr * jac * wt * h;
+        }
+    }
+    let v = e.volume;
+    let zc = e.moment / v;
+    let d2 = p.delta * p.delta;
+    let epot = v - d2 * (e.moment - p.z_ref * v);
+    let egas = p.gas_energy(v);
+    let d = &mut st.diag;
+    d.t = st.t;
+    d.volume = v;
+    d.r_eq = cbrt(3.0 * v / (4.0 * PI));
+    d.z_centroid = zc;
+    d.z_top = z[0];
+    d.z_bottom = z[n - 1];
+    d.w_top = w.k1[n];
+    d.w_bottom = w.k1[2 * n - 1];
+    d.kelvin_z = kel;
+    d.e_kinetic = ek;
+    d.e_potential = epot;
+    d.e_gas = egas;
+    d.e_total = ek + epot + egas;
+    d.p_gas = e.p_gas;
+    d.wall_gap = e.gap;
+    d.pole_distance = z[0] - z[n - 1];
+    d.max_speed = sqrt(e.max_u2);
+    let ps = abs(d.w_top).max(abs(d.w_bottom));
+    if ps > st.peak_pole_speed {
+        st.peak_pole_speed = ps;
+    }
+    if st.jet_fired == 0 && d.pole_distance < p.jet_distance {
+        st.jet_fired = 1;
+        st.t_jet = st.t;
+        if -d.w_top >= d.w_bottom {
+            st.jet_direction = -1;
+            st.jet_speed = -d.w_top;
+        } else {
+            st.jet_direction = 1;
+            st.jet_speed = d.w_bottom;
+        }
+    }
+}
+
+/// Solves for the velocity of the current nodes and fills `st.diag` (needed once after setting the
+/// nodes by hand; [`step`] calls it when `st.velocity_valid` is 0).
+pub fn refresh(p: &BemParams, st: &mut BubbleState, r: &[f64], z: &[f64], phi: &[f64], ws: &mut [f64]) -> Result<()> {
+    p.validate()?;
+    let n = check_nodes(st, r, z, phi)?;
+    let mut w = split_work(ws, n)?;
+    let mut k1 = core::mem::take(&mut w.k1);
+    let e = evaluate(p, r, z, phi, &mut w, k1);
+    w.k1 = core::mem::take(&mut k1);
+    let e = e?;
+    st.velocity_valid = 1;
+    diagnostics(p, st, r, z, phi, &w, e);
+    Ok(())
+}
+
+/// Advances the bubble by one fourth-order Runge–Kutta step (Δt from the Δφ rule), then smooths /
+/// redistributes when due, solves for the new velocity and updates the diagnostics and the jet
+/// detector. On error the nodes are left at the state before the step.
+pub fn step(
+    p: &BemParams,
+    st: &mut BubbleState,
+    r: &mut [f64],
+    z: &mut [f64],
+    phi: &mut [f64],
+    ws: &mut [f64],
+) -> Result<()> {
+    if st.velocity_valid == 0 {
+        refresh(p, st, r, z, phi, ws)?;
+    }
+    p.validate()?;
+    let n = check_nodes(st, r, z, phi)?;
+    let mut w = split_work(ws, n)?;
+    let dt = (p.dphi / (1.0 + 0.5 * st.diag.max_speed * st.diag.max_speed + st.diag.p_gas)).min(p.dt_max);
+    w.y0[..n].copy_from_slice(r);
+    w.y0[n..2 * n].copy_from_slice(z);
+    w.y0[2 * n..].copy_from_slice(phi);
+    w.acc.copy_from_slice(w.k1);
+    let res = rk_stages(p, r, z, phi, &mut w, dt, n);
+    if let Err(e) = res {
+        r.copy_from_slice(&w.y0[..n]);
+        z.copy_from_slice(&w.y0[n..2 * n]);
+        phi.copy_from_slice(&w.y0[2 * n..]);
+        // the k1 buffer still holds the velocity of the restored state, but the matrices do not
+        st.velocity_valid = 0;
+        return Err(e);
+    }
+    st.t += dt;
+    st.dt = dt;
+    st.steps += 1;
+    if p.smooth_every > 0 && st.steps % p.smooth_every as u64 == 0 {
+        smooth_lhc(r, z, phi, w.tmp);
+    }
+    if p.redistribute_every > 0 && st.steps % p.redistribute_every as u64 == 0 {
+        redistribute(r, z, phi, &mut w)?;
+    }
+    let mut k1 = core::mem::take(&mut w.k1);
+    let e = evaluate(p, r, z, phi, &mut w, k1);
+    w.k1 = core::mem::take(&mut k1);
+    match e {
+        Ok(e) => {
+            st.velocity_valid = 1;
+            diagnostics(p, st, r, z, phi, &w, e);
+            Ok(())
+        }
+        Err(err) => {
+            st.velocity_valid = 0;
+            Err(err)
+        }
+    }
+}
+
+fn rk_stages(
+    p: &BemParams,
+    r: &mut [f64],
+    z: &mut [f64],
+    phi: &mut [f64],
+    w: &mut Work<'_>,
+    dt: f64,
+    n: usize,
+) -> Result<()> {
+    // stages 2..4 of classical RK4; w.acc starts as k1, w.k1 holds k1
+    let coef = [0.5 * dt, 0.5 * dt, dt];
+    let weight = [2.0, 2.0, 1.0];
+    for stage in 0..3 {
+        for i in 0..n {
+            let (kr, kz, kp) = if stage == 0 {
+                (w.k1[i], w.k1[n + i], w.k1[2 * n + i])
+            } else {
+                (w.k[i], w.k[n + i], w.k[2 * n + i])
+            };
+            r[i] = w.y0[i] + coef[stage] * kr;
+            z[i] = w.y0[n + i] + coef[stage] * kz;
+            phi[i] = w.y0[2 * n + i] + coef[stage] * kp;
+        }
+        r[0] = 0.0;
+        r[n - 1] = 0.0;
+        let mut k = core::mem::take(&mut w.k);
+        let e = evaluate(p, r, z, phi, w, k);
+        w.k = core::mem::take(&mut k);
+        e?;
+        for (a, b) in w.acc.iter_mut().zip(w.k.iter()) {
+            *a += weight[stage] * b;
+        }
+    }
+    for i in 0..n {
+        r[i] = w.y0[i] + dt / 6.0 * w.acc[i];
+        z[i] = w.y0[n + i] + dt / 6.0 * w.acc[n + i];
+        phi[i] = w.y0[2 * n + i] + dt / 6.0 * w.acc[2 * n + i];
+    }
+    r[0] = 0.0;
+    r[n - 1] = 0.0;
+    for i in 0..n {
+        if !(r[i].is_finite() && z[i].is_finite() && phi[i].is_finite()) {
+            return Err(Error::NonFinite { what: "BEM node state" });
+        }
+    }
+    Ok(())
+}
+
+/// Longuet-Higgins & Cokelet (1976) five-point smoothing (−1, 4, 10, 4, −1)/16 of r, z and φ over
+/// the node index, with ghost nodes mirrored at the axis (r odd, z and φ even). `tmp` has n
+/// elements.
+pub fn smooth_lhc(r: &mut [f64], z: &mut [f64], phi: &mut [f64], tmp: &mut [f64]) {
+    fn pass(y: &mut [f64], tmp: &mut [f64], odd: bool) {
+        let n = y.len();
+        let sign = if odd { -1.0 } else { 1.0 };
+        let at = |k: isize| -> f64 {
+            if k < 0 {
+                sign * y[(-k) as usize]
+            } else if k as usize >= n {
+                sign * y[2 * (n - 1) - k as usize]
+            } else {
+                y[k as usize]
+            }
+        };
+        for i in 0..n {
+            let k = i as isize;
+            tmp[i] = (-at(k - 2) + 4.0 * at(k - 1) + 10.0 * at(k) + 4.0 * at(k + 1) - at(k + 2)) / 16.0;
+        }
+        y.copy_from_slice(&tmp[..n]);
+    }
+    let n = r.len();
+    if n < 5 || tmp.len() < n {
+        return;
+    }
+    pass(r, tmp, true);
+    pass(z, tmp, false);
+    pass(phi, tmp, false);
+    r[0] = 0.0;
+    r[n - 1] = 0.0;
+}
+
+/// Moves the nodes to equal arclength along the current splines of r, z and φ.
+fn redistribute(r: &mut [f64], z: &mut [f64], phi: &mut [f64], w: &mut Work<'_>) -> Result<()> {
+    let n = r.len();
+    build_surface(r, z, w.s, w.mr, w.mz, w.scratch)?;
+    spline_second_derivatives(w.s, phi, End::Clamped(0.0), End::Clamped(0.0), w.mphi, w.scratch)?;
+    let total = w.s[n - 1];
+    let (nr, rest) = w.acc.split_at_mut(n);
+    let (nz, np) = rest.split_at_mut(n);
+    nr[0] = 0.0;
+    nz[0] = z[0];
+    np[0] = phi[0];
+    nr[n - 1] = 0.0;
+    nz[n - 1] = z[n - 1];
+    np[n - 1] = phi[n - 1];
+    for k in 1..n - 1 {
+        let x = total * k as f64 / (n - 1) as f64;
+        let j = spline_segment(w.s, x);
+        let u = x - w.s[j];
+        nr[k] = spline_eval(w.s, r, w.mr, j, u).0;
+        nz[k] = spline_eval(w.s, z, w.mz, j, u).0;
+        np[k] = spline_eval(w.s, phi, w.mphi, j, u).0;
+    }
+    r.copy_from_slice(nr);
+    z.copy_from_slice(nz);
+    phi.copy_from_slice(&np[..n]);
+    Ok(())
+}
+
+/// Boundary data of the second potential problem (physics.md §7): after [`refresh`] or [`step`]
+/// (the workspace holds the factors of the current state), writes the normal derivative
+/// ∂φ/∂n of the current state into `q`, the Dirichlet data
+/// φ_t = Dφ/Dt − |∇φ|² = 1 − ½|∇φ|² − ε (V_ref/V)^λ − δ² (z − z_ref) into `phit`, and the solution
+/// ∂φ_t/∂n of that Dirichlet problem (same matrices; ∂φ_t/∂n = 0 on the wall by the image) into
+/// `qt`. With (φ, q) and (φ_t, q_t), [`super::solver::FieldEvaluator`] gives φ, ∇φ and φ_t anywhere
+/// in the water, hence the pressure p = p∞ − ρ (φ_t + ½|∇φ|² + g z).
+#[allow(clippy::too_many_arguments)]
+pub fn phi_t_boundary(
+    p: &BemParams,
+    st: &BubbleState,
+    r: &[f64],
+    z: &[f64],
+    phi: &[f64],
+    ws: &mut [f64],
+    q: &mut [f64],
+    phit: &mut [f64],
+    qt: &mut [f64],
+) -> Result<()> {
+    p.validate()?;
+    let n = check_nodes(st, r, z, phi)?;
+    for (len, what) in [(q.len(), "q"), (phit.len(), "phit"), (qt.len(), "qt")] {
+        if len != n {
+            return Err(Error::LengthMismatch {
+                what,
+                expected: n,
+                got: len,
+            });
+        }
+    }
+    let mut w = split_work(ws, n)?;
+    let mut k = core::mem::take(&mut w.k);
+    let e = evaluate(p, r, z, phi, &mut w, k);
+    w.k = core::mem::take(&mut k);
+    e?;
+    q.copy_from_slice(w.q);
+    for i in 0..n {
+        let (ur, uz, dphidt) = (w.k[i], w.k[n + i], w.k[2 * n + i]);
+        phit[i] = dphidt - (ur * ur + uz * uz);
+    }
+    dirichlet_with_factors(w.g, w.h, w.piv, n, phit, qt)
+}
+
+/// Nondimensional pressure (p − p_v)/Δp = 1 − φ_t − ½|∇φ|² − δ² (z − z_ref) at a point of the water
+/// (Bernoulli, physics.md §7, z up).
+#[inline]
+pub fn pressure_nd(p: &BemParams, phit: f64, grad2: f64, z: f64) -> f64 {
+    1.0 - phit - 0.5 * grad2 - p.delta * p.delta * (z - p.z_ref)
+}

@@ -1,0 +1,341 @@
+//! Assembly of the discrete boundary integral equation (seed eq. 11) and the boundary-value
+//! problems built on it: the Dirichlet problem (φ given on the bubble → ∂φ/∂n), the Neumann problem
+//! (∂φ/∂n given → φ), and Green's representation formula at field points in the water.
+//!
+//! With n pointing out of the fluid (into the bubble) and G = 1/|x − x'|, eq. 11 reads
+//! ζ_i φ_i + Σ_j H_ij φ_j = Σ_j G_ij (∂φ/∂n)_j. The solid angle ζ_i is the row sum of the
+//! bubble's double-layer matrix (the identity ∮ ∂(1/R)/∂n' dS = ζ for φ = const; 2π at a smooth
+//! point). A rigid plane wall z = z_w is represented by the mirror image of the bubble
+//! (G + G_image, H + H_image), which makes ∂φ/∂n = 0 on the wall without a wall mesh.
+
+use super::linalg::{lu_factor, lu_solve};
+use super::panel::{panel_integrals, PanelMode};
+use super::surface::{build_surface, surface_scratch_len, Surface};
+use crate::error::{Error, Result};
+use crate::math::{abs, PI};
+
+/// A rigid plane wall z = `z` (normal along the axis), or none (free field).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Wall {
+    /// Unbounded fluid.
+    None,
+    /// Rigid plane at height z (nondimensional, or whatever unit the nodes use).
+    Plane(f64),
+}
+
+impl Wall {
+    #[inline]
+    pub(crate) fn image(self) -> Option<f64> {
+        match self {
+            Wall::None => None,
+            Wall::Plane(z) => Some(z),
+        }
+    }
+}
+
+/// Fills the n × n single-layer matrix `g` and the double-layer matrix `h` (row-major, solid angle
+/// on the diagonal already added) for the surface; `zeta` (length n) receives the solid angles.
+pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], zeta: &mut [f64]) {
+    let n = surf.len();
+    let img = wall.image();
+    for i in 0..n {
+        let (r0, z0) = (surf.r[i], surf.z[i]);
+        let on_axis = r0 <= 1e-12 * (1.0 + abs(z0));
+        let grow = &mut g[i * n..(i + 1) * n];
+        let hrow = &mut h[i * n..(i + 1) * n];
+        grow.fill(0.0);
+        hrow.fill(0.0);
+        for j in 0..n - 1 {
+            let mode = if on_axis {
+                PanelMode::Regular
+            } else if j == i {
+                PanelMode::SingularStart
+            } else if j + 1 == i {
+                PanelMode::SingularEnd
+            } else {
+                PanelMode::Regular
+            };
+            let o = panel_integrals(surf, j, r0, z0, mode, None);
+            grow[j] += o[0];
+            grow[j + 1] += o[1];
+            hrow[j] += o[2];
+            hrow[j + 1] += o[3];
+        }
+        let z: f64 = hrow.iter().sum();
+        zeta[i] = z;
+        if img.is_some() {
+            for j in 0..n - 1 {
+                let o = panel_integrals(surf, j, r0, z0, PanelMode::Regular, img);
+                grow[j] += o[0];
+                grow[j + 1] += o[1];
+                hrow[j] += o[2];
+                hrow[j + 1] += o[3];
+            }
+        }
+        hrow[i] += z;
+    }
+}
+
+/// Workspace (f64 elements) for [`solve_dirichlet`] and [`solve_neumann`] with `n` nodes.
+pub const fn solve_workspace_len(n: usize) -> usize {
+    2 * n * n + 6 * n + surface_scratch_len(n)
+}
+
+struct Parts<'a> {
+    g: &'a mut [f64],
+    h: &'a mut [f64],
+    piv: &'a mut [f64],
+    s: &'a mut [f64],
+    mr: &'a mut [f64],
+    mz: &'a mut [f64],
+    zeta: &'a mut [f64],
+    _rhs: &'a mut [f64],
+    scratch: &'a mut [f64],
+}
+
+fn split(ws: &mut [f64], n: usize) -> Result<Parts<'_>> {
+    let need = solve_workspace_len(n);
+    if ws.len() < need {
+        return Err(Error::WorkspaceTooSmall {
+            needed: need,
+            got: ws.len(),
+        });
+    }
+    let (g, rest) = ws.split_at_mut(n * n);
+    let (h, rest) = rest.split_at_mut(n * n);
+    let (piv, rest) = rest.split_at_mut(n);
+    let (s, rest) = rest.split_at_mut(n);
+    let (mr, rest) = rest.split_at_mut(n);
+    let (mz, rest) = rest.split_at_mut(n);
+    let (zeta, rest) = rest.split_at_mut(n);
+    let (rhs, rest) = rest.split_at_mut(n);
+    let (scratch, _) = rest.split_at_mut(surface_scratch_len(n));
+    Ok(Parts {
+        g,
+        h,
+        piv,
+        s,
+        mr,
+        mz,
+        zeta,
+        _rhs: rhs,
+        scratch,
+    })
+}
+
+fn check_len(n: usize, what: &'static str, got: usize) -> Result<()> {
+    if got != n {
+        return Err(Error::LengthMismatch { what, expected: n, got });
+    }
+    Ok(())
+}
+
+/// Dirichlet problem: given φ on the bubble nodes, returns ∂φ/∂n (normal into the bubble) in `q`.
+/// Leaves the LU factors of G and the matrix ζ + H in the workspace (see [`solve_dirichlet_again`]).
+pub fn solve_dirichlet(r: &[f64], z: &[f64], wall: Wall, phi: &[f64], q: &mut [f64], ws: &mut [f64]) -> Result<()> {
+    let n = r.len();
+    check_len(n, "phi", phi.len())?;
+    check_len(n, "q", q.len())?;
+    let p = split(ws, n)?;
+    build_surface(r, z, p.s, p.mr, p.mz, p.scratch)?;
+    let surf = Surface {
+        r,
+        z,
+        s: p.s,
+        mr: p.mr,
+        mz: p.mz,
+    };
+    assemble(&surf, wall, p.g, p.h, p.zeta);
+    lu_factor(p.g, n, p.piv)?;
+    dirichlet_with_factors(p.g, p.h, p.piv, n, phi, q)
+}
+
+/// A second Dirichlet solve on the same surface (e.g. for φ_t, physics.md §7) reusing the factors
+/// left by [`solve_dirichlet`] in the same workspace.
+pub fn solve_dirichlet_again(n: usize, phi: &[f64], q: &mut [f64], ws: &mut [f64]) -> Result<()> {
+    check_len(n, "phi", phi.len())?;
+    check_len(n, "q", q.len())?;
+    let p = split(ws, n)?;
+    dirichlet_with_factors(p.g, p.h, p.piv, n, phi, q)
+}
+
+pub(crate) fn dirichlet_with_factors(
+    g_lu: &[f64],
+    h: &[f64],
+    piv: &[f64],
+    n: usize,
+    phi: &[f64],
+    q: &mut [f64],
+) -> Result<()> {
+    for i in 0..n {
+        let row = &h[i * n..(i + 1) * n];
+        q[i] = row.iter().zip(phi.iter()).map(|(a, b)| a * b).sum();
+    }
+    lu_solve(g_lu, n, piv, q);
+    for v in q.iter() {
+        if !v.is_finite() {
+            return Err(Error::NonFinite {
+                what: "BEM normal velocity",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Neumann problem (the SPH → BEM hand-off: normal velocities from the particles): given
+/// ∂φ/∂n on the bubble nodes (normal into the bubble, i.e. minus the outward normal velocity of
+/// the bubble wall), returns φ on the nodes by solving (ζ + H) φ = G ∂φ/∂n.
+pub fn solve_neumann(r: &[f64], z: &[f64], wall: Wall, q: &[f64], phi: &mut [f64], ws: &mut [f64]) -> Result<()> {
+    let n = r.len();
+    check_len(n, "q", q.len())?;
+    check_len(n, "phi", phi.len())?;
+    let p = split(ws, n)?;
+    build_surface(r, z, p.s, p.mr, p.mz, p.scratch)?;
+    let surf = Surface {
+        r,
+        z,
+        s: p.s,
+        mr: p.mr,
+        mz: p.mz,
+    };
+    assemble(&surf, wall, p.g, p.h, p.zeta);
+    for i in 0..n {
+        let row = &p.g[i * n..(i + 1) * n];
+        phi[i] = row.iter().zip(q.iter()).map(|(a, b)| a * b).sum();
+    }
+    lu_factor(p.h, n, p.piv)?;
+    lu_solve(p.h, n, p.piv, phi);
+    for v in phi.iter() {
+        if !v.is_finite() {
+            return Err(Error::NonFinite { what: "BEM potential" });
+        }
+    }
+    Ok(())
+}
+
+/// Workspace (f64 elements) for a [`FieldEvaluator`] over `n` nodes.
+pub const fn field_workspace_len(n: usize) -> usize {
+    3 * n + surface_scratch_len(n)
+}
+
+/// Green's representation formula at points of the water (physics.md §7):
+/// 4π φ(x) = Σ_j G_xj (∂φ/∂n)_j − Σ_j H_xj φ_j (bubble plus its wall image), for any harmonic
+/// field given by its boundary values (φ, ∂φ/∂n) — the potential φ, or φ_t for the pressure.
+pub struct FieldEvaluator<'a> {
+    surf: Surface<'a>,
+    wall: Wall,
+}
+
+impl<'a> FieldEvaluator<'a> {
+    /// Builds the spline geometry of the surface in `ws` (length [`field_workspace_len`]).
+    pub fn new(r: &'a [f64], z: &'a [f64], wall: Wall, ws: &'a mut [f64]) -> Result<Self> {
+        let n = r.len();
+        let need = field_workspace_len(n);
+        if ws.len() < need {
+            return Err(Error::WorkspaceTooSmall {
+                needed: need,
+                got: ws.len(),
+            });
+        }
+        let (s, rest) = ws.split_at_mut(n);
+        let (mr, rest) = rest.split_at_mut(n);
+        let (mz, rest) = rest.split_at_mut(n);
+        build_surface(r, z, s, mr, mz, rest)?;
+        Ok(FieldEvaluator {
+            surf: Surface { r, z, s, mr, mz },
+            wall,
+        })
+    }
+
+    /// The spline surface.
+    pub fn surface(&self) -> &Surface<'a> {
+        &self.surf
+    }
+
+    /// (value, solid angle of the bubble seen from x) of the representation formula at (r0, z0).
+    fn raw(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> (f64, f64) {
+        let n = self.surf.len();
+        let mut acc = 0.0;
+        let mut omega = 0.0;
+        for j in 0..n - 1 {
+            let o = panel_integrals(&self.surf, j, r0, z0, PanelMode::Regular, None);
+            acc += o[0] * q[j] + o[1] * q[j + 1] - o[2] * phi[j] - o[3] * phi[j + 1];
+            omega += o[2] + o[3];
+        }
+        if let Some(w) = self.wall.image() {
+            for j in 0..n - 1 {
+                let o = panel_integrals(&self.surf, j, r0, z0, PanelMode::Regular, Some(w));
+                acc += o[0] * q[j] + o[1] * q[j + 1] - o[2] * phi[j] - o[3] * phi[j + 1];
+            }
+        }
+        (acc / (4.0 * PI), omega)
+    }
+
+    fn check(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> Result<()> {
+        let n = self.surf.len();
+        check_len(n, "phi", phi.len())?;
+        check_len(n, "q", q.len())?;
+        if !(r0.is_finite() && z0.is_finite()) {
+            return Err(Error::NonFinite { what: "field point" });
+        }
+        if r0 < 0.0 {
+            return Err(Error::NonPositive {
+                what: "field point radius",
+                value: r0,
+            });
+        }
+        if let Wall::Plane(w) = self.wall {
+            let side = self.surf.z[0] - w;
+            if (z0 - w) * side < 0.0 {
+                return Err(Error::OutOfRange {
+                    what: "field point beyond the wall",
+                    value: z0,
+                    min: if side > 0.0 { w } else { f64::NEG_INFINITY },
+                    max: if side > 0.0 { f64::INFINITY } else { w },
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// φ(x) at the field point (r0, z0) in the water from boundary values (`phi`, `q` = ∂φ/∂n into
+    /// the bubble). Returns [`Error::OutOfRange`] for a point inside the bubble or beyond the wall.
+    pub fn potential(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> Result<f64> {
+        self.check(phi, q, r0, z0)?;
+        let (v, omega) = self.raw(phi, q, r0, z0);
+        if omega > 2.0 * PI {
+            return Err(Error::OutOfRange {
+                what: "field point inside the bubble (solid angle / 4 pi)",
+                value: omega / (4.0 * PI),
+                min: 0.0,
+                max: 0.5,
+            });
+        }
+        Ok(v)
+    }
+
+    /// φ and ∇φ = (∂φ/∂r, ∂φ/∂z) at (r0, z0), the gradient by central differences of the
+    /// representation formula (step 10⁻⁵ of the distance to the nearest node, so the error is
+    /// O(10⁻¹⁰) relative; on the axis ∂φ/∂r = 0 by symmetry).
+    pub fn potential_gradient(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> Result<(f64, f64, f64)> {
+        let v = self.potential(phi, q, r0, z0)?;
+        let mut dmin = f64::INFINITY;
+        for i in 0..self.surf.len() {
+            let d = crate::math::hypot(self.surf.r[i] - r0, self.surf.z[i] - z0);
+            dmin = dmin.min(d);
+        }
+        let hstep = 1e-5 * dmin.min(1.0);
+        let dz = (self.raw(phi, q, r0, z0 + hstep).0 - self.raw(phi, q, r0, z0 - hstep).0) / (2.0 * hstep);
+        let dr = if r0 <= hstep {
+            // φ is even in r about the axis: one-sided points mirror
+            if r0 == 0.0 {
+                0.0
+            } else {
+                (self.raw(phi, q, r0 + hstep, z0).0 - self.raw(phi, q, abs(r0 - hstep), z0).0) / (2.0 * hstep)
+            }
+        } else {
+            (self.raw(phi, q, r0 + hstep, z0).0 - self.raw(phi, q, r0 - hstep, z0).0) / (2.0 * hstep)
+        };
+        Ok((v, dr, dz))
+    }
+}
