@@ -50,12 +50,26 @@ impl Run {
         let mut z = vec![0.0; n];
         let mut phi = vec![0.0; n];
         init_sphere(radius, zc, 0.0, &mut r, &mut z, &mut phi).unwrap();
-        let mut run = Run { p, st: BubbleState::new(n), r, z, phi, ws: vec![0.0; workspace_len(n)] };
+        let mut run = Run {
+            p,
+            st: BubbleState::new(n),
+            r,
+            z,
+            phi,
+            ws: vec![0.0; workspace_len(n)],
+        };
         refresh(&run.p, &mut run.st, &run.r, &run.z, &run.phi, &mut run.ws).unwrap();
         run
     }
     pub fn step(&mut self) -> undex::Result<()> {
-        step(&self.p, &mut self.st, &mut self.r, &mut self.z, &mut self.phi, &mut self.ws)
+        step(
+            &self.p,
+            &mut self.st,
+            &mut self.r,
+            &mut self.z,
+            &mut self.phi,
+            &mut self.ws,
+        )
     }
 }
 

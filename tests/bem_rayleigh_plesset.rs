@@ -66,7 +66,10 @@ fn free_field_cycle_matches_rayleigh_plesset() {
 fn energy_conserved_over_free_field_cycle() {
     // kinetic + potential + gas energy (physics.md §4 scales) over one full cycle
     let (_, _, per, drift, steps) = cycle(33, 0.02);
-    println!("energy: max |E/E0 − 1| over a cycle (period {per:.4}, {steps} steps) = {:.4} % (target < 1 %)", 100.0 * drift);
+    println!(
+        "energy: max |E/E0 − 1| over a cycle (period {per:.4}, {steps} steps) = {:.4} % (target < 1 %)",
+        100.0 * drift
+    );
     assert!(per.is_finite());
     assert!(drift < 0.01);
 }

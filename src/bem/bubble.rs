@@ -44,7 +44,8 @@ pub struct BemParams {
     /// The jet detector fires when the jet tip is closer than this to the opposite side [-].
     pub jet_distance: f64,
     /// Smallest admissible gap between a node and the wall; below it the step fails with
-    /// `FilmClosed` [-].
+    /// `FilmClosed` [-]. A negative value tolerates that much numerical penetration, for a bubble
+    /// started in contact with the wall (Plesset & Chapman's γ = 1).
     pub film_gap: f64,
     /// 1: rigid plane wall at `wall_z`; 0: free field.
     pub has_wall: u32,
@@ -117,12 +118,6 @@ impl BemParams {
         positive(self.dt_max, "dt_max")?;
         positive(self.jet_distance, "jet_distance")?;
         finite(self.film_gap, "film_gap")?;
-        if self.film_gap < 0.0 {
-            return Err(Error::NonPositive {
-                what: "film_gap",
-                value: self.film_gap,
-            });
-        }
         Ok(())
     }
 
