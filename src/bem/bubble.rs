@@ -13,7 +13,7 @@
 //! (physics.md §6); Longuet-Higgins & Cokelet (1976) five-point smoothing (−1, 4, 10, 4, −1)/16 with
 //! mirrored ghost nodes at the axis and redistribution of the nodes to equal arclength every few
 //! steps. After every step the velocity of the new state is solved for (and reused as the first
-//! Runge–Kutta stage of the next step), so the [`Diagnostics`] always describe the current state.
+//! Runge–Kutta stage of the next step), so the [`BemDiagnostics`] always describe the current state.
 
 use super::solver::{assemble, dirichlet_with_factors, solve_workspace_len, Wall};
 use super::spline::{spline_eval, spline_node_derivative, spline_second_derivatives, spline_segment, End};
@@ -142,10 +142,10 @@ impl BemParams {
     }
 }
 
-/// Diagnostics of the current state (nondimensional; [`super::scaling::Scaling`] converts them).
+/// Diagnostics of the current state (nondimensional; [`super::scaling::BemScaling`] converts them).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Diagnostics {
+pub struct BemDiagnostics {
     /// Time [-].
     pub t: f64,
     /// Bubble volume V [-].
@@ -201,7 +201,7 @@ pub struct BubbleState {
     /// Largest pole speed seen so far [-].
     pub peak_pole_speed: f64,
     /// Diagnostics of the current state.
-    pub diag: Diagnostics,
+    pub diag: BemDiagnostics,
     /// 1 when the workspace holds the velocity of the current nodes (set by [`step`] and
     /// [`refresh`]); set it to 0 after changing the nodes by hand.
     pub velocity_valid: u32,

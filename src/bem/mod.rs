@@ -24,10 +24,10 @@ pub mod spline;
 pub mod surface;
 
 pub use bubble::{
-    init_sphere, phi_t_boundary, pressure_nd, refresh, smooth_lhc, step, workspace_len, BemParams, BubbleState,
-    Diagnostics,
+    init_sphere, phi_t_boundary, pressure_nd, refresh, smooth_lhc, step, workspace_len, BemDiagnostics, BemParams,
+    BubbleState,
 };
-pub use scaling::{rp_volume_ratio, setup_si, Scaling, SiBubbleParams, SiSetup};
+pub use scaling::{rp_volume_ratio, setup_si, BemScaling, SiBubbleParams, SiSetup};
 pub use solver::{
     field_workspace_len, solve_dirichlet, solve_dirichlet_again, solve_neumann, solve_workspace_len, FieldEvaluator,
     Wall,

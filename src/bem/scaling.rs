@@ -42,7 +42,7 @@ pub struct SiBubbleParams {
 /// Scales between SI and the nondimensional BEM variables.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Scaling {
+pub struct BemScaling {
     /// Length scale R_max [m].
     pub length: f64,
     /// Pressure scale Δp = p∞ − p_v [Pa].
@@ -59,7 +59,7 @@ pub struct Scaling {
     pub p_vapour: f64,
 }
 
-impl Scaling {
+impl BemScaling {
     /// Energy scale Δp R_max³ [J].
     pub fn energy(&self) -> f64 {
         self.pressure * self.length * self.length * self.length
@@ -79,7 +79,7 @@ impl Scaling {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SiSetup {
     /// The scales.
-    pub scaling: Scaling,
+    pub scaling: BemScaling,
     /// Nondimensional parameters (z_ref = 0 at the charge centre, V_ref = initial volume).
     pub params: BemParams,
     /// Initial radius R0/R_max [-].
@@ -142,7 +142,7 @@ pub fn setup_si(si: &SiBubbleParams) -> Result<SiSetup> {
     let x = rp_volume_ratio(eps, si.lambda);
     let r_max = si.r_init * cbrt(x);
     let velocity = sqrt(dp / si.rho);
-    let scaling = Scaling {
+    let scaling = BemScaling {
         length: r_max,
         pressure: dp,
         density: si.rho,

@@ -1,1 +1,346 @@
-//! C ABI for the `bem` module.
+//! C ABI for the `bem` module: an axisymmetric bubble (seed §2.2) advanced step by step on caller
+//! buffers.
+//!
+//! The host owns everything: the node arrays `r`, `z`, `phi` (n = N + 1 doubles each, top pole first;
+//! they *are* the surface, read them directly), a workspace of `undex_bem_workspace_len(n)` doubles
+//! that must persist between steps (it carries the velocity of the current state), an
+//! [`UndexBemParams`](BemParams) and an [`UndexBubbleState`](BubbleState).
+//!
+//! ```c
+//! size_t len; undex_bem_workspace_len(n, &len);
+//! double *ws = malloc(len * sizeof *ws);
+//! UndexBemParams p; undex_bem_params_benchmark(100.0, 1.4, 0.1651, &p);
+//! UndexBubbleState st;
+//! undex_bem_init_sphere(&p, 0.1651, 0.0, 0.0, n, r, z, phi, ws, len, &st);
+//! while (st.t < 2.0 && undex_bem_step(&p, &st, n, r, z, phi, ws, len) == UNDEX_STATUS_OK) { ... st.diag ... }
+//! ```
+//!
+//! Every function checks its pointers and lengths and returns a status; `FilmClosed` reports a
+//! film between the bubble and the wall (or across the bubble) that closed.
+
+use super::{guard, in_ref, out_mut, slice_mut, slice_ref};
+use crate::bem::{
+    init_sphere, refresh, setup_si, solve_dirichlet, solve_neumann, solve_workspace_len, step, workspace_len,
+    BemDiagnostics, BemParams, BemScaling, BubbleState, SiBubbleParams,
+};
+use crate::error::{Error, Result};
+use crate::Status;
+
+fn check_n(n: usize) -> Result<()> {
+    if !(5..=1 << 20).contains(&n) {
+        return Err(Error::OutOfRange {
+            what: "n_nodes",
+            value: n as f64,
+            min: 5.0,
+            max: (1u64 << 20) as f64,
+        });
+    }
+    Ok(())
+}
+
+/// Writes the workspace length (doubles) that [`undex_bem_step`] needs for `n_nodes` nodes.
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem_workspace_len(n_nodes: usize, out_len: *mut usize) -> Status {
+    guard(|| {
+        check_n(n_nodes)?;
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out_len, "out_len") }? = workspace_len(n_nodes);
+        Ok(())
+    })
+}
+
+/// Writes the workspace length (doubles) of [`undex_bem_solve_dirichlet`] / [`undex_bem_solve_neumann`].
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem_solve_workspace_len(n_nodes: usize, out_len: *mut usize) -> Status {
+    guard(|| {
+        check_n(n_nodes)?;
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out_len, "out_len") }? = solve_workspace_len(n_nodes);
+        Ok(())
+    })
+}
+
+/// Benchmark parameters (strength ε, exponent λ, initial radius r0 → V_ref; free field, no
+/// gravity, default numerics), validated.
+///
+/// # Safety
+/// `out` must be NULL or point to a writable `UndexBemParams`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem_params_benchmark(epsilon: f64, lambda: f64, r0: f64, out: *mut BemParams) -> Status {
+    guard(|| {
+        let p = BemParams::benchmark(epsilon, lambda, r0);
+        p.validate()?;
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out, "out") }? = p;
+        Ok(())
+    })
+}
+
+/// Validates a parameter struct.
+///
+/// # Safety
+/// `params` must be NULL or point to a readable `UndexBemParams`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem_params_validate(params: *const BemParams) -> Status {
+    // SAFETY: caller contract.
+    guard(|| unsafe { in_ref(params, "params") }?.validate())
+}
+
+/// Converts an SI set-up (charge depth, ambient pressure, wall distance, initial radius and gas
+/// pressure) into nondimensional parameters, the scales, and the nondimensional initial radius.
+///
+/// # Safety
+/// `si` must be NULL or readable; the three outputs NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem_setup_si(
+    si: *const SiBubbleParams,
+    params_out: *mut BemParams,
+    scaling_out: *mut BemScaling,
+    r_init_out: *mut f64,
+) -> Status {
+    guard(|| {
+        // SAFETY: caller contract for all four pointers.
+        let si = unsafe { in_ref(si, "si") }?;
+        let p = unsafe { out_mut(params_out, "params_out") }?;
+        let s = unsafe { out_mut(scaling_out, "scaling_out") }?;
+        let r0 = unsafe { out_mut(r_init_out, "r_init_out") }?;
+        let setup = setup_si(si)?;
+        *p = setup.params;
+        *s = setup.scaling;
+        *r0 = setup.r_init;
+        Ok(())
+    })
+}
+
+/// Writes a sphere (radius, centre height `zc` on the axis, uniform potential `phi0`) into the
+/// node arrays, initialises `state_out` and solves for its velocity (diagnostics filled).
+///
+/// # Safety
+/// `r`, `z`, `phi` must point to `n_nodes` writable doubles, `ws` to `ws_len` writable doubles;
+/// `params` readable, `state_out` writable (or NULL, which is refused).
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem_init_sphere(
+    params: *const BemParams,
+    radius: f64,
+    zc: f64,
+    phi0: f64,
+    n_nodes: usize,
+    r: *mut f64,
+    z: *mut f64,
+    phi: *mut f64,
+    ws: *mut f64,
+    ws_len: usize,
+    state_out: *mut BubbleState,
+) -> Status {
+    guard(|| {
+        check_n(n_nodes)?;
+        // SAFETY: caller contract for every pointer.
+        let p = unsafe { in_ref(params, "params") }?;
+        let st = unsafe { out_mut(state_out, "state_out") }?;
+        let r = unsafe { slice_mut(r, n_nodes, "r") }?;
+        let z = unsafe { slice_mut(z, n_nodes, "z") }?;
+        let phi = unsafe { slice_mut(phi, n_nodes, "phi") }?;
+        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        p.validate()?;
+        if ws_len < workspace_len(n_nodes) {
+            return Err(Error::WorkspaceTooSmall {
+                needed: workspace_len(n_nodes),
+                got: ws_len,
+            });
+        }
+        init_sphere(radius, zc, phi0, r, z, phi)?;
+        let mut s = BubbleState::new(n_nodes);
+        refresh(p, &mut s, r, z, phi, ws)?;
+        *st = s;
+        Ok(())
+    })
+}
+
+/// Re-solves the velocity and diagnostics after the host changed the nodes (e.g. set from an SPH
+/// hand-off); `state->n_nodes` must equal `n_nodes`.
+///
+/// # Safety
+/// As [`undex_bem_step`].
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem_refresh(
+    params: *const BemParams,
+    state: *mut BubbleState,
+    n_nodes: usize,
+    r: *const f64,
+    z: *const f64,
+    phi: *const f64,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_n(n_nodes)?;
+        // SAFETY: caller contract.
+        let p = unsafe { in_ref(params, "params") }?;
+        let st = unsafe { out_mut(state, "state") }?;
+        check_state(st, n_nodes)?;
+        let r = unsafe { slice_ref(r, n_nodes, "r") }?;
+        let z = unsafe { slice_ref(z, n_nodes, "z") }?;
+        let phi = unsafe { slice_ref(phi, n_nodes, "phi") }?;
+        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        refresh(p, st, r, z, phi, ws)
+    })
+}
+
+fn check_state(st: &BubbleState, n: usize) -> Result<()> {
+    if st.n_nodes != n {
+        return Err(Error::LengthMismatch {
+            what: "state n_nodes",
+            expected: st.n_nodes,
+            got: n,
+        });
+    }
+    Ok(())
+}
+
+/// Advances the bubble by one RK4 step (see `undex::bem::step`); on error the nodes keep the state
+/// before the step. `ws` must be the workspace used by the previous call for this bubble.
+///
+/// # Safety
+/// `r`, `z`, `phi` must point to `n_nodes` writable doubles, `ws` to `ws_len` writable doubles;
+/// `params` readable and `state` writable.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem_step(
+    params: *const BemParams,
+    state: *mut BubbleState,
+    n_nodes: usize,
+    r: *mut f64,
+    z: *mut f64,
+    phi: *mut f64,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_n(n_nodes)?;
+        // SAFETY: caller contract.
+        let p = unsafe { in_ref(params, "params") }?;
+        let st = unsafe { out_mut(state, "state") }?;
+        check_state(st, n_nodes)?;
+        let r = unsafe { slice_mut(r, n_nodes, "r") }?;
+        let z = unsafe { slice_mut(z, n_nodes, "z") }?;
+        let phi = unsafe { slice_mut(phi, n_nodes, "phi") }?;
+        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        step(p, st, r, z, phi, ws)
+    })
+}
+
+/// Copies the diagnostics of the current state.
+///
+/// # Safety
+/// `state` readable, `out` writable.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem_diagnostics(state: *const BubbleState, out: *mut BemDiagnostics) -> Status {
+    guard(|| {
+        // SAFETY: caller contract.
+        let st = unsafe { in_ref(state, "state") }?;
+        *unsafe { out_mut(out, "out") }? = st.diag;
+        Ok(())
+    })
+}
+
+/// Jet detector: `fired` (0/1), and when fired the time, tip speed and direction (−1 down, +1 up).
+///
+/// # Safety
+/// `state` readable; outputs writable.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem_jet_status(
+    state: *const BubbleState,
+    fired: *mut u32,
+    t_jet: *mut f64,
+    speed: *mut f64,
+    direction: *mut i32,
+) -> Status {
+    guard(|| {
+        // SAFETY: caller contract.
+        let st = unsafe { in_ref(state, "state") }?;
+        let f = unsafe { out_mut(fired, "fired") }?;
+        let t = unsafe { out_mut(t_jet, "t_jet") }?;
+        let s = unsafe { out_mut(speed, "speed") }?;
+        let d = unsafe { out_mut(direction, "direction") }?;
+        *f = st.jet_fired;
+        *t = st.t_jet;
+        *s = st.jet_speed;
+        *d = st.jet_direction;
+        Ok(())
+    })
+}
+
+fn wall_from(has_wall: u32, wall_z: f64) -> Result<crate::bem::Wall> {
+    if has_wall != 0 {
+        crate::error::finite(wall_z, "wall_z")?;
+        Ok(crate::bem::Wall::Plane(wall_z))
+    } else {
+        Ok(crate::bem::Wall::None)
+    }
+}
+
+/// Dirichlet problem on a surface: φ on the nodes → ∂φ/∂n (normal into the bubble) in `q`.
+///
+/// # Safety
+/// Arrays of `n_nodes` doubles (`q` writable), `ws` of `ws_len` writable doubles.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem_solve_dirichlet(
+    n_nodes: usize,
+    r: *const f64,
+    z: *const f64,
+    has_wall: u32,
+    wall_z: f64,
+    phi: *const f64,
+    q: *mut f64,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_n(n_nodes)?;
+        // SAFETY: caller contract.
+        let r = unsafe { slice_ref(r, n_nodes, "r") }?;
+        let z = unsafe { slice_ref(z, n_nodes, "z") }?;
+        let phi = unsafe { slice_ref(phi, n_nodes, "phi") }?;
+        let q = unsafe { slice_mut(q, n_nodes, "q") }?;
+        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        solve_dirichlet(r, z, wall_from(has_wall, wall_z)?, phi, q, ws)
+    })
+}
+
+/// Neumann problem on a surface (SPH → BEM hand-off): ∂φ/∂n on the nodes → φ in `phi`.
+///
+/// # Safety
+/// Arrays of `n_nodes` doubles (`phi` writable), `ws` of `ws_len` writable doubles.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem_solve_neumann(
+    n_nodes: usize,
+    r: *const f64,
+    z: *const f64,
+    has_wall: u32,
+    wall_z: f64,
+    q: *const f64,
+    phi: *mut f64,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_n(n_nodes)?;
+        // SAFETY: caller contract.
+        let r = unsafe { slice_ref(r, n_nodes, "r") }?;
+        let z = unsafe { slice_ref(z, n_nodes, "z") }?;
+        let q = unsafe { slice_ref(q, n_nodes, "q") }?;
+        let phi = unsafe { slice_mut(phi, n_nodes, "phi") }?;
+        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        solve_neumann(r, z, wall_from(has_wall, wall_z)?, q, phi, ws)
+    })
+}
