@@ -23,7 +23,8 @@ fn matrices(r: &[f64], z: &[f64], wall: Wall) -> (Vec<f64>, Vec<f64>, Vec<f64>) 
         mz: &mz,
     };
     let (mut g, mut h, mut zeta) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n]);
-    assemble(&surf, wall, &mut g, &mut h, &mut zeta);
+    let mut cache = vec![0.0; undex::bem::panel::panel_cache_len(n)];
+    assemble(&surf, wall, &mut g, &mut h, &mut zeta, &mut cache);
     (g, h, zeta)
 }
 

@@ -272,6 +272,7 @@ struct Work<'a> {
     zeta: &'a mut [f64],
     _rhs: &'a mut [f64],
     scratch: &'a mut [f64],
+    cache: &'a mut [f64],
     mphi: &'a mut [f64],
     q: &'a mut [f64],
     y0: &'a mut [f64],
@@ -299,6 +300,7 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
     let (zeta, rest) = rest.split_at_mut(n);
     let (rhs, rest) = rest.split_at_mut(n);
     let (scratch, rest) = rest.split_at_mut(surface_scratch_len(n));
+    let (cache, rest) = rest.split_at_mut(super::panel::panel_cache_len(n));
     let (mphi, rest) = rest.split_at_mut(n);
     let (q, rest) = rest.split_at_mut(n);
     let (y0, rest) = rest.split_at_mut(3 * n);
@@ -316,6 +318,7 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
         zeta,
         _rhs: rhs,
         scratch,
+        cache,
         mphi,
         q,
         y0,
@@ -379,7 +382,7 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
             value: volume,
         });
     }
-    assemble(&surf, p.wall(), w.g, w.h, w.zeta);
+    assemble(&surf, p.wall(), w.g, w.h, w.zeta, w.cache);
     super::linalg::lu_factor(w.g, n, w.piv)?;
     dirichlet_with_factors(w.g, w.h, w.piv, n, phi, w.q)?;
     spline_second_derivatives(w.s, phi, End::Clamped(0.0), End::Clamped(0.0), w.mphi, w.scratch)?;

@@ -24,7 +24,7 @@
 //! spline geometry of Taib 1985 / Blake, Taib & Doherty 1986); every panel contributes to its two
 //! end nodes.
 
-use super::quad::{GL4, GL8, GLOG8};
+use super::quad::{GL3, GL4, GL8, GLOG8};
 use super::surface::Surface;
 use crate::math::elliptic::ellip_split;
 use crate::math::{ln, sqrt};
@@ -204,4 +204,93 @@ fn adaptive(
         out[2] += wt * hh * (1.0 - n1);
         out[3] += wt * hh * n1;
     }
+}
+
+/// Doubles per panel in the quadrature-point cache: midpoint (r, z), chord length of the two
+/// halves, one spare, then 3 GL3, 4 GL4 and 8 GL8 points of (r, z, n_r, n_z, weight·jacobian, u/h).
+pub const CACHE_STRIDE: usize = 4 + 15 * 6;
+
+/// Length of the quadrature-point cache for `n` nodes.
+pub const fn panel_cache_len(n: usize) -> usize {
+    (n - 1) * CACHE_STRIDE
+}
+
+/// Precomputes the Gauss points of every panel (positions, normals, weights) so that the
+/// assembly evaluates the splines once per panel instead of once per (field point, panel) pair.
+pub fn fill_panel_cache(surf: &Surface<'_>, cache: &mut [f64]) {
+    for j in 0..surf.len() - 1 {
+        let c = &mut cache[j * CACHE_STRIDE..(j + 1) * CACHE_STRIDE];
+        let h = surf.seg_len(j);
+        let pm = position(surf, j, 0.5 * h, None);
+        let pa = (surf.r[j], surf.z[j]);
+        let pb = (surf.r[j + 1], surf.z[j + 1]);
+        c[0] = pm.0;
+        c[1] = pm.1;
+        c[2] = dist(pa.0, pa.1, pm) + dist(pm.0, pm.1, pb);
+        c[3] = 0.0;
+        for (k, &(x, w)) in GL3.iter().chain(GL4.iter()).chain(GL8.iter()).enumerate() {
+            let u = x * h;
+            let (r, z, nr, nz, jac) = source(surf, j, u, None);
+            let o = 4 + 6 * k;
+            c[o] = r;
+            c[o + 1] = z;
+            c[o + 2] = nr;
+            c[o + 3] = nz;
+            c[o + 4] = w * h * jac;
+            c[o + 5] = x;
+        }
+    }
+}
+
+/// [`panel_integrals`] in [`PanelMode::Regular`] using the cache of [`fill_panel_cache`] when one
+/// GL4/GL8 rule over the whole panel suffices (the same decision as the first level of the
+/// adaptive rule, so the results are identical), and the adaptive rule otherwise.
+#[inline]
+pub fn panel_integrals_cached(
+    surf: &Surface<'_>,
+    cache: &[f64],
+    j: usize,
+    r0: f64,
+    z0: f64,
+    image: Option<f64>,
+) -> [f64; 4] {
+    let c = &cache[j * CACHE_STRIDE..(j + 1) * CACHE_STRIDE];
+    let (za, zm, zb) = match image {
+        None => (surf.z[j], c[1], surf.z[j + 1]),
+        Some(w) => (2.0 * w - surf.z[j], 2.0 * w - c[1], 2.0 * w - surf.z[j + 1]),
+    };
+    let d2 = |r: f64, z: f64| (r - r0) * (r - r0) + (z - z0) * (z - z0);
+    let dmin2 = d2(surf.r[j], za).min(d2(c[0], zm)).min(d2(surf.r[j + 1], zb));
+    let len = c[2];
+    if len * len > 4.0 * dmin2 || dmin2 == 0.0 {
+        return panel_integrals(surf, j, r0, z0, PanelMode::Regular, image);
+    }
+    // a log singularity at distance d from a panel of length ℓ limits Gauss–Legendre with k points
+    // to ≈ ρ^(−2k), ρ the Bernstein-ellipse parameter: ≈ 1e-9 for GL3 at d > 6ℓ, GL4 at d > 3ℓ,
+    // GL8 at d > ℓ/2
+    let (start, count) = if dmin2 > 36.0 * len * len {
+        (0, 3)
+    } else if dmin2 > 9.0 * len * len {
+        (3, 4)
+    } else {
+        (7, 8)
+    };
+    let mut out = [0.0; 4];
+    for k in start..start + count {
+        let o = 4 + 6 * k;
+        let (r, mut z, nr, mut nz, wt, n1) = (c[o], c[o + 1], c[o + 2], c[o + 3], c[o + 4], c[o + 5]);
+        if let Some(w) = image {
+            z = 2.0 * w - z;
+            nz = -nz;
+        }
+        if r <= 0.0 {
+            continue;
+        }
+        let (g, hh) = ring_gh(r0, z0, r, z, nr, nz);
+        out[0] += wt * g * (1.0 - n1);
+        out[1] += wt * g * n1;
+        out[2] += wt * hh * (1.0 - n1);
+        out[3] += wt * hh * n1;
+    }
+    out
 }

@@ -5,6 +5,13 @@
 //! 60-digit arithmetic (mpmath) from the moments ∫₀¹ xᵏ dx = 1/(k+1) and ∫₀¹ −ln x · xᵏ dx = 1/(k+1)²;
 //! they agree with the tables of Stroud & Secrest (1966) for the log weight.
 
+/// 3-point Gauss–Legendre rule on [0, 1]: (node, weight) (nodes ½ ∓ √0.15, ½; weights 5/18, 8/18).
+pub const GL3: [(f64, f64); 3] = [
+    (0.112_701_665_379_258_31, 0.277_777_777_777_777_8),
+    (0.5, 0.444_444_444_444_444_4),
+    (0.887_298_334_620_741_7, 0.277_777_777_777_777_8),
+];
+
 /// 4-point Gauss–Legendre rule on [0, 1]: (node, weight).
 pub const GL4: [(f64, f64); 4] = [
     (0.069_431_844_202_973_71, 0.173_927_422_568_726_93),
@@ -51,6 +58,10 @@ mod tests {
                 (lg - 1.0 / ((k as f64 + 1.0) * (k as f64 + 1.0))).abs() < 1e-14,
                 "log k={k}"
             );
+        }
+        for k in 0..6 {
+            let gl: f64 = GL3.iter().map(|&(x, w)| w * libm::pow(x, k as f64)).sum();
+            assert!((gl - 1.0 / (k as f64 + 1.0)).abs() < 1e-14, "GL3 k={k}");
         }
         for k in 0..8 {
             let gl: f64 = GL4.iter().map(|&(x, w)| w * libm::pow(x, k as f64)).sum();

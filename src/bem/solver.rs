@@ -9,7 +9,7 @@
 //! (G + G_image, H + H_image), which makes ∂φ/∂n = 0 on the wall without a wall mesh.
 
 use super::linalg::{lu_factor, lu_solve};
-use super::panel::{panel_integrals, PanelMode};
+use super::panel::{fill_panel_cache, panel_cache_len, panel_integrals, panel_integrals_cached, PanelMode};
 use super::surface::{build_surface, surface_scratch_len, Surface};
 use crate::error::{Error, Result};
 use crate::math::{abs, PI};
@@ -34,10 +34,13 @@ impl Wall {
 }
 
 /// Fills the n × n single-layer matrix `g` and the double-layer matrix `h` (row-major, solid angle
-/// on the diagonal already added) for the surface; `zeta` (length n) receives the solid angles.
-pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], zeta: &mut [f64]) {
+/// on the diagonal already added) for the surface; `zeta` (length n) receives the solid angles;
+/// `cache` (length [`panel_cache_len`]`(n)`) is scratch for the panels' quadrature points.
+pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], zeta: &mut [f64], cache: &mut [f64]) {
     let n = surf.len();
     let img = wall.image();
+    fill_panel_cache(surf, cache);
+    let cache = &*cache;
     for i in 0..n {
         let (r0, z0) = (surf.r[i], surf.z[i]);
         let on_axis = r0 <= 1e-12 * (1.0 + abs(z0));
@@ -55,7 +58,11 @@ pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], ze
             } else {
                 PanelMode::Regular
             };
-            let o = panel_integrals(surf, j, r0, z0, mode, None);
+            let o = if mode == PanelMode::Regular {
+                panel_integrals_cached(surf, cache, j, r0, z0, None)
+            } else {
+                panel_integrals(surf, j, r0, z0, mode, None)
+            };
             grow[j] += o[0];
             grow[j + 1] += o[1];
             hrow[j] += o[2];
@@ -65,7 +72,7 @@ pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], ze
         zeta[i] = z;
         if img.is_some() {
             for j in 0..n - 1 {
-                let o = panel_integrals(surf, j, r0, z0, PanelMode::Regular, img);
+                let o = panel_integrals_cached(surf, cache, j, r0, z0, img);
                 grow[j] += o[0];
                 grow[j + 1] += o[1];
                 hrow[j] += o[2];
@@ -78,7 +85,7 @@ pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], ze
 
 /// Workspace (f64 elements) for [`solve_dirichlet`] and [`solve_neumann`] with `n` nodes.
 pub const fn solve_workspace_len(n: usize) -> usize {
-    2 * n * n + 6 * n + surface_scratch_len(n)
+    2 * n * n + 6 * n + surface_scratch_len(n) + panel_cache_len(n)
 }
 
 struct Parts<'a> {
@@ -91,6 +98,7 @@ struct Parts<'a> {
     zeta: &'a mut [f64],
     _rhs: &'a mut [f64],
     scratch: &'a mut [f64],
+    cache: &'a mut [f64],
 }
 
 fn split(ws: &mut [f64], n: usize) -> Result<Parts<'_>> {
@@ -109,7 +117,8 @@ fn split(ws: &mut [f64], n: usize) -> Result<Parts<'_>> {
     let (mz, rest) = rest.split_at_mut(n);
     let (zeta, rest) = rest.split_at_mut(n);
     let (rhs, rest) = rest.split_at_mut(n);
-    let (scratch, _) = rest.split_at_mut(surface_scratch_len(n));
+    let (scratch, rest) = rest.split_at_mut(surface_scratch_len(n));
+    let (cache, _) = rest.split_at_mut(panel_cache_len(n));
     Ok(Parts {
         g,
         h,
@@ -120,6 +129,7 @@ fn split(ws: &mut [f64], n: usize) -> Result<Parts<'_>> {
         zeta,
         _rhs: rhs,
         scratch,
+        cache,
     })
 }
 
@@ -145,7 +155,7 @@ pub fn solve_dirichlet(r: &[f64], z: &[f64], wall: Wall, phi: &[f64], q: &mut [f
         mr: p.mr,
         mz: p.mz,
     };
-    assemble(&surf, wall, p.g, p.h, p.zeta);
+    assemble(&surf, wall, p.g, p.h, p.zeta, p.cache);
     lu_factor(p.g, n, p.piv)?;
     dirichlet_with_factors(p.g, p.h, p.piv, n, phi, q)
 }
@@ -198,7 +208,7 @@ pub fn solve_neumann(r: &[f64], z: &[f64], wall: Wall, q: &[f64], phi: &mut [f64
         mr: p.mr,
         mz: p.mz,
     };
-    assemble(&surf, wall, p.g, p.h, p.zeta);
+    assemble(&surf, wall, p.g, p.h, p.zeta, p.cache);
     for i in 0..n {
         let row = &p.g[i * n..(i + 1) * n];
         phi[i] = row.iter().zip(q.iter()).map(|(a, b)| a * b).sum();
