@@ -115,8 +115,8 @@ fn run(case: &str, wall: Option<f64>, n: usize) -> std::io::Result<Outcome> {
     let out = Outcome {
         r_max_m: r_max * sc.length,
         t_r_max_ms: t_r_max * sc.time * 1e3,
-        t_jet_ms: (st.jet_fired != 0).then(|| st.t_jet * sc.time * 1e3),
-        jet_speed_mps: (st.jet_fired != 0).then(|| st.jet_speed * sc.velocity),
+        t_jet_ms: (st.jet_fired != 0).then_some(st.t_jet * sc.time * 1e3),
+        jet_speed_mps: (st.jet_fired != 0).then_some(st.jet_speed * sc.velocity),
         peak_pole_speed_mps: st.peak_pole_speed * sc.velocity,
         wall_time_s: wall_time,
         end,

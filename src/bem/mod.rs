@@ -14,6 +14,10 @@
 //! Everything works on caller slices: nodes `r`, `z`, `phi` (length n = N + 1, top pole first) and a
 //! workspace of [`workspace_len`]`(n)` f64.
 
+// Index loops mirror the formulas (row i, panel j) and often touch several arrays at once; the
+// `!(x > 0)` tests are deliberate: they also reject NaN.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod bubble;
 pub mod linalg;
 pub mod panel;
