@@ -24,7 +24,7 @@
 //! spline geometry of Taib 1985 / Blake, Taib & Doherty 1986); every panel contributes to its two
 //! end nodes.
 
-use super::quad::{GL3, GL4, GL8, GLOG8};
+use super::quad::{GL2, GL3, GL4, GL8, GLOG8};
 use super::surface::Surface;
 use crate::math::elliptic::ellip_split;
 use crate::math::{ln, sqrt};
@@ -207,8 +207,9 @@ fn adaptive(
 }
 
 /// Doubles per panel in the quadrature-point cache: midpoint (r, z), chord length of the two
-/// halves, one spare, then 3 GL3, 4 GL4 and 8 GL8 points of (r, z, n_r, n_z, weight·jacobian, u/h).
-pub const CACHE_STRIDE: usize = 4 + 15 * 6;
+/// halves, one spare, then 2 GL2, 3 GL3, 4 GL4 and 8 GL8 points of (r, z, n_r, n_z,
+/// weight·jacobian, u/h).
+pub const CACHE_STRIDE: usize = 4 + 17 * 6;
 
 /// Length of the quadrature-point cache for `n` nodes.
 pub const fn panel_cache_len(n: usize) -> usize {
@@ -228,7 +229,13 @@ pub fn fill_panel_cache(surf: &Surface<'_>, cache: &mut [f64]) {
         c[1] = pm.1;
         c[2] = dist(pa.0, pa.1, pm) + dist(pm.0, pm.1, pb);
         c[3] = 0.0;
-        for (k, &(x, w)) in GL3.iter().chain(GL4.iter()).chain(GL8.iter()).enumerate() {
+        for (k, &(x, w)) in GL2
+            .iter()
+            .chain(GL3.iter())
+            .chain(GL4.iter())
+            .chain(GL8.iter())
+            .enumerate()
+        {
             let u = x * h;
             let (r, z, nr, nz, jac) = source(surf, j, u, None);
             let o = 4 + 6 * k;
@@ -266,14 +273,16 @@ pub fn panel_integrals_cached(
         return panel_integrals(surf, j, r0, z0, PanelMode::Regular, image);
     }
     // a log singularity at distance d from a panel of length ℓ limits Gauss–Legendre with k points
-    // to ≈ ρ^(−2k), ρ the Bernstein-ellipse parameter: ≈ 1e-9 for GL3 at d > 6ℓ, GL4 at d > 3ℓ,
-    // GL8 at d > ℓ/2
-    let (start, count) = if dmin2 > 36.0 * len * len {
-        (0, 3)
+    // to ≈ ρ^(−2k), ρ the Bernstein-ellipse parameter: ≈ 2e-7 for GL2 at d > 12ℓ, ≈ 1e-9 for GL3
+    // at d > 6ℓ, GL4 at d > 3ℓ and GL8 at d > ℓ/2
+    let (start, count) = if dmin2 > 144.0 * len * len {
+        (0, 2)
+    } else if dmin2 > 36.0 * len * len {
+        (2, 3)
     } else if dmin2 > 9.0 * len * len {
-        (3, 4)
+        (5, 4)
     } else {
-        (7, 8)
+        (9, 8)
     };
     let mut out = [0.0; 4];
     for k in start..start + count {

@@ -5,6 +5,9 @@
 //! 60-digit arithmetic (mpmath) from the moments ∫₀¹ xᵏ dx = 1/(k+1) and ∫₀¹ −ln x · xᵏ dx = 1/(k+1)²;
 //! they agree with the tables of Stroud & Secrest (1966) for the log weight.
 
+/// 2-point Gauss–Legendre rule on [0, 1]: (node, weight) (nodes ½ ∓ 1/(2√3)).
+pub const GL2: [(f64, f64); 2] = [(0.211_324_865_405_187_13, 0.5), (0.788_675_134_594_812_9, 0.5)];
+
 /// 3-point Gauss–Legendre rule on [0, 1]: (node, weight) (nodes ½ ∓ √0.15, ½; weights 5/18, 8/18).
 pub const GL3: [(f64, f64); 3] = [
     (0.112_701_665_379_258_31, 0.277_777_777_777_777_8),
@@ -58,6 +61,10 @@ mod tests {
                 (lg - 1.0 / ((k as f64 + 1.0) * (k as f64 + 1.0))).abs() < 1e-14,
                 "log k={k}"
             );
+        }
+        for k in 0..4 {
+            let gl: f64 = GL2.iter().map(|&(x, w)| w * libm::pow(x, k as f64)).sum();
+            assert!((gl - 1.0 / (k as f64 + 1.0)).abs() < 1e-14, "GL2 k={k}");
         }
         for k in 0..6 {
             let gl: f64 = GL3.iter().map(|&(x, w)| w * libm::pow(x, k as f64)).sum();
