@@ -72,21 +72,26 @@ fn run(case: &str, wall: Option<f64>, n: usize) -> std::io::Result<Outcome> {
     let mut ws = vec![0.0; workspace_len(n)];
     let t0 = Instant::now();
     refresh(&p, &mut st, &r, &z, &phi, &mut ws).expect("initial solve");
-    let mut csv = String::from("t_ms,r_eq_m,z_top_m,z_bottom_m,w_top_mps,w_bottom_mps,z_centroid_m\n");
+    let mut csv = String::from("t_ms,r_eq_m,z_top_m,z_bottom_m,w_top_mps,w_bottom_mps,z_centroid_m,wall_gap_m\n");
     let (mut r_max, mut t_r_max) = (0.0, 0.0);
     let mut end = String::from("time limit");
     let row = |st: &BubbleState, csv: &mut String| {
         let d = &st.diag;
         let _ = writeln!(
             csv,
-            "{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6}",
+            "{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6e}",
             d.t * sc.time * 1e3,
             d.r_eq * sc.length,
             d.z_top * sc.length,
             d.z_bottom * sc.length,
             d.w_top * sc.velocity,
             d.w_bottom * sc.velocity,
-            d.z_centroid * sc.length
+            d.z_centroid * sc.length,
+            if d.wall_gap.is_finite() {
+                d.wall_gap * sc.length
+            } else {
+                -1.0
+            }
         );
     };
     row(&st, &mut csv);

@@ -80,6 +80,17 @@ impl BemParams {
         }
     }
 
+    /// A bubble of initial radius `r0` centred at z = 0 (= z_ref), a rigid wall at standoff γ below
+    /// it (z_w = −γ), buoyancy δ: the nondimensional interface (ε, λ, γ, δ) of physics.md §4.
+    pub fn near_wall(epsilon: f64, lambda: f64, r0: f64, gamma: f64, delta: f64) -> Self {
+        BemParams {
+            delta,
+            has_wall: 1,
+            wall_z: -gamma,
+            ..BemParams::benchmark(epsilon, lambda, r0)
+        }
+    }
+
     /// The wall as a [`Wall`].
     pub fn wall(&self) -> Wall {
         if self.has_wall != 0 {
