@@ -161,3 +161,31 @@ fn film_closure_is_reported() {
     println!("bubble growing onto a wall: {err:?} at t = {:.4}", run.st.t);
     assert!(matches!(err, Some(undex::Error::FilmClosed { gap }) if gap < 1e-2));
 }
+
+#[test]
+fn dirichlet_solution_near_the_wall_converges_to_a_fine_reference() {
+    // φ = 1 on a unit sphere whose bottom is `gap` above the wall: ∂φ/∂n at the bottom pole and at the
+    // equator, coarse (n = 33) against a fine discretisation (n = 257) of the same geometry
+    let solve = |n: usize, gap: f64| -> (f64, f64) {
+        let mut r = vec![0.0; n];
+        let mut z = vec![0.0; n];
+        let mut ph = vec![0.0; n];
+        init_sphere(1.0, 1.0 + gap, 1.0, &mut r, &mut z, &mut ph).unwrap();
+        let mut q = vec![0.0; n];
+        let mut ws = vec![0.0; solve_workspace_len(n)];
+        solve_dirichlet(&r, &z, Wall::Plane(0.0), &ph, &mut q, &mut ws).unwrap();
+        (q[n - 1], q[(n - 1) / 2])
+    };
+    for &gap in &[1e-1, 1e-2] {
+        let (cb, ce) = solve(33, gap);
+        let (fb, fe) = solve(257, gap);
+        // the bottom value is small (the image cancels the flux in the gap): errors relative to the
+        // equator value
+        let (eb, ee) = ((cb - fb).abs() / fe, (ce - fe).abs() / fe);
+        println!(
+            "gap {gap:.0e}: dphi/dn bottom pole {cb:.5} vs fine {fb:.5} (err {eb:.2e} of the equator value), \
+             equator {ce:.5} vs fine {fe:.5} (rel. err {ee:.2e})"
+        );
+        assert!(eb < 5e-3 && ee < 2e-3);
+    }
+}
