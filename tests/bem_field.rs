@@ -43,6 +43,9 @@ fn potential_gradient_and_phi_t_around_a_sphere() {
         let g = rad * rad * rdot / (rho * rho);
         let (gr, gz) = (g * f64::sin(th), g * f64::cos(th));
         let vt = fe.potential(&phit, &qt, r0, z0).unwrap();
+        let all = fe.evaluate(&phi, &q, &phit, &qt, r0, z0).unwrap();
+        assert!((all.phi - v).abs() < 1e-12 && (all.phi_t - vt).abs() < 1e-12);
+        assert!((all.u_r - dr).abs() < 1e-9 && (all.u_z - dz).abs() < 1e-9);
         let exact_t = -(2.0 * rad * rdot * rdot + rad * rad * rddot) / rho;
         let e = [
             (v - exact).abs() / exact.abs(),
@@ -69,4 +72,32 @@ fn potential_gradient_and_phi_t_around_a_sphere() {
     // the pressure helper: p = 1 − φ_t − ½|∇φ|² far away → 1
     let far = pressure_nd(&p, fe.potential(&phit, &qt, 0.0, 1e3).unwrap(), 0.0, 0.0);
     assert!((far - 1.0).abs() < 1e-2);
+}
+
+#[test]
+fn wall_image_makes_the_wall_impermeable() {
+    // a sphere (φ = −R Ṙ) 0.5 R above the wall: after the Dirichlet solve with the image, the
+    // normal velocity ∂φ/∂z evaluated on the wall plane vanishes, while ∂φ/∂r does not
+    let n = 41;
+    let (rad, rdot) = (1.0, 1.0);
+    let mut r = vec![0.0; n];
+    let mut z = vec![0.0; n];
+    let mut phi = vec![0.0; n];
+    init_sphere(rad, 1.5, -rad * rdot, &mut r, &mut z, &mut phi).unwrap();
+    let mut q = vec![0.0; n];
+    let mut ws = vec![0.0; solve_workspace_len(n)];
+    solve_dirichlet(&r, &z, Wall::Plane(0.0), &phi, &mut q, &mut ws).unwrap();
+    let mut fws = vec![0.0; field_workspace_len(n)];
+    let fe = FieldEvaluator::new(&r, &z, Wall::Plane(0.0), &mut fws).unwrap();
+    let mut worst: f64 = 0.0;
+    let mut tang: f64 = 0.0;
+    for &r0 in &[0.0, 0.3, 1.0, 2.0] {
+        let (_, dr, dz) = fe.potential_gradient(&phi, &q, r0, 1e-9).unwrap();
+        worst = worst.max(dz.abs());
+        tang = tang.max(dr.abs());
+    }
+    println!("on the wall: max |dphi/dz| = {worst:.2e} (0 by the image), max |dphi/dr| = {tang:.3}");
+    assert!(worst < 1e-6 && tang > 0.05);
+    // beyond the wall is refused
+    assert!(fe.potential(&phi, &q, 0.5, -0.1).is_err());
 }

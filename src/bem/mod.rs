@@ -34,5 +34,5 @@ pub use bubble::{
 pub use scaling::{rp_volume_ratio, setup_si, BemScaling, SiBubbleParams, SiSetup};
 pub use solver::{
     field_workspace_len, solve_dirichlet, solve_dirichlet_again, solve_neumann, solve_workspace_len, FieldEvaluator,
-    Wall,
+    FieldValues, Wall,
 };

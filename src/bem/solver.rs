@@ -225,21 +225,47 @@ pub fn solve_neumann(r: &[f64], z: &[f64], wall: Wall, q: &[f64], phi: &mut [f64
 
 /// Workspace (f64 elements) for a [`FieldEvaluator`] over `n` nodes.
 pub const fn field_workspace_len(n: usize) -> usize {
-    3 * n + surface_scratch_len(n)
+    3 * n + surface_scratch_len(n) + panel_cache_len(n)
 }
 
 /// Green's representation formula at points of the water (physics.md §7):
 /// 4π φ(x) = Σ_j G_xj (∂φ/∂n)_j − Σ_j H_xj φ_j (bubble plus its wall image), for any harmonic
 /// field given by its boundary values (φ, ∂φ/∂n) — the potential φ, or φ_t for the pressure.
+/// The geometry and the panels' quadrature points are computed once in [`FieldEvaluator::new`];
+/// each evaluation costs O(n) kernel evaluations.
 pub struct FieldEvaluator<'a> {
     surf: Surface<'a>,
+    cache: &'a [f64],
     wall: Wall,
 }
 
+/// Result of [`FieldEvaluator::evaluate`]: the potential and its gradient, and φ_t, at one point.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FieldValues {
+    /// Velocity potential φ [-].
+    pub phi: f64,
+    /// ∂φ/∂r (radial velocity) [-].
+    pub u_r: f64,
+    /// ∂φ/∂z (axial velocity) [-].
+    pub u_z: f64,
+    /// ∂φ/∂t [-].
+    pub phi_t: f64,
+}
+
 impl<'a> FieldEvaluator<'a> {
-    /// Builds the spline geometry of the surface in `ws` (length [`field_workspace_len`]).
+    /// Builds the spline geometry of the surface and the panel quadrature points in `ws` (length
+    /// [`field_workspace_len`]).
     pub fn new(r: &'a [f64], z: &'a [f64], wall: Wall, ws: &'a mut [f64]) -> Result<Self> {
         let n = r.len();
+        if n < 3 {
+            return Err(Error::OutOfRange {
+                what: "number of BEM nodes",
+                value: n as f64,
+                min: 3.0,
+                max: f64::INFINITY,
+            });
+        }
         let need = field_workspace_len(n);
         if ws.len() < need {
             return Err(Error::WorkspaceTooSmall {
@@ -250,11 +276,12 @@ impl<'a> FieldEvaluator<'a> {
         let (s, rest) = ws.split_at_mut(n);
         let (mr, rest) = rest.split_at_mut(n);
         let (mz, rest) = rest.split_at_mut(n);
-        build_surface(r, z, s, mr, mz, rest)?;
-        Ok(FieldEvaluator {
-            surf: Surface { r, z, s, mr, mz },
-            wall,
-        })
+        let (scratch, rest) = rest.split_at_mut(surface_scratch_len(n));
+        let (cache, _) = rest.split_at_mut(panel_cache_len(n));
+        build_surface(r, z, s, mr, mz, scratch)?;
+        let surf = Surface { r, z, s, mr, mz };
+        fill_panel_cache(&surf, cache);
+        Ok(FieldEvaluator { surf, cache, wall })
     }
 
     /// The spline surface.
@@ -262,29 +289,40 @@ impl<'a> FieldEvaluator<'a> {
         &self.surf
     }
 
-    /// (value, solid angle of the bubble seen from x) of the representation formula at (r0, z0).
-    fn raw(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> (f64, f64) {
+    /// Values of the representation formula for `K` boundary data sets (φ_k, q_k) at (r0, z0),
+    /// sharing the kernel evaluations, and the solid angle of the bubble seen from the point.
+    fn raw<const K: usize>(&self, data: &[(&[f64], &[f64]); K], r0: f64, z0: f64) -> ([f64; K], f64) {
         let n = self.surf.len();
-        let mut acc = 0.0;
+        let mut acc = [0.0; K];
         let mut omega = 0.0;
+        let add = |o: [f64; 4], j: usize, acc: &mut [f64; K]| {
+            for (a, (phi, q)) in acc.iter_mut().zip(data.iter()) {
+                *a += o[0] * q[j] + o[1] * q[j + 1] - o[2] * phi[j] - o[3] * phi[j + 1];
+            }
+        };
         for j in 0..n - 1 {
-            let o = panel_integrals(&self.surf, j, r0, z0, PanelMode::Regular, None);
-            acc += o[0] * q[j] + o[1] * q[j + 1] - o[2] * phi[j] - o[3] * phi[j + 1];
+            let o = panel_integrals_cached(&self.surf, self.cache, j, r0, z0, None);
+            add(o, j, &mut acc);
             omega += o[2] + o[3];
         }
         if let Some(w) = self.wall.image() {
             for j in 0..n - 1 {
-                let o = panel_integrals(&self.surf, j, r0, z0, PanelMode::Regular, Some(w));
-                acc += o[0] * q[j] + o[1] * q[j + 1] - o[2] * phi[j] - o[3] * phi[j + 1];
+                let o = panel_integrals_cached(&self.surf, self.cache, j, r0, z0, Some(w));
+                add(o, j, &mut acc);
             }
         }
-        (acc / (4.0 * PI), omega)
+        for a in acc.iter_mut() {
+            *a /= 4.0 * PI;
+        }
+        (acc, omega)
     }
 
-    fn check(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> Result<()> {
+    fn check(&self, data: &[(&[f64], &[f64])], r0: f64, z0: f64) -> Result<()> {
         let n = self.surf.len();
-        check_len(n, "phi", phi.len())?;
-        check_len(n, "q", q.len())?;
+        for (phi, q) in data {
+            check_len(n, "phi", phi.len())?;
+            check_len(n, "q", q.len())?;
+        }
         if !(r0.is_finite() && z0.is_finite()) {
             return Err(Error::NonFinite { what: "field point" });
         }
@@ -308,11 +346,7 @@ impl<'a> FieldEvaluator<'a> {
         Ok(())
     }
 
-    /// φ(x) at the field point (r0, z0) in the water from boundary values (`phi`, `q` = ∂φ/∂n into
-    /// the bubble). Returns [`Error::OutOfRange`] for a point inside the bubble or beyond the wall.
-    pub fn potential(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> Result<f64> {
-        self.check(phi, q, r0, z0)?;
-        let (v, omega) = self.raw(phi, q, r0, z0);
+    fn inside(omega: f64) -> Result<()> {
         if omega > 2.0 * PI {
             return Err(Error::OutOfRange {
                 what: "field point inside the bubble (solid angle / 4 pi)",
@@ -321,31 +355,67 @@ impl<'a> FieldEvaluator<'a> {
                 max: 0.5,
             });
         }
-        Ok(v)
+        Ok(())
     }
 
-    /// φ and ∇φ = (∂φ/∂r, ∂φ/∂z) at (r0, z0), the gradient by central differences of the
-    /// representation formula (step 10⁻⁵ of the distance to the nearest node, so the error is
-    /// O(10⁻¹⁰) relative; on the axis ∂φ/∂r = 0 by symmetry).
-    pub fn potential_gradient(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> Result<(f64, f64, f64)> {
-        let v = self.potential(phi, q, r0, z0)?;
+    /// φ(x) at the field point (r0, z0) in the water from boundary values (`phi`, `q` = ∂φ/∂n into
+    /// the bubble). Returns [`Error::OutOfRange`] for a point inside the bubble or beyond the wall.
+    pub fn potential(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> Result<f64> {
+        self.check(&[(phi, q)], r0, z0)?;
+        let (v, omega) = self.raw(&[(phi, q)], r0, z0);
+        Self::inside(omega)?;
+        Ok(v[0])
+    }
+
+    /// Values and gradients of the `K` data sets at (r0, z0): the gradient by central differences
+    /// of the representation formula (step 10⁻⁵ of the distance to the nearest node, so the error
+    /// is O(10⁻¹⁰) relative; on the axis ∂/∂r = 0 by symmetry).
+    fn value_gradient<const K: usize>(&self, data: &[(&[f64], &[f64]); K], r0: f64, z0: f64) -> Result<[[f64; 3]; K]> {
+        self.check(data, r0, z0)?;
+        let (v, omega) = self.raw(data, r0, z0);
+        Self::inside(omega)?;
         let mut dmin = f64::INFINITY;
         for i in 0..self.surf.len() {
             let d = crate::math::hypot(self.surf.r[i] - r0, self.surf.z[i] - z0);
             dmin = dmin.min(d);
         }
         let hstep = 1e-5 * dmin.min(1.0);
-        let dz = (self.raw(phi, q, r0, z0 + hstep).0 - self.raw(phi, q, r0, z0 - hstep).0) / (2.0 * hstep);
-        let dr = if r0 <= hstep {
-            // φ is even in r about the axis: one-sided points mirror
-            if r0 == 0.0 {
-                0.0
-            } else {
-                (self.raw(phi, q, r0 + hstep, z0).0 - self.raw(phi, q, abs(r0 - hstep), z0).0) / (2.0 * hstep)
+        let (zp, _) = self.raw(data, r0, z0 + hstep);
+        let (zm, _) = self.raw(data, r0, z0 - hstep);
+        let mut out = [[0.0; 3]; K];
+        for k in 0..K {
+            out[k][0] = v[k];
+            out[k][2] = (zp[k] - zm[k]) / (2.0 * hstep);
+        }
+        if r0 > 0.0 {
+            // φ is even in r about the axis, so a point at r0 − h < 0 mirrors to |r0 − h|
+            let (rp, _) = self.raw(data, r0 + hstep, z0);
+            let (rm, _) = self.raw(data, abs(r0 - hstep), z0);
+            for k in 0..K {
+                out[k][1] = (rp[k] - rm[k]) / (2.0 * hstep);
             }
-        } else {
-            (self.raw(phi, q, r0 + hstep, z0).0 - self.raw(phi, q, r0 - hstep, z0).0) / (2.0 * hstep)
-        };
-        Ok((v, dr, dz))
+        }
+        Ok(out)
+    }
+
+    /// φ and ∇φ = (∂φ/∂r, ∂φ/∂z) at (r0, z0) (see [`FieldEvaluator::evaluate`] for the method).
+    pub fn potential_gradient(&self, phi: &[f64], q: &[f64], r0: f64, z0: f64) -> Result<(f64, f64, f64)> {
+        let [v] = self.value_gradient(&[(phi, q)], r0, z0)?;
+        Ok((v[0], v[1], v[2]))
+    }
+
+    /// φ, ∇φ and φ_t at (r0, z0) in one pass (the kernels are shared between the two data sets):
+    /// (`phi`, `q`) the potential problem, (`phit`, `qt`) the φ_t problem (from
+    /// [`super::bubble::phi_t_boundary`]). The gradient is by central differences of the
+    /// representation formula. The pressure follows from [`super::bubble::pressure_nd`].
+    pub fn evaluate(&self, phi: &[f64], q: &[f64], phit: &[f64], qt: &[f64], r0: f64, z0: f64) -> Result<FieldValues> {
+        self.check(&[(phit, qt)], r0, z0)?;
+        let [a, b] = self.value_gradient(&[(phi, q), (phit, qt)], r0, z0)?;
+        Ok(FieldValues {
+            phi: a[0],
+            u_r: a[1],
+            u_z: a[2],
+            phi_t: b[0],
+        })
     }
 }
