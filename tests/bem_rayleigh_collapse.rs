@@ -1,5 +1,5 @@
 //! Rayleigh collapse of an empty spherical cavity from rest (physics.md §4): t_c = 0.914681.
-#[path = "bem_common.rs"]
+#[path = "bem_common/mod.rs"]
 mod common;
 use common::*;
 use undex::bem::*;

@@ -1,5 +1,5 @@
 //! Free-field spherical bubble against Rayleigh–Plesset (physics.md §4): ε = 100, λ = 1.4.
-#[path = "bem_common.rs"]
+#[path = "bem_common/mod.rs"]
 mod common;
 use common::*;
 use undex::bem::*;

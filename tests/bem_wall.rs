@@ -1,6 +1,6 @@
 //! Bubbles near a rigid wall (image method): Plesset & Chapman jet, collapse-time lengthening,
 //! jet direction with buoyancy, and near-wall quadrature accuracy.
-#[path = "bem_common.rs"]
+#[path = "bem_common/mod.rs"]
 mod common;
 use common::*;
 use undex::bem::panel::{panel_integrals, ring_gh, PanelMode};
