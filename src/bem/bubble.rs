@@ -236,7 +236,7 @@ impl BubbleState {
 
 /// Workspace (f64 elements) [`step`] needs for `n` nodes.
 pub const fn workspace_len(n: usize) -> usize {
-    solve_workspace_len(n) + 17 * n
+    solve_workspace_len(n).saturating_add(n.saturating_mul(17))
 }
 
 /// Writes a sphere of radius `radius` centred on the axis at height `zc`, with uniform potential

@@ -13,6 +13,21 @@
 //!
 //! Everything works on caller slices: nodes `r`, `z`, `phi` (length n = N + 1, top pole first) and a
 //! workspace of [`workspace_len`]`(n)` f64.
+//!
+//! ```
+//! use undex::bem::*;
+//! // physics.md §4 benchmark: ε = 100, λ = 1.4, from rest at R0 = 0.1651 (R_max = 1 by RP)
+//! let n = 17;
+//! let p = BemParams::benchmark(100.0, 1.4, 0.1651);
+//! let (mut r, mut z, mut phi) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+//! init_sphere(0.1651, 0.0, 0.0, &mut r, &mut z, &mut phi).unwrap();
+//! let mut ws = vec![0.0; workspace_len(n)];
+//! let mut st = BubbleState::new(n);
+//! while st.t < 0.2 {
+//!     step(&p, &mut st, &mut r, &mut z, &mut phi, &mut ws).unwrap();
+//! }
+//! assert!(st.diag.r_eq > 0.5 && st.diag.r_eq < 1.0); // growing towards R_max = 1
+//! ```
 
 // Index loops mirror the formulas (row i, panel j) and often touch several arrays at once; the
 // `!(x > 0)` tests are deliberate: they also reject NaN.

@@ -85,7 +85,10 @@ pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], ze
 
 /// Workspace (f64 elements) for [`solve_dirichlet`] and [`solve_neumann`] with `n` nodes.
 pub const fn solve_workspace_len(n: usize) -> usize {
-    2 * n * n + 6 * n + surface_scratch_len(n) + panel_cache_len(n)
+    // saturating, so an absurd n gives a length no allocation can satisfy instead of wrapping
+    n.saturating_mul(n)
+        .saturating_mul(2)
+        .saturating_add(n.saturating_mul(8 + super::panel::CACHE_STRIDE))
 }
 
 struct Parts<'a> {

@@ -26,13 +26,16 @@ use crate::bem::{
 use crate::error::{Error, Result};
 use crate::Status;
 
+/// Largest node count accepted through the C ABI (the dense matrices take 2 n² doubles).
+const MAX_NODES: usize = 8192;
+
 fn check_n(n: usize) -> Result<()> {
-    if !(5..=1 << 20).contains(&n) {
+    if !(5..=MAX_NODES).contains(&n) {
         return Err(Error::OutOfRange {
             what: "n_nodes",
             value: n as f64,
             min: 5.0,
-            max: (1u64 << 20) as f64,
+            max: MAX_NODES as f64,
         });
     }
     Ok(())
