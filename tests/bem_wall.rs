@@ -189,3 +189,49 @@ fn dirichlet_solution_near_the_wall_converges_to_a_fine_reference() {
         assert!(eb < 5e-3 && ee < 2e-3);
     }
 }
+
+#[test]
+fn kelvin_impulse_toward_the_wall_matches_image_source_theory() {
+    // Leading-order image theory (Blake, Taib & Doherty 1986; physics.md §4): the wall attracts a
+    // pulsating bubble with F = π ρ R⁴ Ṙ²/d², so over the cycle I_z = −(π/γ²) ∫ R⁴ Ṙ² dt. The
+    // integral is computed here from the Rayleigh–Plesset solution (for an empty Rayleigh bubble it
+    // gives physics.md's 0.934; for ε = 100, λ = 1.4 it is smaller).
+    let (eps, lambda, r0) = (100.0f64, 1.4f64, 0.16510f64);
+    let f = |r: f64, v: f64| -> f64 { (eps * (r0 / r).powf(3.0 * lambda) - 1.0 - 1.5 * v * v) / r };
+    let (mut r, mut v, mut integ) = (r0, 0.0f64, 0.0);
+    let dt = 2e-6;
+    let mut past = false;
+    for _ in 0..2_000_000 {
+        let (k1r, k1v) = (v, f(r, v));
+        let (k2r, k2v) = (v + 0.5 * dt * k1v, f(r + 0.5 * dt * k1r, v + 0.5 * dt * k1v));
+        let (k3r, k3v) = (v + 0.5 * dt * k2v, f(r + 0.5 * dt * k2r, v + 0.5 * dt * k2v));
+        let (k4r, k4v) = (v + dt * k3v, f(r + dt * k3r, v + dt * k3v));
+        let vn = v + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        integ += dt * r.powi(4) * v * v;
+        r += dt / 6.0 * (k1r + 2.0 * k2r + 2.0 * k3r + k4r);
+        past |= v > 0.0 && vn <= 0.0;
+        if past && v < 0.0 && vn >= 0.0 {
+            break;
+        }
+        v = vn;
+    }
+    let coef = std::f64::consts::PI * integ;
+    let gamma = 4.0;
+    let mut p = BemParams::near_wall(eps, lambda, r0, gamma, 0.0);
+    p.dphi = 0.02;
+    p.smooth_every = 2;
+    p.redistribute_every = 4;
+    let mut run = Run::sphere(p, 33, r0, 0.0);
+    while run.st.jet_fired == 0 && run.st.t < 2.5 {
+        run.step().unwrap();
+    }
+    let theory = -coef / (gamma * gamma);
+    println!(
+        "Kelvin impulse at gamma = {gamma} (jet impact t = {:.3}): {:.5} vs image theory -{coef:.4}/gamma^2 = {theory:.5} ({:+.2} %)",
+        run.st.t,
+        run.st.diag.kelvin_z,
+        100.0 * (run.st.diag.kelvin_z / theory - 1.0)
+    );
+    assert_eq!(run.st.jet_fired, 1);
+    assert!((run.st.diag.kelvin_z / theory - 1.0).abs() < 0.05);
+}

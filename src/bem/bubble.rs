@@ -173,7 +173,8 @@ pub struct BemDiagnostics {
     pub w_top: f64,
     /// Vertical velocity of the bottom pole [-].
     pub w_bottom: f64,
-    /// Axial Kelvin impulse I_z = 2π ∫ φ n_z r ds, n into the bubble (Blake 1988) [units ρ R⁴ √(Δp/ρ)].
+    /// Axial Kelvin impulse I_z = 2π ∫ φ n_z r ds, n into the bubble (Blake 1988); positive upwards,
+    /// dI_z/dt = δ² V in free field (buoyancy) [units R_max⁴ √(ρ Δp)].
     pub kelvin_z: f64,
     /// Kinetic energy of the water ½ ∮ φ ∂φ/∂n dS [units Δp R_max³].
     pub e_kinetic: f64,
