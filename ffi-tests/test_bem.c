@@ -109,6 +109,11 @@ static void test_free_field_cycle(void) {
     int32_t dir = 7;
     EXPECT_STATUS(undex_bem_jet_status(&st, &fired, &t_jet, &speed, &dir), UNDEX_STATUS_OK);
     EXPECT(fired == 0); /* a spherical bubble forms no jet */
+    /* node velocities of the current state: the top pole moves with dR/dt, purely along z */
+    double ur[25], uz[25], dpdt[25];
+    EXPECT_STATUS(undex_bem_node_velocities(&st, n, ws, len, ur, uz, dpdt), UNDEX_STATUS_OK);
+    EXPECT(ur[0] == 0.0 && fabs(uz[0] - st.diag.w_top) < 1e-12);
+    EXPECT_STATUS(undex_bem_node_velocities(&st, n, ws, len - 1, ur, uz, dpdt), UNDEX_STATUS_WORKSPACE_TOO_SMALL);
     free(ws);
 }
 

@@ -16,6 +16,14 @@ fn potential_gradient_and_phi_t_around_a_sphere() {
     let mut st = BubbleState::new(n);
     let mut ws = vec![0.0; workspace_len(n)];
     refresh(&p, &mut st, &r, &z, &phi, &mut ws).unwrap();
+    // node velocities: u = Ṙ along the outward radius
+    let (mut ur, mut uz, mut dpdt) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    node_velocities(&st, &ws, &mut ur, &mut uz, &mut dpdt).unwrap();
+    let uerr = (0..n)
+        .map(|i| (ur[i] - rdot * r[i] / rad).hypot(uz[i] - rdot * z[i] / rad))
+        .fold(0.0, f64::max);
+    println!("node velocities vs R' n_out: max error {uerr:.2e}");
+    assert!(uerr < 1e-5);
     let (mut q, mut phit, mut qt) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     phi_t_boundary(&p, &st, &r, &z, &phi, &mut ws, &mut q, &mut phit, &mut qt).unwrap();
     // Rayleigh–Plesset: R R̈ = p_g − 1 − 1.5 Ṙ²

@@ -302,7 +302,7 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
             got: ws.len(),
         });
     }
-    // same leading layout as solver::split so that dirichlet_with_factors can be reused
+    let base = ws.as_ptr() as usize;
     let (g, rest) = ws.split_at_mut(n * n);
     let (h, rest) = rest.split_at_mut(n * n);
     let (piv, rest) = rest.split_at_mut(n);
@@ -320,6 +320,7 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
     let (k1, rest) = rest.split_at_mut(3 * n);
     let (k, rest) = rest.split_at_mut(3 * n);
     let (tmp, _) = rest.split_at_mut(n);
+    debug_assert_eq!(k1.as_ptr() as usize - base, k1_offset(n) * core::mem::size_of::<f64>());
     Ok(Work {
         g,
         h,
@@ -370,6 +371,14 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
     for i in 0..n {
         if !(r[i].is_finite() && z[i].is_finite() && phi[i].is_finite()) {
             return Err(Error::NonFinite { what: "BEM node state" });
+        }
+    }
+    for &ri in &r[1..n - 1] {
+        if !(ri > 0.0) {
+            return Err(Error::NonPositive {
+                what: "radius of a BEM node off the axis (the surface crossed the axis)",
+                value: ri,
+            });
         }
     }
     let gap = wall_gap(p, z);
@@ -695,6 +704,44 @@ fn redistribute(r: &mut [f64], z: &mut [f64], phi: &mut [f64], w: &mut Work<'_>)
     z.copy_from_slice(nz);
     phi.copy_from_slice(&np[..n]);
     Ok(())
+}
+
+/// Velocity of the current nodes (u_r, u_z) and the material rate Dφ/Dt, as solved by the last
+/// [`step`] or [`refresh`] with this workspace (`st.velocity_valid` must be 1).
+pub fn node_velocities(st: &BubbleState, ws: &[f64], ur: &mut [f64], uz: &mut [f64], dphidt: &mut [f64]) -> Result<()> {
+    let n = st.n_nodes;
+    if st.velocity_valid == 0 {
+        return Err(Error::InvalidState {
+            what: "no velocity for the current nodes: call refresh first",
+        });
+    }
+    for (len, what) in [(ur.len(), "ur"), (uz.len(), "uz"), (dphidt.len(), "dphidt")] {
+        if len != n {
+            return Err(Error::LengthMismatch {
+                what,
+                expected: n,
+                got: len,
+            });
+        }
+    }
+    let need = workspace_len(n);
+    if ws.len() < need {
+        return Err(Error::WorkspaceTooSmall {
+            needed: need,
+            got: ws.len(),
+        });
+    }
+    let k1 = &ws[k1_offset(n)..k1_offset(n) + 3 * n];
+    ur.copy_from_slice(&k1[..n]);
+    uz.copy_from_slice(&k1[n..2 * n]);
+    dphidt.copy_from_slice(&k1[2 * n..]);
+    Ok(())
+}
+
+/// Offset of the first-stage (current velocity) buffer in the stepping workspace; must match
+/// [`split_work`].
+const fn k1_offset(n: usize) -> usize {
+    2 * n * n + 6 * n + surface_scratch_len(n) + super::panel::panel_cache_len(n) + 2 * n + 6 * n
 }
 
 /// Boundary data of the second potential problem (physics.md §7): after [`refresh`] or [`step`]

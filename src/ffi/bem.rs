@@ -20,8 +20,8 @@
 
 use super::{guard, in_ref, out_mut, slice_mut, slice_ref};
 use crate::bem::{
-    init_sphere, refresh, setup_si, solve_dirichlet, solve_neumann, solve_workspace_len, step, workspace_len,
-    BemDiagnostics, BemParams, BemScaling, BubbleState, SiBubbleParams,
+    init_sphere, node_velocities, refresh, setup_si, solve_dirichlet, solve_neumann, solve_workspace_len, step,
+    workspace_len, BemDiagnostics, BemParams, BemScaling, BubbleState, SiBubbleParams,
 };
 use crate::error::{Error, Result};
 use crate::Status;
@@ -278,6 +278,35 @@ pub unsafe extern "C" fn undex_bem_jet_status(
         *s = st.jet_speed;
         *d = st.jet_direction;
         Ok(())
+    })
+}
+
+/// Velocity (u_r, u_z) of every node and Dφ/Dt there, for the current state (as solved by the last
+/// step or refresh with this workspace).
+///
+/// # Safety
+/// `state` readable; `ws` `ws_len` readable doubles; `ur`, `uz`, `dphidt` `n_nodes` writable doubles.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem_node_velocities(
+    state: *const BubbleState,
+    n_nodes: usize,
+    ws: *const f64,
+    ws_len: usize,
+    ur: *mut f64,
+    uz: *mut f64,
+    dphidt: *mut f64,
+) -> Status {
+    guard(|| {
+        check_n(n_nodes)?;
+        // SAFETY: caller contract.
+        let st = unsafe { in_ref(state, "state") }?;
+        check_state(st, n_nodes)?;
+        let ws = unsafe { slice_ref(ws, ws_len, "ws") }?;
+        let ur = unsafe { slice_mut(ur, n_nodes, "ur") }?;
+        let uz = unsafe { slice_mut(uz, n_nodes, "uz") }?;
+        let dphidt = unsafe { slice_mut(dphidt, n_nodes, "dphidt") }?;
+        node_velocities(st, ws, ur, uz, dphidt)
     })
 }
 
