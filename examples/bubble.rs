@@ -8,8 +8,8 @@
 //! evaluated at W/V = 1509 kg/m³, and λ = 1.25 for the expansion. Water 1000 kg/m³, g = 9.81 m/s²,
 //! p_atm = 101325 Pa, depth 1.0 m, no vapour pressure.
 //!
-//! Run: `cargo run --release --example bubble`. Writes `output/bubble/{free_field,near_wall}/`
-//! `summary.json` and `history.csv`.
+//! Run: `cargo run --release --example bubble [nodes]` (default 65 nodes). Writes `output/bubble/{free_field,near_wall}/`
+//! `summary.json`, `history.csv` and `surface_final.csv` (the last surface).
 
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -117,6 +117,17 @@ fn run(case: &str, wall: Option<f64>, n: usize) -> std::io::Result<Outcome> {
     let dir = format!("output/bubble/{case}");
     std::fs::create_dir_all(&dir)?;
     std::fs::write(format!("{dir}/history.csv"), csv)?;
+    let mut surf = String::from("r_m,z_m,phi_m2ps\n");
+    for i in 0..n {
+        let _ = writeln!(
+            surf,
+            "{:.6e},{:.6e},{:.6e}",
+            r[i] * sc.length,
+            z[i] * sc.length,
+            phi[i] * sc.potential()
+        );
+    }
+    std::fs::write(format!("{dir}/surface_final.csv"), surf)?;
     let out = Outcome {
         r_max_m: r_max * sc.length,
         t_r_max_ms: t_r_max * sc.time * 1e3,
@@ -158,7 +169,8 @@ fn run(case: &str, wall: Option<f64>, n: usize) -> std::io::Result<Outcome> {
 }
 
 fn main() -> std::io::Result<()> {
-    let n = 65;
+    // node count: first argument (default 65)
+    let n = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(65usize);
     let ff = run("free_field", None, n)?;
     let nw = run("near_wall", Some(0.19), n)?;
     let f = |x: Option<f64>| x.map(|v| format!("{v:.2}")).unwrap_or("—".into());
