@@ -132,6 +132,284 @@ typedef uint32_t UndexKernelKind;
 #endif // __cplusplus
 
 /**
+ * Nondimensional parameters of a bubble run (physics.md §4) and the numerical controls.
+ */
+typedef struct UndexBemParams {
+    /**
+     * Strength ε = p_g0/Δp: gas pressure ε (V_ref/V)^λ [-].
+     */
+    double epsilon;
+    /**
+     * Polytropic exponent λ of the gas [-] (1.25 explosion products, 1.4 benchmarks; > 1).
+     */
+    double lambda;
+    /**
+     * Buoyancy parameter δ = √(ρ g R_max/Δp) [-] (0: no gravity).
+     */
+    double delta;
+    /**
+     * Height z_ref where the undisturbed pressure equals p∞ (the inception point) [-].
+     */
+    double z_ref;
+    /**
+     * Reference volume V_ref at which the gas pressure is ε [-] (usually the initial volume).
+     */
+    double v_ref;
+    /**
+     * Height of the rigid wall z_w when `has_wall` ≠ 0 [-].
+     */
+    double wall_z;
+    /**
+     * Potential increment Δφ of the time-step rule [-] (≈ 0.01–0.03).
+     */
+    double dphi;
+    /**
+     * Largest time step [-].
+     */
+    double dt_max;
+    /**
+     * The jet detector fires when the jet tip is closer than this to the opposite side [-].
+     */
+    double jet_distance;
+    /**
+     * Smallest admissible gap between a node and the wall; below it the step fails with
+     * `FilmClosed` [-]. A negative value tolerates that much numerical penetration, for a bubble
+     * started in contact with the wall (Plesset & Chapman's γ = 1).
+     */
+    double film_gap;
+    /**
+     * 1: rigid plane wall at `wall_z`; 0: free field.
+     */
+    uint32_t has_wall;
+    /**
+     * Apply the five-point smoothing every this many steps (0: never).
+     */
+    uint32_t smooth_every;
+    /**
+     * Redistribute the nodes to equal arclength every this many steps (0: never).
+     */
+    uint32_t redistribute_every;
+    /**
+     * Reserved, set to 0.
+     */
+    uint32_t reserved;
+} UndexBemParams;
+
+/**
+ * A dimensional bubble set-up in SI units.
+ */
+typedef struct UndexSiBubbleParams {
+    /**
+     * Water density ρ [kg/m³].
+     */
+    double rho;
+    /**
+     * Pressure at the free surface p_atm [Pa].
+     */
+    double p_atm;
+    /**
+     * Gravitational acceleration g [m/s²] (0 for no buoyancy).
+     */
+    double gravity;
+    /**
+     * Depth of the charge centre below the free surface H [m].
+     */
+    double depth;
+    /**
+     * Vapour pressure p_v inside the bubble [Pa] (0 to ignore).
+     */
+    double p_vapour;
+    /**
+     * Initial bubble radius R0 [m].
+     */
+    double r_init;
+    /**
+     * Initial gas pressure p_g0 [Pa].
+     */
+    double p_gas_init;
+    /**
+     * Polytropic exponent λ of the gas [-].
+     */
+    double lambda;
+    /**
+     * Distance from the charge centre down to the rigid wall [m] (used when `has_wall` ≠ 0).
+     */
+    double wall_distance;
+    /**
+     * 1: rigid plane wall below the charge; 0: free field.
+     */
+    uint32_t has_wall;
+    /**
+     * Reserved, 0.
+     */
+    uint32_t reserved;
+} UndexSiBubbleParams;
+
+/**
+ * Scales between SI and the nondimensional BEM variables.
+ */
+typedef struct UndexBemScaling {
+    /**
+     * Length scale R_max [m].
+     */
+    double length;
+    /**
+     * Pressure scale Δp = p∞ − p_v [Pa].
+     */
+    double pressure;
+    /**
+     * Water density [kg/m³].
+     */
+    double density;
+    /**
+     * Velocity scale √(Δp/ρ) [m/s].
+     */
+    double velocity;
+    /**
+     * Time scale R_max √(ρ/Δp) [s].
+     */
+    double time;
+    /**
+     * Far-field pressure at the charge depth p∞ = p_atm + ρ g H [Pa].
+     */
+    double p_inf;
+    /**
+     * Vapour pressure [Pa].
+     */
+    double p_vapour;
+} UndexBemScaling;
+
+/**
+ * Diagnostics of the current state (nondimensional; [`super::scaling::BemScaling`] converts them).
+ */
+typedef struct UndexBemDiagnostics {
+    /**
+     * Time [-].
+     */
+    double t;
+    /**
+     * Bubble volume V [-].
+     */
+    double volume;
+    /**
+     * Equivalent radius (3V/4π)^{1/3} [-].
+     */
+    double r_eq;
+    /**
+     * Height of the centroid [-].
+     */
+    double z_centroid;
+    /**
+     * Height of the top pole (node 0) [-].
+     */
+    double z_top;
+    /**
+     * Height of the bottom pole (node N) [-].
+     */
+    double z_bottom;
+    /**
+     * Vertical velocity of the top pole [-].
+     */
+    double w_top;
+    /**
+     * Vertical velocity of the bottom pole [-].
+     */
+    double w_bottom;
+    /**
+     * Axial Kelvin impulse I_z = 2π ∫ φ n_z r ds, n into the bubble (Blake 1988); positive upwards,
+     * dI_z/dt = δ² V in free field (buoyancy) [units R_max⁴ √(ρ Δp)].
+     */
+    double kelvin_z;
+    /**
+     * Kinetic energy of the water ½ ∮ φ ∂φ/∂n dS [units Δp R_max³].
+     */
+    double e_kinetic;
+    /**
+     * Potential energy V − δ² ∫ (z − z_ref) dV (work against the hydrostatic far field) [-].
+     */
+    double e_potential;
+    /**
+     * Internal energy of the gas [-].
+     */
+    double e_gas;
+    /**
+     * e_kinetic + e_potential + e_gas [-].
+     */
+    double e_total;
+    /**
+     * Gas pressure ε (V_ref/V)^λ [-].
+     */
+    double p_gas;
+    /**
+     * Smallest node–wall gap (+∞ in free field) [-].
+     */
+    double wall_gap;
+    /**
+     * Distance between the poles along the axis z_top − z_bottom [-].
+     */
+    double pole_distance;
+    /**
+     * Largest node speed |u| [-].
+     */
+    double max_speed;
+} UndexBemDiagnostics;
+
+/**
+ * Time-stepping state of one bubble (plain scalars, so a C host can hold it).
+ */
+typedef struct UndexBubbleState {
+    /**
+     * Number of nodes n = N + 1 (N panels).
+     */
+    size_t n_nodes;
+    /**
+     * Steps taken.
+     */
+    uint64_t steps;
+    /**
+     * Time [-].
+     */
+    double t;
+    /**
+     * Last time step [-].
+     */
+    double dt;
+    /**
+     * Time at which the jet detector fired [-] (valid when `jet_fired` ≠ 0).
+     */
+    double t_jet;
+    /**
+     * Speed of the jet tip when the detector fired [-].
+     */
+    double jet_speed;
+    /**
+     * Largest pole speed seen so far [-].
+     */
+    double peak_pole_speed;
+    /**
+     * Diagnostics of the current state.
+     */
+    struct UndexBemDiagnostics diag;
+    /**
+     * 1 when the workspace holds the velocity of the current nodes (set by [`step`] and
+     * [`refresh`]); set it to 0 after changing the nodes by hand.
+     */
+    uint32_t velocity_valid;
+    /**
+     * 1 once the jet detector has fired.
+     */
+    uint32_t jet_fired;
+    /**
+     * Jet direction when fired: −1 downwards (from the top pole), +1 upwards (from the bottom pole).
+     */
+    int32_t jet_direction;
+    /**
+     * Reserved, 0.
+     */
+    uint32_t reserved;
+} UndexBubbleState;
+
+/**
  * JWL parameters (plain scalars, `#[repr(C)]` for the C ABI).
  */
 typedef struct UndexJwlParams {
@@ -288,6 +566,171 @@ typedef struct UndexAdiabaticGasParams {
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+/**
+ * Writes the workspace length (doubles) that [`undex_bem_step`] needs for `n_nodes` nodes.
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem_workspace_len(size_t n_nodes, size_t *out_len);
+
+/**
+ * Writes the workspace length (doubles) of [`undex_bem_solve_dirichlet`] / [`undex_bem_solve_neumann`].
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem_solve_workspace_len(size_t n_nodes, size_t *out_len);
+
+/**
+ * Benchmark parameters (strength ε, exponent λ, initial radius r0 → V_ref; free field, no
+ * gravity, default numerics), validated.
+ *
+ * # Safety
+ * `out` must be NULL or point to a writable `UndexBemParams`.
+ */
+UndexStatus undex_bem_params_benchmark(double epsilon, double lambda, double r0, struct UndexBemParams *out);
+
+/**
+ * Validates a parameter struct.
+ *
+ * # Safety
+ * `params` must be NULL or point to a readable `UndexBemParams`.
+ */
+UndexStatus undex_bem_params_validate(const struct UndexBemParams *params);
+
+/**
+ * Converts an SI set-up (charge depth, ambient pressure, wall distance, initial radius and gas
+ * pressure) into nondimensional parameters, the scales, and the nondimensional initial radius.
+ *
+ * # Safety
+ * `si` must be NULL or readable; the three outputs NULL or writable.
+ */
+UndexStatus undex_bem_setup_si(const struct UndexSiBubbleParams *si,
+                               struct UndexBemParams *params_out,
+                               struct UndexBemScaling *scaling_out,
+                               double *r_init_out);
+
+/**
+ * Writes a sphere (radius, centre height `zc` on the axis, uniform potential `phi0`) into the
+ * node arrays, initialises `state_out` and solves for its velocity (diagnostics filled).
+ *
+ * # Safety
+ * `r`, `z`, `phi` must point to `n_nodes` writable doubles, `ws` to `ws_len` writable doubles;
+ * `params` readable, `state_out` writable (or NULL, which is refused).
+ */
+UndexStatus undex_bem_init_sphere(const struct UndexBemParams *params,
+                                  double radius,
+                                  double zc,
+                                  double phi0,
+                                  size_t n_nodes,
+                                  double *r,
+                                  double *z,
+                                  double *phi,
+                                  double *ws,
+                                  size_t ws_len,
+                                  struct UndexBubbleState *state_out);
+
+/**
+ * Re-solves the velocity and diagnostics after the host changed the nodes (e.g. set from an SPH
+ * hand-off); `state->n_nodes` must equal `n_nodes`.
+ *
+ * # Safety
+ * As [`undex_bem_step`].
+ */
+UndexStatus undex_bem_refresh(const struct UndexBemParams *params,
+                              struct UndexBubbleState *state,
+                              size_t n_nodes,
+                              const double *r,
+                              const double *z,
+                              const double *phi,
+                              double *ws,
+                              size_t ws_len);
+
+/**
+ * Advances the bubble by one RK4 step (see `undex::bem::step`); on error the nodes keep the state
+ * before the step. `ws` must be the workspace used by the previous call for this bubble.
+ *
+ * # Safety
+ * `r`, `z`, `phi` must point to `n_nodes` writable doubles, `ws` to `ws_len` writable doubles;
+ * `params` readable and `state` writable.
+ */
+UndexStatus undex_bem_step(const struct UndexBemParams *params,
+                           struct UndexBubbleState *state,
+                           size_t n_nodes,
+                           double *r,
+                           double *z,
+                           double *phi,
+                           double *ws,
+                           size_t ws_len);
+
+/**
+ * Copies the diagnostics of the current state.
+ *
+ * # Safety
+ * `state` readable, `out` writable.
+ */
+UndexStatus undex_bem_diagnostics(const struct UndexBubbleState *state, struct UndexBemDiagnostics *out);
+
+/**
+ * Jet detector: `fired` (0/1), and when fired the time, tip speed and direction (−1 down, +1 up).
+ *
+ * # Safety
+ * `state` readable; outputs writable.
+ */
+UndexStatus undex_bem_jet_status(const struct UndexBubbleState *state,
+                                 uint32_t *fired,
+                                 double *t_jet,
+                                 double *speed,
+                                 int32_t *direction);
+
+/**
+ * Velocity (u_r, u_z) of every node and Dφ/Dt there, for the current state (as solved by the last
+ * step or refresh with this workspace).
+ *
+ * # Safety
+ * `state` readable; `ws` `ws_len` readable doubles; `ur`, `uz`, `dphidt` `n_nodes` writable doubles.
+ */
+UndexStatus undex_bem_node_velocities(const struct UndexBubbleState *state,
+                                      size_t n_nodes,
+                                      const double *ws,
+                                      size_t ws_len,
+                                      double *ur,
+                                      double *uz,
+                                      double *dphidt);
+
+/**
+ * Dirichlet problem on a surface: φ on the nodes → ∂φ/∂n (normal into the bubble) in `q`.
+ *
+ * # Safety
+ * Arrays of `n_nodes` doubles (`q` writable), `ws` of `ws_len` writable doubles.
+ */
+UndexStatus undex_bem_solve_dirichlet(size_t n_nodes,
+                                      const double *r,
+                                      const double *z,
+                                      uint32_t has_wall,
+                                      double wall_z,
+                                      const double *phi,
+                                      double *q,
+                                      double *ws,
+                                      size_t ws_len);
+
+/**
+ * Neumann problem on a surface (SPH → BEM hand-off): ∂φ/∂n on the nodes → φ in `phi`.
+ *
+ * # Safety
+ * Arrays of `n_nodes` doubles (`phi` writable), `ws` of `ws_len` writable doubles.
+ */
+UndexStatus undex_bem_solve_neumann(size_t n_nodes,
+                                    const double *r,
+                                    const double *z,
+                                    uint32_t has_wall,
+                                    double wall_z,
+                                    const double *q,
+                                    double *phi,
+                                    double *ws,
+                                    size_t ws_len);
 
 /**
  * Validates a JWL parameter set (seed eq. 4): every field finite; ρ0, A, B, R1, R2, ω, D, P_CJ > 0;
