@@ -1,2 +1,307 @@
-//! SPH stage (seed §2.1): neighbour search, rates (seed eqs. 1–3), artificial viscosity, programmed
-//! burn, dummy-particle walls (seed eqs. 7–9) and time integration, on caller buffers.
+//! SPH stage (seed §2.1): neighbour search, rates (seed eqs. 1–3), Monaghan artificial viscosity,
+//! programmed burn, Adami dummy-particle walls (seed eqs. 7–9), second-order time integration,
+//! gauges and conservation totals — on caller buffers, `no_std`, without allocation.
+//!
+//! # Layout
+//!
+//! * [`geometry`] — 1-D, 2-D planar, 3-D (const generic `D`) and the 2-D **axisymmetric** (r, z)
+//!   mode ([`Geometry::Axisymmetric`], `D = 2`, the 2-D kernel in the meridian plane).
+//! * [`neighbours`] — cell-linked list by counting sort into caller buffers; fixed-capacity neighbour
+//!   lists (flat index buffer + counts, or `heapless::Vec`); axis ghosts as flagged indices.
+//! * [`viscosity`], [`rates`] — the pair terms of seed eqs. (1)–(3).
+//! * [`burn`] — programmed burn (lighting times, burn-fraction ramp).
+//! * [`walls`] — dummy-particle wall pressure and density (seed eqs. 8–9), wall lattices.
+//! * [`integrate`] — predictor–corrector (midpoint) step with CFL, viscous and force limits.
+//! * [`gauges`] — Shepard-normalised pressure gauges, mass/momentum/energy totals.
+//! * [`exec`] — the per-particle loop abstraction: [`exec::Serial`] here, a rayon executor in the
+//!   std driver (`driver::sph_par`), bit-identical results for any thread count.
+//!
+//! # State
+//!
+//! Particles live in caller slices (structure of arrays, [`Particles`]). Every particle has a kind
+//! ([`FLUID`] or [`WALL`]) and a material id indexing a `&[Material]`. Internal energy is specific
+//! (J/kg). A wall dummy's `m` entry is its volume (its mass follows its density). In the
+//! axisymmetric mode `x[i] = [r, z]`, `v[i] = [v_r, v_z]`, and `m[i]` is the mass of
+//! the whole ring (2π r ρ A for a particle of meridian area A).
+
+pub mod burn;
+pub mod exec;
+pub mod gauges;
+pub mod geometry;
+pub mod integrate;
+pub mod neighbours;
+pub mod rates;
+pub mod viscosity;
+pub mod walls;
+
+pub use exec::{Exec, Serial};
+pub use gauges::{gauge_pressure, totals, Totals};
+pub use geometry::Geometry;
+pub use integrate::{step, StepInfo, Workspace};
+pub use neighbours::{Grid, NeighbourLists, Neighbours, GHOST};
+pub use rates::{Packed, Rate};
+
+use crate::eos::Material;
+use crate::error::{Error, Result};
+use crate::kernel::KernelKind;
+
+/// Particle kind: a fluid particle (explosive, products, water, gas).
+pub const FLUID: u32 = 0;
+/// Particle kind: a wall dummy particle (Adami et al. 2012), moved by prescription, not by forces.
+pub const WALL: u32 = 1;
+
+/// Treatment of the tangential velocity at dummy-particle walls (Adami et al. 2012 §2.3).
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WallSlip {
+    /// Free slip: the dummy velocity mirrors only the normal relative velocity (needs wall normals).
+    #[default]
+    FreeSlip = 0,
+    /// No slip: dummy velocity ṽ_w = 2 u_w − û_w (Adami et al. 2012 eq. 23).
+    NoSlip = 1,
+}
+
+/// How the density of a wall dummy particle follows from its extrapolated pressure.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WallDensity {
+    /// Seed eq. (9): ρ_w = ρ_r (p_w/B0 + 1)^{1/δ} with [`SphParams::wall_tait`].
+    #[default]
+    Tait = 0,
+    /// Invert the wall particle's own material EoS at its (fixed) specific energy by Newton's method.
+    MaterialInverse = 1,
+}
+
+/// Parameters of the SPH solver (plain scalars, `#[repr(C)]` for the C ABI). Vectors are stored with
+/// three components; only the first `D` are used.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphParams {
+    /// Smoothing kernel.
+    pub kernel: KernelKind,
+    /// Cartesian or axisymmetric geometry.
+    pub geometry: Geometry,
+    /// Monaghan viscosity α [-] (1 for explosions).
+    pub alpha: f64,
+    /// Monaghan viscosity β [-] (10 for explosions).
+    pub beta: f64,
+    /// Viscosity regulariser η as a fraction of h̄ [-] (0.1).
+    pub eta: f64,
+    /// Courant number C of dt = C h/(c + |v| + 1.2(α c + β μ_max)) [-].
+    pub cfl: f64,
+    /// Coefficient of the force limit dt = C_f √(h/|a|) [-].
+    pub cfl_force: f64,
+    /// Smoothing-length factor κ: h = κ V^{1/D} with V the particle volume (area in the meridian
+    /// plane for axisymmetry) [-]; 0 keeps every h fixed.
+    pub h_factor: f64,
+    /// Relative skin added to the neighbour search radius so that lists stay valid over a step [-].
+    pub skin: f64,
+    /// Gravity g [m/s²].
+    pub gravity: [f64; 3],
+    /// Prescribed acceleration of all wall particles a_w [m/s²] (moving-wall term of seed eq. 8).
+    pub wall_accel: [f64; 3],
+    /// Slip condition at walls.
+    pub wall_slip: WallSlip,
+    /// Wall density rule.
+    pub wall_density: WallDensity,
+    /// Seed eq. (9) parameters: [ρ_r [kg/m³], B0 [Pa], δ [-]].
+    pub wall_tait: [f64; 3],
+    /// Pressure given to a wall particle without fluid neighbours [Pa].
+    pub wall_p_default: f64,
+    /// Length of the programmed-burn ramp behind the lighting front [m] (a few h).
+    pub burn_width: f64,
+    /// Lower corner of the domain [m]; a particle leaving the box is an error.
+    pub lo: [f64; 3],
+    /// Upper corner of the domain [m].
+    pub hi: [f64; 3],
+}
+
+impl SphParams {
+    /// Defaults for a box `[lo, hi]`: cubic spline, α = 1, β = 2, η = 0.1, C = 0.25, C_f = 0.25,
+    /// κ = 1.3, skin 0.1, no gravity, free-slip walls with seed eq. (9) water (ρ_r = 1000, B0 =
+    /// 3.129e8 Pa, δ = 7), no burn ramp.
+    pub fn new(geometry: Geometry, lo: [f64; 3], hi: [f64; 3]) -> Self {
+        SphParams {
+            kernel: KernelKind::CubicSpline,
+            geometry,
+            alpha: 1.0,
+            beta: 2.0,
+            eta: 0.1,
+            cfl: 0.25,
+            cfl_force: 0.25,
+            h_factor: 1.3,
+            skin: 0.1,
+            gravity: [0.0; 3],
+            wall_accel: [0.0; 3],
+            wall_slip: WallSlip::FreeSlip,
+            wall_density: WallDensity::Tait,
+            wall_tait: [1000.0, 1000.0 * 1480.0 * 1480.0 / 7.0, 7.0],
+            wall_p_default: 0.0,
+            burn_width: 0.0,
+            lo,
+            hi,
+        }
+    }
+
+    /// Checks the parameters for dimension `D`.
+    pub fn validate<const D: usize>(&self) -> Result<()> {
+        if !(1..=3).contains(&D) {
+            return Err(Error::InvalidParameter { what: "SPH dimension must be 1, 2 or 3" });
+        }
+        if self.geometry == Geometry::Axisymmetric && D != 2 {
+            return Err(Error::InvalidParameter { what: "axisymmetric geometry needs D = 2 (r, z)" });
+        }
+        for (x, w) in [
+            (self.alpha, "viscosity alpha"),
+            (self.beta, "viscosity beta"),
+            (self.h_factor, "h_factor"),
+            (self.skin, "skin"),
+            (self.burn_width, "burn_width"),
+        ] {
+            if !x.is_finite() || x < 0.0 {
+                return Err(Error::InvalidParameter { what: w });
+            }
+            let _ = w;
+        }
+        for (x, w) in [(self.eta, "viscosity eta"), (self.cfl, "cfl"), (self.cfl_force, "cfl_force")] {
+            if !x.is_finite() || x <= 0.0 {
+                return Err(Error::InvalidParameter { what: w });
+            }
+        }
+        for k in 0..3 {
+            if !(self.gravity[k].is_finite() && self.wall_accel[k].is_finite()) {
+                return Err(Error::NonFinite { what: "gravity or wall acceleration" });
+            }
+        }
+        for k in 0..D {
+            if !(self.lo[k].is_finite() && self.hi[k].is_finite() && self.hi[k] > self.lo[k]) {
+                return Err(Error::InvalidParameter { what: "domain box: need finite lo < hi" });
+            }
+        }
+        if self.geometry == Geometry::Axisymmetric && self.lo[0] > 0.0 {
+            return Err(Error::InvalidParameter { what: "axisymmetric domain must contain the axis (lo[0] <= 0)" });
+        }
+        if self.wall_density == WallDensity::Tait
+            && !(self.wall_tait.iter().all(|x| x.is_finite() && *x > 0.0))
+        {
+            return Err(Error::InvalidParameter { what: "wall_tait must be positive" });
+        }
+        if !self.wall_p_default.is_finite() {
+            return Err(Error::NonFinite { what: "wall_p_default" });
+        }
+        Ok(())
+    }
+
+    /// The first `D` components of a 3-vector (e.g. gravity for a `D`-dimensional run).
+    #[inline(always)]
+    pub fn vec_pub<const D: usize>(a: &[f64; 3]) -> [f64; D] {
+        Self::vec::<D>(a)
+    }
+
+    #[inline(always)]
+    pub(crate) fn vec<const D: usize>(a: &[f64; 3]) -> [f64; D] {
+        let mut v = [0.0; D];
+        v.copy_from_slice(&a[..D]);
+        v
+    }
+}
+
+/// The particle state in caller slices (structure of arrays), all of length `n`.
+///
+/// `p` and `c` are outputs of the EoS pass (burn-scaled pressure for explosives, extrapolated wall
+/// pressure for dummies); `t_light` holds the lighting time of explosive particles (`f64::INFINITY`
+/// or any value for the others: it is only read for JWL materials); `normal` holds the unit outward
+/// normal of wall particles (fluid entries are ignored; may be empty when no wall uses free slip).
+pub struct Particles<'a, const D: usize> {
+    /// Position [m] (axisymmetric: [r, z]).
+    pub x: &'a mut [[f64; D]],
+    /// Velocity [m/s] (walls: prescribed).
+    pub v: &'a mut [[f64; D]],
+    /// Density [kg/m³].
+    pub rho: &'a mut [f64],
+    /// Specific internal energy [J/kg].
+    pub e: &'a mut [f64],
+    /// Smoothing length [m].
+    pub h: &'a mut [f64],
+    /// Pressure [Pa] (output of the EoS and wall passes).
+    pub p: &'a mut [f64],
+    /// Sound speed [m/s] (output of the EoS pass).
+    pub c: &'a mut [f64],
+    /// Mass [kg] (axisymmetric: mass of the ring). **For wall dummies: their volume [m^D]**
+    /// (axisymmetric: ring volume 2π r A), since a dummy's mass follows its extrapolated density.
+    pub m: &'a [f64],
+    /// Material id: index into the material slice.
+    pub mat: &'a [u32],
+    /// Kind: [`FLUID`] or [`WALL`].
+    pub kind: &'a [u32],
+    /// Lighting time of explosive particles [s] ([`burn::lighting_times`]).
+    pub t_light: &'a [f64],
+    /// Unit normal of wall particles pointing into the fluid [-] (empty allowed without free slip).
+    pub normal: &'a [[f64; D]],
+}
+
+impl<const D: usize> Particles<'_, D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.m.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.m.is_empty()
+    }
+
+    /// Checks lengths, kinds, material ids, masses and smoothing lengths.
+    pub fn validate(&self, materials: &[Material], params: &SphParams) -> Result<()> {
+        let n = self.m.len();
+        let lens: [(&'static str, usize); 10] = [
+            ("x", self.x.len()),
+            ("v", self.v.len()),
+            ("rho", self.rho.len()),
+            ("e", self.e.len()),
+            ("h", self.h.len()),
+            ("p", self.p.len()),
+            ("c", self.c.len()),
+            ("mat", self.mat.len()),
+            ("kind", self.kind.len()),
+            ("t_light", self.t_light.len()),
+        ];
+        for (what, got) in lens {
+            if got != n {
+                return Err(Error::LengthMismatch { what, expected: n, got });
+            }
+        }
+        let need_normals = params.wall_slip == WallSlip::FreeSlip && self.kind.contains(&WALL);
+        if need_normals && self.normal.len() != n {
+            return Err(Error::LengthMismatch { what: "normal", expected: n, got: self.normal.len() });
+        }
+        for i in 0..n {
+            if self.kind[i] > WALL {
+                return Err(Error::OutOfRange { what: "particle kind", value: self.kind[i] as f64, min: 0.0, max: 1.0 });
+            }
+            if self.mat[i] as usize >= materials.len() {
+                return Err(Error::OutOfRange {
+                    what: "material id",
+                    value: self.mat[i] as f64,
+                    min: 0.0,
+                    max: materials.len() as f64 - 1.0,
+                });
+            }
+            if !(self.m[i].is_finite() && self.m[i] > 0.0) {
+                return Err(Error::NonPositive { what: "particle mass", value: self.m[i] });
+            }
+            if !(self.h[i].is_finite() && self.h[i] > 0.0) {
+                return Err(Error::NonPositive { what: "smoothing length", value: self.h[i] });
+            }
+            if !(self.rho[i].is_finite() && self.rho[i] > 0.0) {
+                return Err(Error::NonPositive { what: "density", value: self.rho[i] });
+            }
+            let ok = self.e[i].is_finite()
+                && (0..D).all(|k| self.x[i][k].is_finite() && self.v[i][k].is_finite());
+            if !ok {
+                return Err(Error::ParticleLost { particle: i });
+            }
+        }
+        Ok(())
+    }
+}

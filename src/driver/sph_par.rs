@@ -1,0 +1,443 @@
+//! Parallel SPH (rayon) and [`SphSystem`], a `Vec`-owning convenience wrapper around the `no_std`
+//! core of [`crate::sph`] for examples and the pipeline.
+//!
+//! [`Rayon`] implements [`Exec`] with one task per particle: every particle's sums are formed by one
+//! closure call in the fixed order of its neighbour list, so results are bit-identical to the serial
+//! executor whatever the number of threads (tested).
+//!
+//! Typical use (the jet stage builds its set from a BEM state the same way):
+//!
+//! ```no_run
+//! use undex::driver::sph_par::SphSystem;
+//! use undex::eos::{Material, MieGruneisen};
+//! use undex::sph::{Geometry, SphParams};
+//! let params = SphParams::new(Geometry::Axisymmetric, [0.0, -1.0, 0.0], [1.0, 1.0, 0.0]);
+//! let mut sys = SphSystem::<2>::new(params, vec![Material::MieGruneisen(MieGruneisen::water())]);
+//! let dx = 0.01;
+//! for i in 0..50 {
+//!     for j in 0..100 {
+//!         let x = [(i as f64 + 0.5) * dx, -0.5 + (j as f64 + 0.5) * dx];
+//!         sys.add_fluid(x, [0.0, 0.0], 1000.0, 0.0, sys.lattice_mass(&x, 1000.0, dx), 1.3 * dx, 0);
+//!     }
+//! }
+//! sys.gauges.push([0.0, 0.0]);
+//! sys.run_until(1e-4, f64::INFINITY).unwrap();
+//! ```
+
+use rayon::prelude::*;
+use std::vec;
+use std::vec::Vec;
+
+use crate::eos::{Eos, Material};
+use crate::error::{Error, Result};
+use crate::sph::burn::lighting_times;
+use crate::sph::integrate::{evaluate, rebuild, step, StepInfo, Workspace};
+use crate::sph::rates::{Packed, Rate};
+use crate::sph::walls::{WallAux, WallPlane};
+use crate::sph::{totals, Exec, Particles, Serial, SphParams, Totals, FLUID, WALL};
+
+/// The rayon executor: one task per particle (or chunk), lowest-index error reporting.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Rayon;
+
+impl Exec for Rayon {
+    fn run<T, F>(&self, out: &mut [T], chunk: usize, f: F) -> Result<()>
+    where
+        T: Send,
+        F: Fn(usize, &mut [T]) -> Result<()> + Sync,
+    {
+        let c = chunk.max(1);
+        let r = out.par_chunks_mut(c).with_min_len(64 / c + 1).enumerate().try_for_each(|(i, o)| f(i, o));
+        if r.is_err() {
+            // Deterministic report: the error of the lowest index.
+            return Serial.run(out, chunk, f);
+        }
+        Ok(())
+    }
+
+    fn run2<A, B, F>(&self, a: &mut [A], ca: usize, b: &mut [B], f: F) -> Result<()>
+    where
+        A: Send,
+        B: Send,
+        F: Fn(usize, &mut [A], &mut B) -> Result<()> + Sync,
+    {
+        let c = ca.max(1);
+        let r = a
+            .par_chunks_mut(c)
+            .zip(b.par_iter_mut())
+            .with_min_len(64)
+            .enumerate()
+            .try_for_each(|(i, (x, y))| f(i, x, y));
+        if r.is_err() {
+            return Serial.run2(a, ca, b, f);
+        }
+        Ok(())
+    }
+}
+
+/// A particle system that owns its arrays and workspace. All fields are public so that a caller can
+/// fill or read them directly; keep the per-particle `Vec`s the same length (use the `add_*`
+/// methods).
+pub struct SphSystem<const D: usize> {
+    /// Solver parameters.
+    pub params: SphParams,
+    /// Materials indexed by `mat`.
+    pub materials: Vec<Material>,
+    /// Positions [m].
+    pub x: Vec<[f64; D]>,
+    /// Velocities [m/s].
+    pub v: Vec<[f64; D]>,
+    /// Densities [kg/m³].
+    pub rho: Vec<f64>,
+    /// Specific internal energies [J/kg].
+    pub e: Vec<f64>,
+    /// Smoothing lengths [m].
+    pub h: Vec<f64>,
+    /// Pressures [Pa] (from the last evaluation).
+    pub p: Vec<f64>,
+    /// Sound speeds [m/s] (from the last evaluation).
+    pub c: Vec<f64>,
+    /// Masses [kg] (axisymmetric: ring masses).
+    pub m: Vec<f64>,
+    /// Material ids.
+    pub mat: Vec<u32>,
+    /// Kinds ([`FLUID`], [`WALL`]).
+    pub kind: Vec<u32>,
+    /// Lighting times [s].
+    pub t_light: Vec<f64>,
+    /// Wall normals [-].
+    pub normal: Vec<[f64; D]>,
+    /// Current time [s].
+    pub t: f64,
+    /// Gauge points [m].
+    pub gauges: Vec<[f64; D]>,
+    /// Gauge history: (time [s], pressure at each gauge [Pa]) per step.
+    pub gauge_history: Vec<(f64, Vec<f64>)>,
+    /// Neighbour capacity per particle.
+    pub cap: usize,
+    /// Use the rayon executor (default) or the serial one.
+    pub parallel: bool,
+    /// Grow `cap` automatically when a rebuild overflows (default true).
+    pub auto_grow: bool,
+    packed: Vec<Packed<D>>,
+    rate: Vec<Rate<D>>,
+    aux: Vec<WallAux<D>>,
+    x0: Vec<[f64; D]>,
+    v0: Vec<[f64; D]>,
+    rho0: Vec<f64>,
+    e0: Vec<f64>,
+    cell_start: Vec<u32>,
+    cell_hmax: Vec<f64>,
+    sorted: Vec<u32>,
+    nbr: Vec<u32>,
+    nbr_count: Vec<u32>,
+}
+
+impl<const D: usize> SphSystem<D> {
+    /// An empty system.
+    pub fn new(params: SphParams, materials: Vec<Material>) -> Self {
+        SphSystem {
+            params,
+            materials,
+            x: Vec::new(),
+            v: Vec::new(),
+            rho: Vec::new(),
+            e: Vec::new(),
+            h: Vec::new(),
+            p: Vec::new(),
+            c: Vec::new(),
+            m: Vec::new(),
+            mat: Vec::new(),
+            kind: Vec::new(),
+            t_light: Vec::new(),
+            normal: Vec::new(),
+            t: 0.0,
+            gauges: Vec::new(),
+            gauge_history: Vec::new(),
+            cap: if D == 3 { 160 } else { 64 },
+            parallel: true,
+            auto_grow: true,
+            packed: Vec::new(),
+            rate: Vec::new(),
+            aux: Vec::new(),
+            x0: Vec::new(),
+            v0: Vec::new(),
+            rho0: Vec::new(),
+            e0: Vec::new(),
+            cell_start: Vec::new(),
+            cell_hmax: Vec::new(),
+            sorted: Vec::new(),
+            nbr: Vec::new(),
+            nbr_count: Vec::new(),
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.m.len()
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.m.is_empty()
+    }
+
+    /// Mass [kg] of a lattice particle of spacing `dx` [m] and density `rho` [kg/m³] at `x`
+    /// (ρ dx^D, or the ring mass 2π r ρ dx² in the axisymmetric mode).
+    pub fn lattice_mass(&self, x: &[f64; D], rho: f64, dx: f64) -> f64 {
+        let mut vol = 1.0;
+        for _ in 0..D {
+            vol *= dx;
+        }
+        if self.params.geometry.axi() {
+            vol *= 2.0 * crate::math::PI * x[0];
+        }
+        rho * vol
+    }
+
+    /// Adds a fluid particle; returns its index.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_fluid(&mut self, x: [f64; D], v: [f64; D], rho: f64, e: f64, m: f64, h: f64, mat: u32) -> usize {
+        self.push(x, v, rho, e, m, h, mat, FLUID, [0.0; D])
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn push(&mut self, x: [f64; D], v: [f64; D], rho: f64, e: f64, m: f64, h: f64, mat: u32, kind: u32, n: [f64; D]) -> usize {
+        self.x.push(x);
+        self.v.push(v);
+        self.rho.push(rho);
+        self.e.push(e);
+        self.h.push(h);
+        self.p.push(0.0);
+        self.c.push(0.0);
+        self.m.push(m);
+        self.mat.push(mat);
+        self.kind.push(kind);
+        self.t_light.push(f64::INFINITY);
+        self.normal.push(n);
+        self.len() - 1
+    }
+
+    /// Adds the dummies of an axis-aligned wall plane (density `rho` [kg/m³], energy `e` [J/kg],
+    /// material `mat`, smoothing length `h` [m]); returns the index range.
+    pub fn add_wall_plane(&mut self, plane: &WallPlane<D>, rho: f64, e: f64, h: f64, mat: u32) -> Result<core::ops::Range<usize>> {
+        let n = plane.len()?;
+        let mut xs = vec![[0.0; D]; n];
+        let mut ns = vec![[0.0; D]; n];
+        plane.fill(&mut xs, &mut ns)?;
+        let start = self.len();
+        for (x, nn) in xs.into_iter().zip(ns) {
+            if self.params.geometry.axi() && x[0] < 0.0 {
+                continue;
+            }
+            // A dummy's `m` entry is its volume (ring volume in the axisymmetric mode).
+            let vol = self.lattice_mass(&x, 1.0, plane.dx);
+            let i = self.push(x, [0.0; D], rho, e, vol, h, mat, WALL, nn);
+            let mat_ = self.materials[mat as usize];
+            self.p[i] = mat_.pressure_from_density_energy(rho, e).unwrap_or(0.0);
+        }
+        Ok(start..self.len())
+    }
+
+    /// Lighting times from initiation points (programmed burn), lit at `t0` [s].
+    pub fn ignite(&mut self, points: &[[f64; D]], t0: &[f64]) -> Result<()> {
+        lighting_times(&self.x, &self.mat, &self.materials, points, t0, &mut self.t_light)
+    }
+
+    fn resize(&mut self) {
+        let n = self.len();
+        self.packed.resize(n, Packed::default());
+        self.rate.resize(n, Rate::default());
+        self.aux.resize(n, WallAux::default());
+        self.x0.resize(n, [0.0; D]);
+        self.v0.resize(n, [0.0; D]);
+        self.rho0.resize(n, 0.0);
+        self.e0.resize(n, 0.0);
+        self.sorted.resize(n, 0);
+        self.nbr_count.resize(n, 0);
+        self.nbr.resize(n * self.cap, 0);
+        let cells = 4 * n + 1024;
+        self.cell_hmax.resize(cells, 0.0);
+        self.cell_start.resize(cells + 1, 0);
+    }
+
+    fn split(&mut self) -> (Particles<'_, D>, Workspace<'_, D>, &SphParams, &[Material]) {
+        let parts = Particles {
+            x: &mut self.x,
+            v: &mut self.v,
+            rho: &mut self.rho,
+            e: &mut self.e,
+            h: &mut self.h,
+            p: &mut self.p,
+            c: &mut self.c,
+            m: &self.m,
+            mat: &self.mat,
+            kind: &self.kind,
+            t_light: &self.t_light,
+            normal: &self.normal,
+        };
+        let ws = Workspace {
+            packed: &mut self.packed,
+            rate: &mut self.rate,
+            aux: &mut self.aux,
+            x0: &mut self.x0,
+            v0: &mut self.v0,
+            rho0: &mut self.rho0,
+            e0: &mut self.e0,
+            cell_start: &mut self.cell_start,
+            cell_hmax: &mut self.cell_hmax,
+            sorted: &mut self.sorted,
+            nbr: &mut self.nbr,
+            nbr_count: &mut self.nbr_count,
+            cap: self.cap,
+        };
+        (parts, ws, &self.params, &self.materials)
+    }
+
+    /// Validates the state (lengths, ids, masses).
+    pub fn validate(&mut self) -> Result<()> {
+        self.params.validate::<D>()?;
+        let (parts, _ws, params, mats) = self.split();
+        parts.validate(mats, params)
+    }
+
+    /// One step (at most `dt_max` [s]); records the gauges at the step's start time.
+    pub fn step(&mut self, dt_max: f64) -> Result<StepInfo> {
+        self.resize();
+        let t = self.t;
+        let ng = self.gauges.len();
+        let gauges = core::mem::take(&mut self.gauges);
+        let mut out = vec![0.0; ng];
+        let parallel = self.parallel;
+        // Lists are built only at the start of a step, before the state changes: on overflow grow
+        // the capacity and retry.
+        let r = loop {
+            let (mut parts, mut ws, params, mats) = self.split();
+            let r = if parallel {
+                step(&Rayon, params, mats, &mut parts, &mut ws, t, dt_max, &gauges, &mut out)
+            } else {
+                step(&Serial, params, mats, &mut parts, &mut ws, t, dt_max, &gauges, &mut out)
+            };
+            match r {
+                Err(Error::NeighbourOverflow { needed, .. }) if self.auto_grow => {
+                    self.cap = needed + needed / 4 + 8;
+                    self.resize();
+                }
+                _ => break r,
+            }
+        };
+        self.gauges = gauges;
+        let info = r?;
+        if ng > 0 {
+            self.gauge_history.push((t, out));
+        }
+        self.t += info.dt;
+        Ok(info)
+    }
+
+    /// Steps until `t_end` [s] (the last step is shortened to land on it); returns the number of
+    /// steps.
+    pub fn run_until(&mut self, t_end: f64, dt_max: f64) -> Result<usize> {
+        self.validate()?;
+        let mut k = 0;
+        while self.t < t_end * (1.0 - 1e-12) {
+            let cap = (t_end - self.t).min(dt_max);
+            self.step(cap)?;
+            k += 1;
+        }
+        Ok(k)
+    }
+
+    /// Rebuilds the neighbour lists for the current positions (for timing and diagnostics);
+    /// returns the largest h.
+    pub fn rebuild(&mut self) -> Result<f64> {
+        self.resize();
+        let parallel = self.parallel;
+        let (parts, mut ws, params, _) = self.split();
+        let r = if parallel { rebuild(&Rayon, params, &parts, &mut ws) } else { rebuild(&Serial, params, &parts, &mut ws) };
+        r.map(|(_, h)| h)
+    }
+
+    /// Evaluates EoS, walls and rates at the current state with the current lists.
+    pub fn evaluate(&mut self) -> Result<()> {
+        let t = self.t;
+        let parallel = self.parallel;
+        let (mut parts, mut ws, params, mats) = self.split();
+        if parallel {
+            evaluate(&Rayon, params, mats, &mut parts, &mut ws, t)
+        } else {
+            evaluate(&Serial, params, mats, &mut parts, &mut ws, t)
+        }
+    }
+
+    /// The rates of the last evaluation (walls: load per unit dummy mass).
+    pub fn rates(&self) -> &[Rate<D>] {
+        &self.rate
+    }
+
+    /// Neighbour counts of the last rebuild.
+    pub fn neighbour_counts(&self) -> &[u32] {
+        &self.nbr_count
+    }
+
+    /// Neighbour entries of particle `i` from the last rebuild.
+    pub fn neighbours_of(&self, i: usize) -> &[u32] {
+        &self.nbr[i * self.cap..i * self.cap + self.nbr_count[i] as usize]
+    }
+
+    /// Total load of the fluid on the wall dummies [N] (axisymmetric: axial component meaningful),
+    /// from the last evaluation (the step's midpoint).
+    pub fn wall_force(&self) -> [f64; D] {
+        let mut f = [0.0; D];
+        for i in 0..self.len() {
+            if self.kind[i] == WALL {
+                // Dummy mass = ρ_w × volume (the `m` entry).
+                for a in 0..D {
+                    f[a] += self.rho[i] * self.m[i] * self.rate[i].dv[a];
+                }
+            }
+        }
+        f
+    }
+
+    /// Mass, momentum and energy of the fluid.
+    pub fn totals(&self) -> Totals<D> {
+        totals(&self.x, &self.v, &self.e, &self.m, &self.kind, &SphParams::vec_pub::<D>(&self.params.gravity))
+    }
+
+    /// Peak gauge pressures [Pa] over the recorded history, and the time [s] of each peak.
+    pub fn gauge_peaks(&self) -> Vec<(f64, f64)> {
+        let mut out = vec![(f64::NEG_INFINITY, 0.0); self.gauges.len()];
+        for (t, ps) in &self.gauge_history {
+            for (o, &p) in out.iter_mut().zip(ps) {
+                if p > o.0 {
+                    *o = (p, *t);
+                }
+            }
+        }
+        out
+    }
+
+    /// Bytes of memory per particle held by this system (state + workspace + lists + cells).
+    pub fn bytes_per_particle(&self) -> f64 {
+        let n = self.len().max(1) as f64;
+        let f = core::mem::size_of::<f64>() as f64;
+        let state = (4 * D + 9) as f64 * f; // x v normal x0.. counted below
+        let ws = (core::mem::size_of::<Packed<D>>() + core::mem::size_of::<Rate<D>>() + core::mem::size_of::<WallAux<D>>())
+            as f64
+            + (2 * D + 2) as f64 * f
+            + 8.0;
+        let lists = (self.cap * 4) as f64;
+        let cells = (self.cell_start.len() * 4 + self.cell_hmax.len() * 8) as f64 / n;
+        state + ws + lists + cells
+    }
+}
+
+/// Error helper for examples: `Err` unless `ok`.
+pub fn ensure(ok: bool, what: &'static str) -> Result<()> {
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::InvalidState { what })
+    }
+}

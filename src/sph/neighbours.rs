@@ -1,0 +1,515 @@
+//! Neighbour search: a cell-linked list built by counting sort into caller buffers, and
+//! fixed-capacity neighbour lists (a flat index buffer + counts, or `heapless::Vec`s).
+//!
+//! **Pair criterion.** With the symmetric smoothing length h̄_ij = (h_i + h_j)/2 and the kernel
+//! support `SUPPORT · h̄` (= h_i + h_j for support 2h), `j` is a neighbour of `i` when
+//! |x_i − x_j| < (1 + skin) · SUPPORT · h̄_ij. The relation is symmetric, so each particle holds the
+//! full list of its neighbours (gather form: every particle's sums are formed by itself, in the fixed
+//! order of its list, which makes parallel runs bit-identical to serial ones). A particle is never its
+//! own neighbour; wall particles list only fluid particles.
+//!
+//! **Cells.** The grid spacing is near the mean search radius; each cell also stores the largest h of
+//! its particles, so a particle looks only into the cells that can hold a partner even when the
+//! smoothing lengths differ by large factors (expanding detonation products next to water).
+//! Building is O(N): one counting sort, then a bounded scan per particle.
+//!
+//! **Axis ghosts.** In the axisymmetric mode a particle close to the axis also lists the mirror
+//! images (−r_j, z_j) of the particles j that are within reach of its own position, flagged as
+//! `j | GHOST` (its own image included).
+//!
+//! **Overflow** of a list is [`Error::NeighbourOverflow`] with the number of entries needed; a grid
+//! with more cells than the caller's buffers hold is [`Error::CellOverflow`]. Nothing is truncated.
+
+use super::exec::Exec;
+use super::{SphParams, WALL};
+use crate::error::{Error, Result};
+use crate::kernel::SUPPORT;
+
+/// Flag bit marking an axis-ghost entry in a neighbour list (the image of particle `entry & !GHOST`).
+pub const GHOST: u32 = 1 << 31;
+
+/// A uniform grid of cubic cells over the domain box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid<const D: usize> {
+    /// Lower corner [m].
+    pub lo: [f64; D],
+    /// Upper corner [m].
+    pub hi: [f64; D],
+    /// Cell edge [m].
+    pub cell: f64,
+    /// Cells per dimension.
+    pub dims: [usize; D],
+}
+
+impl<const D: usize> Grid<D> {
+    /// Number of cells of edge `cell` [m] that the box `[lo, hi]` needs (saturating).
+    pub fn cells_needed(lo: &[f64; D], hi: &[f64; D], cell: f64) -> usize {
+        let mut n: usize = 1;
+        for k in 0..D {
+            let d = crate::math::floor((hi[k] - lo[k]) / cell) as usize + 1;
+            n = n.saturating_mul(d.max(1));
+        }
+        n
+    }
+
+    /// A grid of edge at least `cell` [m], enlarged (never shrunk) until it has at most `max_cells`
+    /// cells; [`Error::CellOverflow`] if even that fails.
+    pub fn new(lo: [f64; D], hi: [f64; D], cell: f64, max_cells: usize) -> Result<Self> {
+        crate::error::positive(cell, "cell size")?;
+        for k in 0..D {
+            if !(lo[k].is_finite() && hi[k].is_finite() && hi[k] > lo[k]) {
+                return Err(Error::InvalidParameter { what: "grid box: need finite lo < hi" });
+            }
+        }
+        let mut cs = cell;
+        let mut needed = Self::cells_needed(&lo, &hi, cs);
+        let first = needed;
+        let mut tries = 0;
+        while needed > max_cells {
+            cs *= 1.25;
+            needed = Self::cells_needed(&lo, &hi, cs);
+            tries += 1;
+            if tries > 200 {
+                return Err(Error::CellOverflow { needed: first, capacity: max_cells });
+            }
+        }
+        let mut dims = [1usize; D];
+        for k in 0..D {
+            dims[k] = crate::math::floor((hi[k] - lo[k]) / cs) as usize + 1;
+        }
+        Ok(Grid { lo, hi, cell: cs, dims })
+    }
+
+    /// Total number of cells.
+    pub fn len(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// True when the grid has no cells (never for a constructed grid).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Integer cell coordinates of `x`, or `None` outside the box or for non-finite `x`.
+    #[inline(always)]
+    pub fn coords(&self, x: &[f64; D]) -> Option<[usize; D]> {
+        let mut c = [0usize; D];
+        for k in 0..D {
+            let xk = x[k];
+            if !(xk >= self.lo[k] && xk <= self.hi[k]) {
+                return None;
+            }
+            let q = ((xk - self.lo[k]) / self.cell) as usize;
+            c[k] = if q >= self.dims[k] { self.dims[k] - 1 } else { q };
+        }
+        Some(c)
+    }
+
+    #[inline(always)]
+    fn linear(&self, c: &[usize; D]) -> usize {
+        let mut l = 0;
+        for k in (0..D).rev() {
+            l = l * self.dims[k] + c[k];
+        }
+        l
+    }
+
+    /// Squared distance from `x` to the box of cell `c`.
+    #[inline(always)]
+    fn dist2_to_cell(&self, x: &[f64; D], c: &[usize; D]) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..D {
+            let a = self.lo[k] + c[k] as f64 * self.cell;
+            let b = a + self.cell;
+            let d = if x[k] < a {
+                a - x[k]
+            } else if x[k] > b {
+                x[k] - b
+            } else {
+                0.0
+            };
+            d2 += d * d;
+        }
+        d2
+    }
+}
+
+/// The cell-linked list in caller buffers: `start` (cells + 1), `hmax` (cells) and `sorted` (n).
+pub struct Cells<'a> {
+    /// `sorted[start[c] .. start[c+1]]` are the particles of cell `c`, in increasing index order.
+    pub start: &'a mut [u32],
+    /// Largest smoothing length in each cell [m].
+    pub hmax: &'a mut [f64],
+    /// Particle indices sorted by cell.
+    pub sorted: &'a mut [u32],
+}
+
+/// Sorts the particles into the cells of `grid` (counting sort, O(N + cells), stable). A particle
+/// outside the box or with a non-finite position is [`Error::ParticleLost`].
+pub fn bin<const D: usize>(grid: &Grid<D>, x: &[[f64; D]], h: &[f64], cells: &mut Cells<'_>) -> Result<()> {
+    let n = x.len();
+    let nc = grid.len();
+    if cells.start.len() < nc + 1 || cells.hmax.len() < nc {
+        return Err(Error::CellOverflow { needed: nc + 1, capacity: cells.start.len().min(cells.hmax.len() + 1) });
+    }
+    if cells.sorted.len() < n || h.len() != n {
+        return Err(Error::LengthMismatch { what: "cell sort buffer", expected: n, got: cells.sorted.len() });
+    }
+    if n >= GHOST as usize {
+        return Err(Error::InvalidParameter { what: "too many particles for 31-bit indices" });
+    }
+    let start = &mut cells.start[..nc + 1];
+    let hmax = &mut cells.hmax[..nc];
+    start.fill(0);
+    hmax.fill(0.0);
+    for (i, xi) in x.iter().enumerate() {
+        let c = grid.coords(xi).ok_or(Error::ParticleLost { particle: i })?;
+        let l = grid.linear(&c);
+        start[l + 1] += 1;
+        if h[i] > hmax[l] {
+            hmax[l] = h[i];
+        }
+    }
+    for c in 0..nc {
+        start[c + 1] += start[c];
+    }
+    for (i, xi) in x.iter().enumerate() {
+        // Positions were checked above.
+        let l = grid.linear(&grid.coords(xi).unwrap_or([0; D]));
+        cells.sorted[start[l] as usize] = i as u32;
+        start[l] += 1;
+    }
+    for c in (1..=nc).rev() {
+        start[c] = start[c - 1];
+    }
+    start[0] = 0;
+    Ok(())
+}
+
+/// Read-only view of a built cell list.
+#[derive(Clone, Copy)]
+pub struct CellsRef<'a, const D: usize> {
+    /// The grid.
+    pub grid: &'a Grid<D>,
+    /// Cell starts (cells + 1).
+    pub start: &'a [u32],
+    /// Largest h per cell [m].
+    pub hmax: &'a [f64],
+    /// Sorted particle indices.
+    pub sorted: &'a [u32],
+    /// Largest h over all particles [m].
+    pub h_all: f64,
+}
+
+impl<const D: usize> CellsRef<'_, D> {
+    /// Calls `f(j)` for every particle `j` that may lie within `factor · (hq + h_j)` of `xq`, visiting
+    /// cells in a fixed lexicographic order and each cell in increasing index order. `f` does the
+    /// exact distance test.
+    #[inline]
+    pub fn for_candidates<F: FnMut(usize)>(&self, xq: &[f64; D], hq: f64, factor: f64, mut f: F) {
+        let g = self.grid;
+        let reach = factor * (hq + self.h_all);
+        let mut lo = [0usize; D];
+        let mut hi = [0usize; D];
+        for k in 0..D {
+            let a = crate::math::floor((xq[k] - reach - g.lo[k]) / g.cell);
+            let b = crate::math::floor((xq[k] + reach - g.lo[k]) / g.cell);
+            if b < 0.0 || a > (g.dims[k] - 1) as f64 {
+                return;
+            }
+            lo[k] = if a < 0.0 { 0 } else { a as usize };
+            hi[k] = if b > (g.dims[k] - 1) as f64 { g.dims[k] - 1 } else { b as usize };
+        }
+        let mut c = lo;
+        loop {
+            let l = g.linear(&c);
+            let (s, e) = (self.start[l] as usize, self.start[l + 1] as usize);
+            if e > s {
+                let r = factor * (hq + self.hmax[l]);
+                if g.dist2_to_cell(xq, &c) < r * r {
+                    for &j in &self.sorted[s..e] {
+                        f(j as usize);
+                    }
+                }
+            }
+            let mut k = 0;
+            loop {
+                c[k] += 1;
+                if c[k] <= hi[k] {
+                    break;
+                }
+                c[k] = lo[k];
+                k += 1;
+                if k == D {
+                    return;
+                }
+            }
+        }
+    }
+}
+
+/// The search radius factor (1 + skin) · SUPPORT / 2 applied to h_i + h_j.
+#[inline(always)]
+pub fn reach_factor(skin: f64) -> f64 {
+    (1.0 + skin) * 0.5 * SUPPORT
+}
+
+/// Visits the neighbours of particle `i` (see the module docs for the criterion and order), calling
+/// `push(entry)`; returns how many there were.
+#[inline]
+pub fn visit_neighbours<const D: usize, F: FnMut(u32)>(
+    i: usize,
+    x: &[[f64; D]],
+    h: &[f64],
+    kind: &[u32],
+    cells: &CellsRef<'_, D>,
+    skin: f64,
+    axi: bool,
+    mut push: F,
+) -> usize {
+    let fac = reach_factor(skin);
+    let xi = x[i];
+    let hi = h[i];
+    let wall_i = kind[i] == WALL;
+    let mut count = 0;
+    cells.for_candidates(&xi, hi, fac, |j| {
+        if j == i || (wall_i && kind[j] == WALL) {
+            return;
+        }
+        let mut r2 = 0.0;
+        for k in 0..D {
+            let d = xi[k] - x[j][k];
+            r2 += d * d;
+        }
+        let rr = fac * (hi + h[j]);
+        if r2 < rr * rr {
+            push(j as u32);
+            count += 1;
+        }
+    });
+    if axi && xi[0] < fac * (hi + cells.h_all) {
+        let mut xm = xi;
+        xm[0] = -xi[0];
+        cells.for_candidates(&xm, hi, fac, |j| {
+            if wall_i && kind[j] == WALL {
+                return;
+            }
+            let mut r2 = 0.0;
+            for k in 0..D {
+                let d = xm[k] - x[j][k];
+                r2 += d * d;
+            }
+            let rr = fac * (hi + h[j]);
+            if r2 < rr * rr {
+                push(j as u32 | GHOST);
+                count += 1;
+            }
+        });
+    }
+    count
+}
+
+/// Access to each particle's neighbour entries.
+pub trait Neighbours: Sync {
+    /// The entries of particle `i` (indices, possibly flagged with [`GHOST`]).
+    fn of(&self, i: usize) -> &[u32];
+    /// Number of particles with lists.
+    fn n(&self) -> usize;
+}
+
+/// Fixed-capacity neighbour lists in caller buffers: `idx` holds `cap` slots per particle, `count`
+/// the number used.
+pub struct NeighbourLists<'a> {
+    /// Flat entries, `idx[i*cap .. i*cap + count[i]]`.
+    pub idx: &'a mut [u32],
+    /// Entries per particle.
+    pub count: &'a mut [u32],
+    /// Capacity per particle.
+    pub cap: usize,
+}
+
+impl NeighbourLists<'_> {
+    /// A read-only view.
+    pub fn view(&self) -> ListsRef<'_> {
+        ListsRef { idx: self.idx, count: self.count, cap: self.cap }
+    }
+}
+
+/// Read-only view of [`NeighbourLists`].
+#[derive(Clone, Copy)]
+pub struct ListsRef<'a> {
+    /// Flat entries.
+    pub idx: &'a [u32],
+    /// Entries per particle.
+    pub count: &'a [u32],
+    /// Capacity per particle.
+    pub cap: usize,
+}
+
+impl Neighbours for ListsRef<'_> {
+    #[inline(always)]
+    fn of(&self, i: usize) -> &[u32] {
+        let s = i * self.cap;
+        &self.idx[s..s + self.count[i] as usize]
+    }
+    fn n(&self) -> usize {
+        self.count.len()
+    }
+}
+
+impl<const C: usize> Neighbours for [heapless::Vec<u32, C>] {
+    #[inline(always)]
+    fn of(&self, i: usize) -> &[u32] {
+        &self[i]
+    }
+    fn n(&self) -> usize {
+        self.len()
+    }
+}
+
+/// Largest smoothing length of a set.
+pub fn h_max(h: &[f64]) -> f64 {
+    h.iter().fold(0.0, |a: f64, &b| if b > a { b } else { a })
+}
+
+/// The grid the solver uses for smoothing lengths `h`: edge (1 + skin) · SUPPORT · mean(h), enlarged
+/// to fit `max_cells`.
+pub fn grid_for<const D: usize>(params: &SphParams, h: &[f64], max_cells: usize) -> Result<Grid<D>> {
+    let n = h.len().max(1) as f64;
+    let mean = h.iter().sum::<f64>() / n;
+    let lo = SphParams::vec::<D>(&params.lo);
+    let mut hi = SphParams::vec::<D>(&params.hi);
+    for k in 0..D {
+        if hi[k] <= lo[k] {
+            hi[k] = lo[k] + 1.0;
+        }
+    }
+    Grid::new(lo, hi, 2.0 * reach_factor(params.skin) * mean.max(f64::MIN_POSITIVE), max_cells)
+}
+
+/// Bins the particles and fills the flat lists (through `exec`, one particle per call). Returns the
+/// largest h. Overflow of any list is [`Error::NeighbourOverflow`] for the lowest such particle,
+/// with the count it needs.
+#[allow(clippy::too_many_arguments)]
+pub fn build<E: Exec, const D: usize>(
+    exec: &E,
+    grid: &Grid<D>,
+    x: &[[f64; D]],
+    h: &[f64],
+    kind: &[u32],
+    skin: f64,
+    axi: bool,
+    cells: &mut Cells<'_>,
+    lists: &mut NeighbourLists<'_>,
+) -> Result<f64> {
+    let n = x.len();
+    if lists.count.len() != n || lists.idx.len() < n * lists.cap || kind.len() != n {
+        return Err(Error::LengthMismatch { what: "neighbour list buffers", expected: n * lists.cap, got: lists.idx.len() });
+    }
+    bin(grid, x, h, cells)?;
+    let h_all = h_max(h);
+    let cref = CellsRef { grid, start: cells.start, hmax: cells.hmax, sorted: cells.sorted, h_all };
+    let cap = lists.cap;
+    if cap == 0 {
+        return Err(Error::InvalidParameter { what: "neighbour capacity must be > 0" });
+    }
+    exec.run2(&mut lists.idx[..n * cap], cap, lists.count, |i, out, cnt| {
+        let mut k = 0;
+        let c = visit_neighbours(i, x, h, kind, &cref, skin, axi, |j| {
+            if k < out.len() {
+                out[k] = j;
+            }
+            k += 1;
+        });
+        if c > cap {
+            *cnt = 0;
+            return Err(Error::NeighbourOverflow { particle: i, needed: c, capacity: cap });
+        }
+        *cnt = c as u32;
+        Ok(())
+    })?;
+    Ok(h_all)
+}
+
+/// Same as [`build`] into `heapless::Vec` lists of capacity `C` (the Rust convenience form).
+#[allow(clippy::too_many_arguments)]
+pub fn build_heapless<E: Exec, const D: usize, const C: usize>(
+    exec: &E,
+    grid: &Grid<D>,
+    x: &[[f64; D]],
+    h: &[f64],
+    kind: &[u32],
+    skin: f64,
+    axi: bool,
+    cells: &mut Cells<'_>,
+    lists: &mut [heapless::Vec<u32, C>],
+) -> Result<f64> {
+    let n = x.len();
+    if lists.len() != n || kind.len() != n {
+        return Err(Error::LengthMismatch { what: "neighbour lists", expected: n, got: lists.len() });
+    }
+    bin(grid, x, h, cells)?;
+    let h_all = h_max(h);
+    let cref = CellsRef { grid, start: cells.start, hmax: cells.hmax, sorted: cells.sorted, h_all };
+    exec.run(lists, 1, |i, out| {
+        let l = &mut out[0];
+        l.clear();
+        let mut over = false;
+        let c = visit_neighbours(i, x, h, kind, &cref, skin, axi, |j| {
+            if l.push(j).is_err() {
+                over = true;
+            }
+        });
+        if over {
+            return Err(Error::NeighbourOverflow { particle: i, needed: c, capacity: C });
+        }
+        Ok(())
+    })?;
+    Ok(h_all)
+}
+
+/// The O(N) brute-force neighbour set of particle `i` under the same criterion (the test oracle),
+/// written into `out` in the order: real neighbours by increasing index, then ghosts by increasing
+/// index. Returns the count (entries beyond `out.len()` are counted, not written).
+pub fn brute_force<const D: usize>(
+    i: usize,
+    x: &[[f64; D]],
+    h: &[f64],
+    kind: &[u32],
+    skin: f64,
+    axi: bool,
+    out: &mut [u32],
+) -> usize {
+    let fac = reach_factor(skin);
+    let mut k = 0;
+    let mut put = |e: u32, k: &mut usize| {
+        if *k < out.len() {
+            out[*k] = e;
+        }
+        *k += 1;
+    };
+    for pass in 0..2 {
+        if pass == 1 && !axi {
+            break;
+        }
+        let mut xi = x[i];
+        if pass == 1 {
+            xi[0] = -xi[0];
+        }
+        for j in 0..x.len() {
+            if (pass == 0 && j == i) || (kind[i] == WALL && kind[j] == WALL) {
+                continue;
+            }
+            let mut r2 = 0.0;
+            for d in 0..D {
+                let t = xi[d] - x[j][d];
+                r2 += t * t;
+            }
+            let rr = fac * (h[i] + h[j]);
+            if r2 < rr * rr {
+                put(if pass == 0 { j as u32 } else { j as u32 | GHOST }, &mut k);
+            }
+        }
+    }
+    k
+}

@@ -1,0 +1,332 @@
+//! Rates of seed eqs. (1)–(3) for mixed materials, with Monaghan viscosity and the axisymmetric hoop
+//! terms.
+//!
+//! With the pair density ρ* (ρ in Cartesian runs, η = 2π r ρ in the axisymmetric mode, see
+//! [`super::geometry`]), the pair "pressure" q (p, or Q = 2π r p) and the pair volume V_j = m_j/ρ*_j:
+//!
+//! * continuity (seed eq. 1): dρ_i/dt = ρ_i Σ_j V_j v_ij·∇_iW_ij [− ρ_i v_r,i/r_i];
+//! * momentum (seed eq. 2, σ = −p I): dv_i/dt = −Σ_j [(q_i + q_j)V_j/ρ*_i + m_j Π_ij] ∇_iW_ij + g
+//!   [+ 2π p_i/η_i ê_r];
+//! * energy (seed eq. 3): de_i/dt = ½ Σ_j [(q_i + q_j)V_j/ρ*_i] v_ij·∇_iW_ij
+//!   + ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij [− p_i v_r,i/(ρ_i r_i)],
+//!
+//! where W is evaluated with h̄_ij = (h_i + h_j)/2, the bracketed terms are the axisymmetric hoop
+//! terms, and ṽ is the velocity used for viscosity (the dummy velocity for walls, Adami et al. 2012
+//! eq. 23). Since m_i (q_i + q_j)V_j/ρ*_i = m_i m_j (q_i + q_j)/(ρ*_i ρ*_j), the pair forces are
+//! antisymmetric: momentum (axial momentum in the axisymmetric mode) and total energy are conserved.
+//!
+//! Pressure comes from each particle's own equation of state (`materials[mat[i]]`), scaled by the
+//! burn fraction for explosives ([`super::burn`]). EoS errors propagate; a non-finite state is
+//! [`Error::ParticleLost`].
+
+use super::burn::burn_fraction;
+use super::geometry::{r_eff, ring};
+use super::neighbours::{Neighbours, GHOST};
+use super::viscosity::monaghan;
+use super::{Particles, SphParams, WALL};
+use crate::eos::{Eos, Material};
+use crate::error::{Error, Result};
+use crate::kernel::Kernel;
+
+/// The per-particle data the pair loop reads, packed together (one or two cache lines per
+/// neighbour). Built by [`pack`].
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Packed<const D: usize> {
+    /// Position [m].
+    pub x: [f64; D],
+    /// Velocity [m/s] (walls: prescribed wall velocity u_w).
+    pub v: [f64; D],
+    /// Smoothing length [m].
+    pub h: f64,
+    /// Pair volume V = m/ρ* [m^D].
+    pub vol: f64,
+    /// q · V, with q = p [Pa] (Cartesian) or 2π r p [Pa m] (axisymmetric), V = m/ρ*.
+    pub qv: f64,
+    /// Mass [kg] (wall dummies: ρ_w × volume).
+    pub m: f64,
+    /// Pair density ρ* = ρ or 2π r ρ [kg/m^D].
+    pub rs: f64,
+    /// Sound speed [m/s].
+    pub c: f64,
+    /// Velocity for the viscous term [m/s] (walls: dummy velocity ṽ_w).
+    pub vv: [f64; D],
+    /// Pair pressure q = p or 2π r p.
+    pub q: f64,
+    /// Density [kg/m³].
+    pub rho: f64,
+    /// Pressure [Pa] (burn-scaled; walls: extrapolated p_w).
+    pub p: f64,
+    /// Kind ([`super::FLUID`] or [`WALL`]) as a float (0 or 1).
+    pub wall: f64,
+}
+
+impl<const D: usize> Default for Packed<D> {
+    fn default() -> Self {
+        Packed {
+            x: [0.0; D],
+            v: [0.0; D],
+            h: 1.0,
+            vol: 0.0,
+            qv: 0.0,
+            m: 0.0,
+            rs: 1.0,
+            c: 0.0,
+            vv: [0.0; D],
+            q: 0.0,
+            rho: 1.0,
+            p: 0.0,
+            wall: 0.0,
+        }
+    }
+}
+
+impl<const D: usize> Packed<D> {
+    /// The mirror image across the axis r = 0: r → −r, v_r → −v_r, Q → −Q (axisymmetric only).
+    #[inline(always)]
+    pub fn mirrored(&self) -> Self {
+        let mut g = *self;
+        g.x[0] = -g.x[0];
+        g.v[0] = -g.v[0];
+        g.vv[0] = -g.vv[0];
+        g.q = -g.q;
+        g.qv = -g.qv;
+        g
+    }
+
+    /// Sets the derived pair quantities (ρ*, V, m, q, qV) from ρ, p, c and the particle's `m` entry
+    /// `m_in`: the mass of a fluid particle, the (ring) volume of a wall dummy, whose pair volume is
+    /// fixed while its mass follows the extrapolated density (Adami et al. 2012 use fixed dummy volumes).
+    #[inline(always)]
+    pub fn set_thermo(&mut self, params: &SphParams, rho: f64, p: f64, c: f64, m_in: f64) {
+        let f = ring(params.geometry, self.x[0], self.h);
+        self.rho = rho;
+        self.p = p;
+        self.c = c;
+        self.rs = f * rho;
+        if self.wall != 0.0 {
+            self.vol = m_in / f;
+            self.m = rho * m_in;
+        } else {
+            self.m = m_in;
+            self.vol = m_in / self.rs;
+        }
+        self.q = f * p;
+        self.qv = self.q * self.vol;
+    }
+}
+
+/// Time derivatives of one particle. For wall particles, `dv` is the force the fluid exerts on the
+/// dummy divided by its mass (the wall load), and `drho = de = 0`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rate<const D: usize> {
+    /// dρ/dt [kg/(m³ s)].
+    pub drho: f64,
+    /// dv/dt [m/s²].
+    pub dv: [f64; D],
+    /// de/dt [J/(kg s)].
+    pub de: f64,
+    /// max_j |μ_ij| over approaching pairs [m/s] (viscous time-step limit).
+    pub mu_max: f64,
+}
+
+impl<const D: usize> Default for Rate<D> {
+    fn default() -> Self {
+        Rate { drho: 0.0, dv: [0.0; D], de: 0.0, mu_max: 0.0 }
+    }
+}
+
+/// EoS pass for one particle: position, velocity and thermodynamic state at time `t` [s].
+/// Wall particles get their pressure and density later from [`super::walls`]; here they keep their
+/// current values.
+#[inline]
+pub fn pack_one<const D: usize>(
+    i: usize,
+    parts: &Particles<'_, D>,
+    materials: &[Material],
+    params: &SphParams,
+    t: f64,
+) -> Result<Packed<D>> {
+    let (x, v, rho, e) = (parts.x[i], parts.v[i], parts.rho[i], parts.e[i]);
+    let ok = rho.is_finite() && e.is_finite() && (0..D).all(|k| x[k].is_finite() && v[k].is_finite());
+    if !ok {
+        return Err(Error::ParticleLost { particle: i });
+    }
+    let mut pk = Packed { x, v, vv: v, h: parts.h[i], m: parts.m[i], ..Packed::default() };
+    let mat = &materials[parts.mat[i] as usize];
+    let wall = parts.kind[i] == WALL;
+    pk.wall = if wall { 1.0 } else { 0.0 };
+    let (p, c) = if wall {
+        (parts.p[i], parts.c[i])
+    } else {
+        let (p, c) = mat.pressure_sound_speed(rho, e)?;
+        if let Material::Jwl(j) = mat {
+            (p * burn_fraction(t, parts.t_light[i], j.params().d_cj, params.burn_width), c)
+        } else {
+            (p, c)
+        }
+    };
+    pk.set_thermo(params, rho, p, c, parts.m[i]);
+    Ok(pk)
+}
+
+/// Contribution of neighbour `pj` to the rates of particle `pi` (one-sided), accumulated into
+/// `acc`. Returns without effect for pairs outside the kernel support.
+#[inline(always)]
+pub fn pair_one_sided<K: Kernel, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    pi: &Packed<D>,
+    pj: &Packed<D>,
+    acc: &mut Rate<D>,
+) {
+    let mut dx = [0.0; D];
+    let mut r2 = 0.0;
+    for a in 0..D {
+        dx[a] = pi.x[a] - pj.x[a];
+        r2 += dx[a] * dx[a];
+    }
+    let hbar = 0.5 * (pi.h + pj.h);
+    let r = crate::math::sqrt(r2);
+    let (_, dw) = k.w_dw::<D>(r, hbar);
+    if dw == 0.0 || r == 0.0 {
+        return;
+    }
+    let f = dw / r; // ∇_i W = f · dx
+    let mut vdx = 0.0; // v_ij · x_ij
+    let mut vvdx = 0.0; // ṽ_ij · x_ij
+    for a in 0..D {
+        vdx += (pi.v[a] - pj.v[a]) * dx[a];
+        vvdx += (pi.vv[a] - pj.vv[a]) * dx[a];
+    }
+    let (pi_ij, mu) = monaghan(
+        params.alpha,
+        params.beta,
+        params.eta,
+        vvdx,
+        r2,
+        hbar,
+        0.5 * (pi.c + pj.c),
+        0.5 * (pi.rs + pj.rs),
+    );
+    let pres = (pi.q * pj.vol + pj.qv) / pi.rs;
+    let visc = pj.m * pi_ij;
+    let s = (pres + visc) * f;
+    for a in 0..D {
+        acc.dv[a] -= s * dx[a];
+    }
+    acc.drho += pj.vol * vdx * f;
+    acc.de += 0.5 * f * (pres * vdx + visc * vvdx);
+    let amu = -mu;
+    if amu > acc.mu_max {
+        acc.mu_max = amu;
+    }
+}
+
+/// The symmetric pair update: the contributions of the pair (i, j) to both particles, from the same
+/// shared quantities (r, ∇W, Π). Bit-identical to two calls of [`pair_one_sided`] (tested).
+#[inline(always)]
+pub fn pair_symmetric<K: Kernel, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    pi: &Packed<D>,
+    pj: &Packed<D>,
+    acc_i: &mut Rate<D>,
+    acc_j: &mut Rate<D>,
+) {
+    let mut dx = [0.0; D];
+    let mut r2 = 0.0;
+    for a in 0..D {
+        dx[a] = pi.x[a] - pj.x[a];
+        r2 += dx[a] * dx[a];
+    }
+    let hbar = 0.5 * (pi.h + pj.h);
+    let r = crate::math::sqrt(r2);
+    let (_, dw) = k.w_dw::<D>(r, hbar);
+    if dw == 0.0 || r == 0.0 {
+        return;
+    }
+    let f = dw / r;
+    let mut vdx = 0.0;
+    let mut vvdx = 0.0;
+    for a in 0..D {
+        vdx += (pi.v[a] - pj.v[a]) * dx[a];
+        vvdx += (pi.vv[a] - pj.vv[a]) * dx[a];
+    }
+    let (pi_ij, mu) = monaghan(
+        params.alpha,
+        params.beta,
+        params.eta,
+        vvdx,
+        r2,
+        hbar,
+        0.5 * (pi.c + pj.c),
+        0.5 * (pi.rs + pj.rs),
+    );
+    // i side.
+    let pres_i = (pi.q * pj.vol + pj.qv) / pi.rs;
+    let visc_i = pj.m * pi_ij;
+    let s_i = (pres_i + visc_i) * f;
+    // j side: x_ji = −x_ij, v_ji·x_ji = v_ij·x_ij, ∇_jW_ji = −∇_iW_ij = f · x_ji.
+    let pres_j = (pj.q * pi.vol + pi.qv) / pj.rs;
+    let visc_j = pi.m * pi_ij;
+    let s_j = (pres_j + visc_j) * f;
+    for a in 0..D {
+        acc_i.dv[a] -= s_i * dx[a];
+        acc_j.dv[a] -= s_j * -dx[a];
+    }
+    acc_i.drho += pj.vol * vdx * f;
+    acc_j.drho += pi.vol * vdx * f;
+    acc_i.de += 0.5 * f * (pres_i * vdx + visc_i * vvdx);
+    acc_j.de += 0.5 * f * (pres_j * vdx + visc_j * vvdx);
+    let amu = -mu;
+    if amu > acc_i.mu_max {
+        acc_i.mu_max = amu;
+    }
+    if amu > acc_j.mu_max {
+        acc_j.mu_max = amu;
+    }
+}
+
+/// All rates of particle `i` from its neighbour list (gather form, fixed neighbour order), with
+/// gravity and the axisymmetric hoop terms.
+#[inline]
+pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+) -> Rate<D> {
+    let pi = &packed[i];
+    let mut acc = Rate::default();
+    let axi = params.geometry.axi();
+    for &e in lists.of(i) {
+        if e & GHOST != 0 {
+            let g = packed[(e & !GHOST) as usize].mirrored();
+            pair_one_sided(k, params, pi, &g, &mut acc);
+        } else {
+            pair_one_sided(k, params, pi, &packed[e as usize], &mut acc);
+        }
+    }
+    if pi.wall != 0.0 {
+        acc.drho = 0.0;
+        acc.de = 0.0;
+        return acc;
+    }
+    // Continuity in the seed's form: dρ_i/dt = ρ_i Σ V_j v_ij·∇W.
+    acc.drho *= pi.rho;
+    for a in 0..D {
+        acc.dv[a] += params.gravity[a];
+    }
+    if axi {
+        let re = r_eff(pi.x[0], pi.h);
+        let vr = pi.v[0];
+        acc.drho -= pi.rho * vr / re;
+        let hoop = pi.p / (pi.rho * re); // 2π p/η
+        acc.dv[0] += hoop;
+        acc.de -= hoop * vr;
+    }
+    acc
+}

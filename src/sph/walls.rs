@@ -1,0 +1,264 @@
+//! Rigid walls by dummy particles (Adami, Hu & Adams 2012, JCP 231:7057; seed eqs. 7–9).
+//!
+//! A wall is a few layers (four in the seed) of dummy particles of kind [`WALL`]. Before every rate
+//! evaluation each dummy w gets, from its fluid neighbours f (Adami eq. 27, seed eq. 8),
+//!
+//! p_w = [Σ_f p_f W_wf + (g − a_w) · Σ_f ρ_f x_wf W_wf] / Σ_f W_wf,  x_wf = x_w − x_f,
+//!
+//! its density from p_w by seed eq. (9), ρ_w = ρ_r (p_w/B0 + 1)^{1/δ} ([`WallDensity::Tait`]), or by
+//! inverting its own material's EoS at fixed e ([`WallDensity::MaterialInverse`], Newton), and the
+//! velocity used in the viscous term (Adami eqs. 22–23): with û_w = Σ_f v_f W_wf / Σ_f W_wf,
+//! no slip ṽ_w = 2u_w − û_w, free slip ṽ_w = û_w + 2((u_w − û_w)·n) n (only the normal relative
+//! velocity is mirrored). The continuity and pressure terms use the prescribed wall velocity u_w.
+//! Moving walls: positions and velocities of dummies follow u_w and the prescribed acceleration a_w
+//! ([`super::SphParams::wall_accel`]), which also enters p_w above.
+//!
+//! A dummy without fluid neighbours gets `wall_p_default` and keeps its density.
+//! The load on the wall is the rate `dv` of the dummies times their mass ([`super::Rate`]).
+
+use super::neighbours::{Neighbours, GHOST};
+use super::rates::Packed;
+use super::{SphParams, WallDensity, WallSlip, WALL};
+use crate::eos::{Eos, Material};
+use crate::error::{Error, Result};
+use crate::kernel::Kernel;
+
+/// Extrapolated state of one dummy particle.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallAux<const D: usize> {
+    /// Wall pressure p_w [Pa] (seed eq. 8).
+    pub p: f64,
+    /// Wall density ρ_w [kg/m³] (seed eq. 9 or EoS inverse).
+    pub rho: f64,
+    /// Sound speed at (ρ_w, e_w) [m/s].
+    pub c: f64,
+    /// Dummy velocity for viscosity ṽ_w [m/s].
+    pub vv: [f64; D],
+}
+
+impl<const D: usize> Default for WallAux<D> {
+    fn default() -> Self {
+        WallAux { p: 0.0, rho: 1.0, c: 0.0, vv: [0.0; D] }
+    }
+}
+
+/// Density of a dummy from its pressure.
+fn wall_density(params: &SphParams, mat: &Material, e: f64, p: f64, rho_guess: f64) -> Result<f64> {
+    match params.wall_density {
+        WallDensity::Tait => {
+            let [rr, b0, delta] = params.wall_tait;
+            let mut x = p / b0 + 1.0;
+            // Tension beyond −B0 would need zero density: floor the ratio (documented cut-off).
+            if x < 1e-3 {
+                x = 1e-3;
+            }
+            Ok(rr * crate::math::powf(x, 1.0 / delta))
+        }
+        WallDensity::MaterialInverse => {
+            // Newton's method with a finite-difference slope ∂p/∂ρ|_e (monotone EoS assumed).
+            let mut rho = rho_guess;
+            for _ in 0..100 {
+                let pr = mat.pressure_from_density_energy(rho, e)?;
+                let dr = 1e-7 * rho;
+                let slope = (mat.pressure_from_density_energy(rho + dr, e)? - pr) / dr;
+                if !(slope > 0.0) {
+                    break;
+                }
+                let mut nr = rho - (pr - p) / slope;
+                if nr <= 0.5 * rho {
+                    nr = 0.5 * rho;
+                } else if nr >= 2.0 * rho {
+                    nr = 2.0 * rho;
+                }
+                if crate::math::abs(nr - rho) <= 1e-10 * rho {
+                    return Ok(nr);
+                }
+                rho = nr;
+            }
+            Err(Error::NotConverged { what: "wall density from the EoS inverse" })
+        }
+    }
+}
+
+/// Seed eqs. (8)–(9) for dummy `i` from the packed fluid state (its list holds fluid particles only).
+#[allow(clippy::too_many_arguments)]
+pub fn wall_one<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    materials: &[Material],
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+    mat: u32,
+    e: f64,
+    normal: Option<&[f64; D]>,
+) -> Result<WallAux<D>> {
+    let pw = &packed[i];
+    let mut sw = 0.0;
+    let mut sp = 0.0;
+    let mut sr = [0.0; D];
+    let mut sv = [0.0; D];
+    for &en in lists.of(i) {
+        let pf = if en & GHOST != 0 { packed[(en & !GHOST) as usize].mirrored() } else { packed[en as usize] };
+        let mut r2 = 0.0;
+        let mut dx = [0.0; D];
+        for a in 0..D {
+            dx[a] = pw.x[a] - pf.x[a];
+            r2 += dx[a] * dx[a];
+        }
+        let (w, _) = k.w_dw::<D>(crate::math::sqrt(r2), 0.5 * (pw.h + pf.h));
+        if w == 0.0 {
+            continue;
+        }
+        sw += w;
+        sp += pf.p * w;
+        for a in 0..D {
+            sr[a] += pf.rho * dx[a] * w;
+            sv[a] += pf.v[a] * w;
+        }
+    }
+    let material = &materials[mat as usize];
+    if sw == 0.0 {
+        let p = params.wall_p_default;
+        let rho = pw.rho;
+        let (_, c) = material.pressure_sound_speed(rho, e)?;
+        return Ok(WallAux { p, rho, c, vv: pw.v });
+    }
+    let mut ga = 0.0;
+    for a in 0..D {
+        ga += (params.gravity[a] - params.wall_accel[a]) * sr[a];
+    }
+    let p = (sp + ga) / sw;
+    crate::error::finite(p, "wall pressure")?;
+    let rho = wall_density(params, material, e, p, pw.rho)?;
+    let (_, c) = material.pressure_sound_speed(rho, e)?;
+    let mut uh = [0.0; D];
+    for a in 0..D {
+        uh[a] = sv[a] / sw;
+    }
+    let mut vv = [0.0; D];
+    match params.wall_slip {
+        WallSlip::NoSlip => {
+            for a in 0..D {
+                vv[a] = 2.0 * pw.v[a] - uh[a];
+            }
+        }
+        WallSlip::FreeSlip => {
+            let n = normal.ok_or(Error::InvalidParameter { what: "free-slip walls need normals" })?;
+            let mut dn = 0.0;
+            for a in 0..D {
+                dn += (pw.v[a] - uh[a]) * n[a];
+            }
+            for a in 0..D {
+                vv[a] = uh[a] + 2.0 * dn * n[a];
+            }
+        }
+    }
+    Ok(WallAux { p, rho, c, vv })
+}
+
+/// Copies the dummy states into the packed array and the particle arrays (serial, O(N)).
+pub fn apply<const D: usize>(
+    params: &SphParams,
+    kind: &[u32],
+    aux: &[WallAux<D>],
+    m: &[f64],
+    packed: &mut [Packed<D>],
+    rho: &mut [f64],
+    p: &mut [f64],
+    c: &mut [f64],
+) {
+    for i in 0..kind.len() {
+        if kind[i] == WALL {
+            let a = &aux[i];
+            packed[i].vv = a.vv;
+            packed[i].set_thermo(params, a.rho, a.p, a.c, m[i]);
+            rho[i] = a.rho;
+            p[i] = a.p;
+            c[i] = a.c;
+        }
+    }
+}
+
+/// An axis-aligned wall plane of dummy particles: the wall surface is `x[axis] = position`, the
+/// fluid is on the side `side` (+1 or −1), the dummies fill `layers` layers of spacing `dx` [m]
+/// behind it, and the tangential coordinates span `[lo, hi]` (the `axis` component is ignored).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallPlane<const D: usize> {
+    /// Normal axis (0 .. D).
+    pub axis: usize,
+    /// +1 when the fluid lies at larger coordinates, −1 otherwise.
+    pub side: f64,
+    /// Coordinate of the wall surface [m].
+    pub position: f64,
+    /// Tangential lower bounds [m].
+    pub lo: [f64; D],
+    /// Tangential upper bounds [m].
+    pub hi: [f64; D],
+    /// Particle spacing [m].
+    pub dx: f64,
+    /// Number of layers (4 in the seed).
+    pub layers: usize,
+}
+
+impl<const D: usize> WallPlane<D> {
+    fn counts(&self) -> Result<[usize; D]> {
+        if self.axis >= D || !(self.side == 1.0 || self.side == -1.0) || self.layers == 0 {
+            return Err(Error::InvalidParameter { what: "wall plane: axis < D, side = ±1, layers > 0" });
+        }
+        crate::error::positive(self.dx, "wall spacing")?;
+        let mut c = [1usize; D];
+        for k in 0..D {
+            if k == self.axis {
+                c[k] = self.layers;
+            } else {
+                let l = self.hi[k] - self.lo[k];
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(Error::InvalidParameter { what: "wall plane: need lo < hi" });
+                }
+                c[k] = (l / self.dx + 0.5) as usize;
+                c[k] = c[k].max(1);
+            }
+        }
+        Ok(c)
+    }
+
+    /// Number of dummies.
+    pub fn len(&self) -> Result<usize> {
+        Ok(self.counts()?.iter().product())
+    }
+
+    /// Writes the positions and unit normals (towards the fluid) of the dummies, layer by layer.
+    pub fn fill(&self, x: &mut [[f64; D]], normal: &mut [[f64; D]]) -> Result<usize> {
+        let c = self.counts()?;
+        let n: usize = c.iter().product();
+        if x.len() < n || normal.len() < n {
+            return Err(Error::LengthMismatch { what: "wall plane output", expected: n, got: x.len().min(normal.len()) });
+        }
+        let mut idx = [0usize; D];
+        for out in 0..n {
+            let mut p = [0.0; D];
+            for k in 0..D {
+                p[k] = if k == self.axis {
+                    self.position - self.side * (idx[k] as f64 + 0.5) * self.dx
+                } else {
+                    self.lo[k] + (idx[k] as f64 + 0.5) * self.dx
+                };
+            }
+            x[out] = p;
+            let mut nn = [0.0; D];
+            nn[self.axis] = self.side;
+            normal[out] = nn;
+            for k in 0..D {
+                idx[k] += 1;
+                if idx[k] < c[k] {
+                    break;
+                }
+                idx[k] = 0;
+            }
+        }
+        Ok(n)
+    }
+}
