@@ -3,19 +3,25 @@
 //!
 //! Each explosive particle i is lit at t_l,i = min_k (t_k + |x_i − x_k| / D) over the initiation
 //! points x_k (lit at t_k), with D the JWL material's detonation velocity. Its pressure is the JWL
-//! pressure times the burn fraction F_i(t) = clamp((t − t_l,i) D / w, 0, 1), which ramps from 0 to 1
-//! over a distance w behind the front (a few smoothing lengths, [`super::SphParams::burn_width`];
-//! w = 0 switches on at once). Unburnt explosive therefore carries no pressure until lit. The
-//! internal energy e0 is present from the start, so the total energy is conserved exactly.
+//! pressure times the burn fraction F_i = max(F1, F2) (the LS-DYNA programmed-burn rule, Hallquist,
+//! LS-DYNA Theory Manual, `*MAT_HIGH_EXPLOSIVE_BURN`), clamped to [0, 1]:
+//!
+//! * F1 = (t − t_l,i) D / w for t ≥ t_l,i: a ramp over a distance w behind the lighting front (a few
+//!   smoothing lengths, [`super::SphParams::burn_width`]; w = 0 switches on at once);
+//! * F2 = (1 − ρ0/ρ)/(1 − ρ0/ρ_CJ): compression lights the explosive (β-burn), so that the pressure
+//!   rising ahead of the lighting front cannot compress pressureless unburnt explosive without bound.
+//!
+//! Unburnt, uncompressed explosive carries no pressure until lit. The internal energy e0 is present
+//! from the start, so the total energy is conserved exactly.
 //!
 //! In the axisymmetric mode the distance is measured in the meridian plane, i.e. a point on the axis
 //! is a point initiation and an off-axis point lights a ring.
 
-use crate::eos::Material;
+use crate::eos::{Jwl, Material};
 use crate::error::{Error, Result};
 
-/// Burn fraction F ∈ [0, 1] at time `t` [s] for a particle lit at `t_light` [s], detonation
-/// velocity `d` [m/s] and ramp length `width` [m].
+/// Time part F1 ∈ [0, 1] of the burn fraction at time `t` [s] for a particle lit at `t_light` [s],
+/// detonation velocity `d` [m/s] and ramp length `width` [m].
 #[inline(always)]
 pub fn burn_fraction(t: f64, t_light: f64, d: f64, width: f64) -> f64 {
     if t < t_light {
@@ -25,6 +31,24 @@ pub fn burn_fraction(t: f64, t_light: f64, d: f64, width: f64) -> f64 {
         return 1.0;
     }
     let f = (t - t_light) * d / width;
+    if f > 1.0 {
+        1.0
+    } else {
+        f
+    }
+}
+
+/// Full burn fraction max(F1, F2) of the module docs for a JWL particle of density `rho` [kg/m³].
+#[inline(always)]
+pub fn burn_fraction_jwl(jwl: &Jwl, t: f64, t_light: f64, rho: f64, width: f64) -> f64 {
+    let p = jwl.params();
+    let f1 = burn_fraction(t, t_light, p.d_cj, width);
+    if f1 >= 1.0 {
+        return 1.0;
+    }
+    let (rho_cj, _, _) = jwl.cj_state();
+    let f2 = (1.0 - p.rho0 / rho) / (1.0 - p.rho0 / rho_cj);
+    let f = if f2 > f1 { f2 } else { f1 };
     if f > 1.0 {
         1.0
     } else {
@@ -78,7 +102,7 @@ pub fn lighting_times<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eos::{Jwl, MieGruneisen};
+    use crate::eos::MieGruneisen;
 
     #[test]
     fn lighting_times_from_two_points_and_ramp() {

@@ -19,7 +19,7 @@
 //! burn fraction for explosives ([`super::burn`]). EoS errors propagate; a non-finite state is
 //! [`Error::ParticleLost`].
 
-use super::burn::burn_fraction;
+use super::burn::burn_fraction_jwl;
 use super::geometry::{r_eff, ring};
 use super::neighbours::{Neighbours, GHOST};
 use super::viscosity::monaghan;
@@ -162,7 +162,7 @@ pub fn pack_one<const D: usize>(
     } else {
         let (p, c) = mat.pressure_sound_speed(rho, e)?;
         if let Material::Jwl(j) = mat {
-            (p * burn_fraction(t, parts.t_light[i], j.params().d_cj, params.burn_width), c)
+            (p * burn_fraction_jwl(j, t, parts.t_light[i], rho, params.burn_width), c)
         } else {
             (p, c)
         }
