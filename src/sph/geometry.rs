@@ -12,9 +12,10 @@
 //!   "pressure" Q = 2π r p where Cartesian SPH uses p, so that Σ_j m_j (Q_i + Q_j)/(η_i η_j) ∇W ≈
 //!   ∇p/ρ + p/(ρ r) ê_r;
 //! * the hoop terms restore the cylindrical divergence and the pressure balance:
-//!   dρ/dt gets −ρ v_r/r, dv_r/dt gets +p/(ρ r) = 2π p/η, de/dt gets −p v_r/(ρ r). They cancel in
-//!   the total energy, and the pair terms stay antisymmetric, so mass, axial momentum and energy are
-//!   conserved (to round-off) except for the axis forces;
+//!   dρ/dt gets −ρ v_r/r and dv_r/dt gets +p/(ρ r) = 2π p/η; the energy follows
+//!   de/dt = (p/ρ²) dρ/dt + viscous heating (which contains the hoop work −p v_r/(ρ r)). Mass is
+//!   exact; axial momentum and energy are conserved to truncation error (the axis images, below,
+//!   and the energy form break exact pairwise balance);
 //! * the axis r = 0 is a symmetry line: each particle within reach of it sees the mirror image of its
 //!   neighbours (and of itself) at (−r, z) with v_r → −v_r and Q → −Q ([`super::GHOST`] entries in
 //!   the neighbour lists), which keeps the kernel sums complete and makes ∇Q exact for Q ∝ r.

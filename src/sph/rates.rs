@@ -8,12 +8,14 @@
 //! * momentum (seed eq. 2, σ = −p I): dv_i/dt = −Σ_j [(q_i + q_j)V_j/ρ*_i + m_j Π_ij] ∇_iW_ij + g
 //!   [+ 2π p_i/η_i ê_r];
 //! * energy (seed eq. 3): de_i/dt = ½ Σ_j [(q_i + q_j)V_j/ρ*_i] v_ij·∇_iW_ij
-//!   + ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij [− p_i v_r,i/(ρ_i r_i)],
+//!   + ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij; in the axisymmetric mode instead
+//!   de_i/dt = (p_i/ρ_i²) dρ_i/dt + ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij (the hoop work is inside dρ/dt),
 //!
 //! where W is evaluated with h̄_ij = (h_i + h_j)/2, the bracketed terms are the axisymmetric hoop
 //! terms, and ṽ is the velocity used for viscosity (the dummy velocity for walls, Adami et al. 2012
 //! eq. 23). Since m_i (q_i + q_j)V_j/ρ*_i = m_i m_j (q_i + q_j)/(ρ*_i ρ*_j), the pair forces are
-//! antisymmetric: momentum (axial momentum in the axisymmetric mode) and total energy are conserved.
+//! antisymmetric: momentum and total energy are conserved to round-off in Cartesian runs (in the
+//! axisymmetric mode to truncation error, see [`super::geometry`]).
 //!
 //! Pressure comes from each particle's own equation of state (`materials[mat[i]]`), scaled by the
 //! burn fraction for explosives ([`super::burn`]). EoS errors propagate; a non-finite state is
@@ -129,11 +131,13 @@ pub struct Rate<const D: usize> {
     pub de: f64,
     /// max_j |μ_ij| over approaching pairs [m/s] (viscous time-step limit).
     pub mu_max: f64,
+    /// Viscous heating ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij [J/(kg s)] (included in `de`).
+    pub heat: f64,
 }
 
 impl<const D: usize> Default for Rate<D> {
     fn default() -> Self {
-        Rate { drho: 0.0, dv: [0.0; D], de: 0.0, mu_max: 0.0 }
+        Rate { drho: 0.0, dv: [0.0; D], de: 0.0, mu_max: 0.0, heat: 0.0 }
     }
 }
 
@@ -218,6 +222,7 @@ pub fn pair_one_sided<K: Kernel, const D: usize>(
     }
     acc.drho += pj.vol * vdx * f;
     acc.de += 0.5 * f * (pres * vdx + visc * vvdx);
+    acc.heat += 0.5 * f * visc * vvdx;
     let amu = -mu;
     if amu > acc.mu_max {
         acc.mu_max = amu;
@@ -280,6 +285,8 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
     acc_j.drho += pi.vol * vdx * f;
     acc_i.de += 0.5 * f * (pres_i * vdx + visc_i * vvdx);
     acc_j.de += 0.5 * f * (pres_j * vdx + visc_j * vvdx);
+    acc_i.heat += 0.5 * f * visc_i * vvdx;
+    acc_j.heat += 0.5 * f * visc_j * vvdx;
     let amu = -mu;
     if amu > acc_i.mu_max {
         acc_i.mu_max = amu;
@@ -326,7 +333,10 @@ pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         acc.drho -= pi.rho * vr / re;
         let hoop = pi.p / (pi.rho * re); // 2π p/η
         acc.dv[0] += hoop;
-        acc.de -= hoop * vr;
+        // Energy in the thermodynamically consistent form de/dt = (p/ρ²) dρ/dt + viscous heating:
+        // the pair form of seed eq. (3) weights neighbours by r_j/r_i near the axis, which drives
+        // the internal energy of axis particles negative in strong shocks.
+        acc.de = pi.p / (pi.rho * pi.rho) * acc.drho + acc.heat;
     }
     acc
 }
