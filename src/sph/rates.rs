@@ -28,7 +28,7 @@ use super::viscosity::monaghan;
 use super::{Particles, SphParams, WALL};
 use crate::eos::{Eos, Material};
 use crate::error::{Error, Result};
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, SUPPORT};
 
 /// The per-particle data the pair loop reads, packed together (one or two cache lines per
 /// neighbour). Built by [`pack`].
@@ -192,11 +192,12 @@ pub fn pair_one_sided<K: Kernel, const D: usize>(
         r2 += dx[a] * dx[a];
     }
     let hbar = 0.5 * (pi.h + pj.h);
+    let rmax = SUPPORT * hbar;
+    if r2 >= rmax * rmax || r2 == 0.0 {
+        return; // skin entries and coincident points: no contribution
+    }
     let r = crate::math::sqrt(r2);
     let (_, dw) = k.w_dw::<D>(r, hbar);
-    if dw == 0.0 || r == 0.0 {
-        return;
-    }
     let f = dw / r; // ∇_i W = f · dx
     let mut vdx = 0.0; // v_ij · x_ij
     let mut vvdx = 0.0; // ṽ_ij · x_ij
@@ -247,11 +248,12 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
         r2 += dx[a] * dx[a];
     }
     let hbar = 0.5 * (pi.h + pj.h);
-    let r = crate::math::sqrt(r2);
-    let (_, dw) = k.w_dw::<D>(r, hbar);
-    if dw == 0.0 || r == 0.0 {
+    let rmax = SUPPORT * hbar;
+    if r2 >= rmax * rmax || r2 == 0.0 {
         return;
     }
+    let r = crate::math::sqrt(r2);
+    let (_, dw) = k.w_dw::<D>(r, hbar);
     let f = dw / r;
     let mut vdx = 0.0;
     let mut vvdx = 0.0;

@@ -1,0 +1,122 @@
+//! SPH throughput benchmark: one full rate evaluation (EoS, continuity, momentum and energy with
+//! Monaghan viscosity) and one neighbour rebuild for N ≈ 10⁵ particles on 2-D and 3-D lattices,
+//! single-threaded and with all cores. Prints particle–neighbour interactions per second
+//! (N × mean neighbours per particle, self included, per second of one rate evaluation, the way
+//! PySPH counts them) and bytes per particle, and writes `output/bench/sph.json`.
+//!
+//! Run: `cargo run --release --example sph_bench`.
+//! References on the 2-core development machine (issue 3): PySPH 1.0b2 ≈ 1.4e7/s (3-D, 2 OpenMP
+//! threads), DualSPHysics 5.4 CPU ≈ 3.0e7/s (float32); goal ≥ 1e8/s in f64 with 2 threads.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+use undex::driver::sph_par::SphSystem;
+use undex::eos::{Material, MieGruneisen};
+use undex::sph::{Geometry, SphParams};
+
+struct Rec {
+    dim: usize,
+    n: usize,
+    threads: usize,
+    neighbours_mean: f64,
+    rates_s: f64,
+    rebuild_s: f64,
+    interactions_per_s: f64,
+    bytes_per_particle: f64,
+}
+
+fn lattice<const D: usize>(side: usize) -> SphSystem<D> {
+    let dx = 1e-3;
+    let mut p = SphParams::new(Geometry::Cartesian, [-0.01; 3], [side as f64 * dx + 0.01; 3]);
+    p.alpha = 1.0;
+    p.beta = 10.0;
+    let mut sys = SphSystem::<D>::new(p, vec![Material::MieGruneisen(MieGruneisen::water())]);
+    let total = side.pow(D as u32);
+    let mut s = 12345u64;
+    for l in 0..total {
+        let mut x = [0.0; D];
+        let mut v = [0.0; D];
+        let mut r = l;
+        for k in 0..D {
+            x[k] = ((r % side) as f64 + 0.5) * dx;
+            r /= side;
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            v[k] = ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10.0; // random: half the pairs approach
+        }
+        let m = sys.lattice_mass(&x, 1000.0, dx);
+        sys.add_fluid(x, v, 1001.0, 200.0, m, 1.3 * dx, 0);
+    }
+    sys
+}
+
+fn bench<const D: usize>(side: usize, threads: usize, out: &mut Vec<Rec>) {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let mut sys = lattice::<D>(side);
+    sys.validate().unwrap();
+    pool.install(|| {
+        sys.rebuild().unwrap();
+        sys.evaluate().unwrap();
+        let reps = 5;
+        let t = Instant::now();
+        for _ in 0..reps {
+            sys.rebuild().unwrap();
+        }
+        let rebuild_s = t.elapsed().as_secs_f64() / reps as f64;
+        let t = Instant::now();
+        for _ in 0..reps {
+            sys.evaluate().unwrap();
+        }
+        let rates_s = t.elapsed().as_secs_f64() / reps as f64;
+        let n = sys.len();
+        let mean = sys.neighbour_counts().iter().map(|&c| c as f64).sum::<f64>() / n as f64 + 1.0;
+        let ips = n as f64 * mean / rates_s;
+        println!(
+            "D = {D}, N = {n:6}, threads = {threads}: neighbours/particle (self incl.) {mean:6.1}, rebuild {:7.2} ms, \
+             rates {:7.2} ms, {:.3e} interactions/s, {:.0} bytes/particle",
+            rebuild_s * 1e3,
+            rates_s * 1e3,
+            ips,
+            sys.bytes_per_particle()
+        );
+        out.push(Rec {
+            dim: D,
+            n,
+            threads,
+            neighbours_mean: mean,
+            rates_s,
+            rebuild_s,
+            interactions_per_s: ips,
+            bytes_per_particle: sys.bytes_per_particle(),
+        });
+    });
+}
+
+fn main() {
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut recs = Vec::new();
+    for &th in &[1, cores] {
+        bench::<2>(316, th, &mut recs);
+        bench::<3>(46, th, &mut recs);
+    }
+    let mut js = String::from("[\n");
+    for (k, r) in recs.iter().enumerate() {
+        let _ = write!(
+            js,
+            "  {{\"dim\": {}, \"n\": {}, \"threads\": {}, \"neighbours_mean\": {:.3}, \"rates_s\": {:.6e}, \"rebuild_s\": {:.6e}, \
+             \"interactions_per_s\": {:.6e}, \"bytes_per_particle\": {:.1}}}{}\n",
+            r.dim,
+            r.n,
+            r.threads,
+            r.neighbours_mean,
+            r.rates_s,
+            r.rebuild_s,
+            r.interactions_per_s,
+            r.bytes_per_particle,
+            if k + 1 < recs.len() { "," } else { "" }
+        );
+    }
+    js.push_str("]\n");
+    std::fs::create_dir_all("output/bench").unwrap();
+    std::fs::write("output/bench/sph.json", js).unwrap();
+    println!("wrote output/bench/sph.json");
+}
