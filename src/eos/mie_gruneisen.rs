@@ -19,7 +19,8 @@
 //! **Expansion policy.** Water cannot sustain large tension: the pressure is floored at the
 //! cavitation pressure `p_min` (a parameter; 0 Pa in [`MieGruneisenParams::WATER`]),
 //! a "pressure cut-off" model as in hydrocodes (e.g. AUTODYN's hydrodynamic tensile limit). The sound
-//! speed is that of the unfloored branch, so time steps stay well defined in cavitated regions.
+//! speed keeps the unfloored ∂p/∂ρ but uses the floored pressure in its (p/ρ²) ∂p/∂e term, so time
+//! steps stay well defined (c² > 0) in cavitated regions.
 
 use super::{check_state, sound_speed_from_c2, Eos};
 use crate::error::{finite, positive, Error, Result};
@@ -210,9 +211,12 @@ impl Eos for MieGruneisen {
         let g = p.gamma0 + p.a * mu;
         let pr = pc + g * big_e;
         // ∂p/∂ρ|_e = (dpc/dμ + a E)/ρ0 ; ∂p/∂e|_ρ = g ρ0.
-        let c2 = (dpc + p.a * big_e) / p.rho0 + pr / (rho * rho) * g * p.rho0;
+        let pf = if pr < p.p_min { p.p_min } else { pr };
+        // In cavitated (floored) states the (p/ρ²) ∂p/∂e term uses the floored pressure: with the
+        // unfloored one, c² turns negative in strong tension (spalled water behind a free surface).
+        let c2 = (dpc + p.a * big_e) / p.rho0 + pf / (rho * rho) * g * p.rho0;
         let c = sound_speed_from_c2(c2)?;
-        Ok((if pr < p.p_min { p.p_min } else { pr }, c))
+        Ok((pf, c))
     }
 
     #[inline]
