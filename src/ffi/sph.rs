@@ -91,6 +91,119 @@ pub struct SphWorkspaceLen {
     pub indices: usize,
 }
 
+/// Solver parameters for the C ABI: the fields of `undex::sph::SphParams`, with the enums as codes
+/// (`kernel`: `UndexKernelKind`; `geometry`: `UndexGeometry`; `wall_slip`: `UndexWallSlip`;
+/// `wall_density`: `UndexWallDensity`). Fill it with [`undex_sph_params_default`] and adjust.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphConfig {
+    /// Kernel code (0 cubic spline, 1 Wendland C2).
+    pub kernel: u32,
+    /// Geometry code (0 Cartesian, 1 axisymmetric).
+    pub geometry: u32,
+    /// Monaghan α [-].
+    pub alpha: f64,
+    /// Monaghan β [-].
+    pub beta: f64,
+    /// Viscosity regulariser η / h̄ [-].
+    pub eta: f64,
+    /// Courant number [-].
+    pub cfl: f64,
+    /// Force time-step coefficient [-].
+    pub cfl_force: f64,
+    /// Smoothing-length factor κ (0: fixed h) [-].
+    pub h_factor: f64,
+    /// Neighbour-list skin [-].
+    pub skin: f64,
+    /// Gravity [m/s²].
+    pub gravity: [f64; 3],
+    /// Wall acceleration [m/s²].
+    pub wall_accel: [f64; 3],
+    /// Wall slip code (0 free slip, 1 no slip).
+    pub wall_slip: u32,
+    /// Wall density code (0 seed eq. 9, 1 EoS inverse).
+    pub wall_density: u32,
+    /// Seed eq. (9) parameters [ρ_r kg/m³, B0 Pa, δ -].
+    pub wall_tait: [f64; 3],
+    /// Pressure of a dummy without fluid neighbours [Pa].
+    pub wall_p_default: f64,
+    /// Programmed-burn ramp length [m].
+    pub burn_width: f64,
+    /// Domain lower corner [m].
+    pub lo: [f64; 3],
+    /// Domain upper corner [m].
+    pub hi: [f64; 3],
+}
+
+fn code_err(what: &'static str, v: u32, max: f64) -> Error {
+    Error::OutOfRange { what, value: v as f64, min: 0.0, max }
+}
+
+impl SphConfig {
+    fn from_params(p: &SphParams) -> Self {
+        SphConfig {
+            kernel: p.kernel as u32,
+            geometry: p.geometry as u32,
+            alpha: p.alpha,
+            beta: p.beta,
+            eta: p.eta,
+            cfl: p.cfl,
+            cfl_force: p.cfl_force,
+            h_factor: p.h_factor,
+            skin: p.skin,
+            gravity: p.gravity,
+            wall_accel: p.wall_accel,
+            wall_slip: p.wall_slip as u32,
+            wall_density: p.wall_density as u32,
+            wall_tait: p.wall_tait,
+            wall_p_default: p.wall_p_default,
+            burn_width: p.burn_width,
+            lo: p.lo,
+            hi: p.hi,
+        }
+    }
+
+    fn to_params(&self) -> Result<SphParams> {
+        let kernel = crate::kernel::KernelKind::from_u32(self.kernel).ok_or(code_err("kernel", self.kernel, 1.0))?;
+        let geometry = Geometry::from_u32(self.geometry).ok_or(code_err("geometry", self.geometry, 1.0))?;
+        let wall_slip = match self.wall_slip {
+            0 => crate::sph::WallSlip::FreeSlip,
+            1 => crate::sph::WallSlip::NoSlip,
+            k => return Err(code_err("wall_slip", k, 1.0)),
+        };
+        let wall_density = match self.wall_density {
+            0 => crate::sph::WallDensity::Tait,
+            1 => crate::sph::WallDensity::MaterialInverse,
+            k => return Err(code_err("wall_density", k, 1.0)),
+        };
+        Ok(SphParams {
+            kernel,
+            geometry,
+            alpha: self.alpha,
+            beta: self.beta,
+            eta: self.eta,
+            cfl: self.cfl,
+            cfl_force: self.cfl_force,
+            h_factor: self.h_factor,
+            skin: self.skin,
+            gravity: self.gravity,
+            wall_accel: self.wall_accel,
+            wall_slip,
+            wall_density,
+            wall_tait: self.wall_tait,
+            wall_p_default: self.wall_p_default,
+            burn_width: self.burn_width,
+            lo: self.lo,
+            hi: self.hi,
+        })
+    }
+}
+
+fn config(ptr: *const SphConfig) -> Result<SphParams> {
+    // SAFETY: caller contract (readable SphConfig or NULL).
+    unsafe { in_ref(ptr, "params") }?.to_params()
+}
+
 fn material(m: &SphMaterial) -> Result<Material> {
     Ok(match m.kind {
         0 => Material::Jwl(Jwl::new(m.jwl)?),
@@ -177,7 +290,7 @@ static INF: [f64; 0] = [];
 /// # Safety
 /// `lo` and `hi` point to 3 doubles; `out` is writable.
 #[no_mangle]
-pub unsafe extern "C" fn undex_sph_params_default(geometry: u32, lo: *const f64, hi: *const f64, out: *mut SphParams) -> Status {
+pub unsafe extern "C" fn undex_sph_params_default(geometry: u32, lo: *const f64, hi: *const f64, out: *mut SphConfig) -> Status {
     guard(|| {
         let g = Geometry::from_u32(geometry).ok_or(Error::OutOfRange {
             what: "geometry",
@@ -187,7 +300,7 @@ pub unsafe extern "C" fn undex_sph_params_default(geometry: u32, lo: *const f64,
         })?;
         // SAFETY: caller contract.
         let (lo, hi, out) = unsafe { (slice_ref(lo, 3, "lo")?, slice_ref(hi, 3, "hi")?, out_mut(out, "out")?) };
-        *out = SphParams::new(g, [lo[0], lo[1], lo[2]], [hi[0], hi[1], hi[2]]);
+        *out = SphConfig::from_params(&SphParams::new(g, [lo[0], lo[1], lo[2]], [hi[0], hi[1], hi[2]]));
         Ok(())
     })
 }
@@ -199,7 +312,7 @@ pub unsafe extern "C" fn undex_sph_params_default(geometry: u32, lo: *const f64,
 /// `params` readable, `h` has `n` doubles, `cells` writable.
 #[no_mangle]
 pub unsafe extern "C" fn undex_sph_cells_needed(
-    params: *const SphParams,
+    params: *const SphConfig,
     dim: u32,
     n: usize,
     h: *const f64,
@@ -207,7 +320,8 @@ pub unsafe extern "C" fn undex_sph_cells_needed(
 ) -> Status {
     guard(|| {
         // SAFETY: caller contract.
-        let (params, h, cells) = unsafe { (in_ref(params, "params")?, slice_ref(h, n, "h")?, out_mut(cells, "cells")?) };
+        let params = &config(params)?;
+        let (h, cells) = unsafe { (slice_ref(h, n, "h")?, out_mut(cells, "cells")?) };
         *cells = match dim {
             1 => grid_for::<1>(params, h, usize::MAX)?.len(),
             2 => grid_for::<2>(params, h, usize::MAX)?.len(),
@@ -247,7 +361,7 @@ pub unsafe extern "C" fn undex_sph_workspace_len(dim: u32, n: usize, cap: usize,
 /// All pointers point to arrays of the stated lengths.
 #[no_mangle]
 pub unsafe extern "C" fn undex_sph_neighbours(
-    params: *const SphParams,
+    params: *const SphConfig,
     dim: u32,
     n: usize,
     x: *const f64,
@@ -284,7 +398,8 @@ pub unsafe extern "C" fn undex_sph_neighbours(
     }
     guard(|| {
         // SAFETY: caller contract for every view below.
-        let (params, h, kind) = unsafe { (in_ref(params, "params")?, slice_ref(h, n, "h")?, slice_ref(kind, n, "kind")?) };
+        let params = &config(params)?;
+        let (h, kind) = unsafe { (slice_ref(h, n, "h")?, slice_ref(kind, n, "kind")?) };
         if liwork < cells + 1 + n {
             return Err(Error::WorkspaceTooSmall { needed: cells + 1 + n, got: liwork });
         }
@@ -366,7 +481,7 @@ fn workspace<'a, const D: usize>(
 /// All pointers point to arrays of the documented lengths.
 #[no_mangle]
 pub unsafe extern "C" fn undex_sph_step(
-    params: *const SphParams,
+    params: *const SphConfig,
     mats: *const SphMaterial,
     n_mats: usize,
     dim: u32,
@@ -405,7 +520,8 @@ pub unsafe extern "C" fn undex_sph_step(
         let mut mb = [Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 1.4 })?); MAX_MATERIALS];
         let k = materials(mats, n_mats, &mut mb)?;
         // SAFETY: caller contract for every view below.
-        let (params, p, info) = unsafe { (in_ref(params, "params")?, in_ref(parts, "parts")?, out_mut(info, "info")?) };
+        let params = &config(params)?;
+        let (p, info) = unsafe { (in_ref(parts, "parts")?, out_mut(info, "info")?) };
         let (dw, iw) = unsafe { (slice_mut(dwork, ldwork, "dwork")?, slice_mut(iwork, liwork, "iwork")?) };
         crate::error::finite(t, "time")?;
         *info = unsafe {
@@ -435,7 +551,7 @@ fn check_t_light<const D: usize>(parts: &Particles<'_, D>) -> Result<()> {
 /// All pointers point to arrays of the documented lengths.
 #[no_mangle]
 pub unsafe extern "C" fn undex_sph_evaluate(
-    params: *const SphParams,
+    params: *const SphConfig,
     mats: *const SphMaterial,
     n_mats: usize,
     dim: u32,
@@ -488,7 +604,8 @@ pub unsafe extern "C" fn undex_sph_evaluate(
         let mut mb = [Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 1.4 })?); MAX_MATERIALS];
         let k = materials(mats, n_mats, &mut mb)?;
         // SAFETY: caller contract for every view below.
-        let (params, p) = unsafe { (in_ref(params, "params")?, in_ref(parts, "parts")?) };
+        let params = &config(params)?;
+        let p = unsafe { in_ref(parts, "parts")? };
         let (dw, iw) = unsafe { (slice_mut(dwork, ldwork, "dwork")?, slice_mut(iwork, liwork, "iwork")?) };
         unsafe {
             match dim {
@@ -499,4 +616,19 @@ pub unsafe extern "C" fn undex_sph_evaluate(
             }
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exported_struct_sizes_match_the_c_static_asserts() {
+        // ffi-tests/test_sph.c asserts the same numbers on the C side.
+        assert_eq!(core::mem::size_of::<SphConfig>(), 208);
+        assert_eq!(core::mem::size_of::<SphMaterial>(), 184);
+        assert_eq!(core::mem::size_of::<SphParticles>(), 13 * core::mem::size_of::<usize>());
+        assert_eq!(core::mem::size_of::<SphWorkspaceLen>(), 2 * core::mem::size_of::<usize>());
+        assert_eq!(core::mem::size_of::<SphStepInfo>(), 24);
+    }
 }

@@ -72,9 +72,9 @@ pub enum WallDensity {
     MaterialInverse = 1,
 }
 
-/// Parameters of the SPH solver (plain scalars, `#[repr(C)]` for the C ABI). Vectors are stored with
-/// three components; only the first `D` are used.
-#[repr(C)]
+/// Parameters of the SPH solver (plain scalars; the C ABI passes the same fields as
+/// `ffi::sph::SphConfig` with numeric codes for the enums). Vectors are stored with three
+/// components; only the first `D` are used.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SphParams {
     /// Smoothing kernel.

@@ -1,0 +1,222 @@
+/*
+ * C tests of the SPH ABI: a 1-D Sod shock tube run entirely from C arrays (the post-shock state is
+ * checked against the exact Riemann solution, physics.md §5: p* = 0.30313, ρ*_R = 0.26557), the
+ * neighbour lists of a lattice against a brute-force count, overflow and bad-input statuses.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+
+/* Layout of the exported structs (also asserted on the Rust side in src/ffi/sph.rs). */
+_Static_assert(sizeof(UndexSphConfig) == 208, "UndexSphConfig layout");
+_Static_assert(sizeof(UndexSphMaterial) == 184, "UndexSphMaterial layout");
+_Static_assert(sizeof(UndexSphParticles) == 13 * sizeof(void *), "UndexSphParticles layout");
+_Static_assert(sizeof(UndexSphWorkspaceLen) == 2 * sizeof(size_t), "UndexSphWorkspaceLen layout");
+_Static_assert(sizeof(UndexSphStepInfo) == 24, "UndexSphStepInfo layout");
+
+enum { GEOMETRY_CARTESIAN = 0, MATERIAL_IDEAL_GAS = 3, KIND_FLUID = 0 };
+
+typedef struct {
+    size_t n;
+    double *x, *v, *rho, *e, *h, *p, *c, *m, *t_light;
+    uint32_t *mat, *kind;
+} Arrays;
+
+static Arrays alloc_arrays(size_t n) {
+    Arrays a;
+    a.n = n;
+    a.x = calloc(n, sizeof(double));
+    a.v = calloc(n, sizeof(double));
+    a.rho = calloc(n, sizeof(double));
+    a.e = calloc(n, sizeof(double));
+    a.h = calloc(n, sizeof(double));
+    a.p = calloc(n, sizeof(double));
+    a.c = calloc(n, sizeof(double));
+    a.m = calloc(n, sizeof(double));
+    a.t_light = calloc(n, sizeof(double));
+    a.mat = calloc(n, sizeof(uint32_t));
+    a.kind = calloc(n, sizeof(uint32_t));
+    for (size_t i = 0; i < n; i++) a.t_light[i] = INFINITY;
+    return a;
+}
+
+static void free_arrays(Arrays *a) {
+    free(a->x), free(a->v), free(a->rho), free(a->e), free(a->h), free(a->p), free(a->c), free(a->m);
+    free(a->t_light), free(a->mat), free(a->kind);
+}
+
+static UndexSphParticles view(Arrays *a) {
+    UndexSphParticles p = {a->n, a->x, a->v, a->rho, a->e, a->h, a->p, a->c, a->m, a->mat, a->kind, a->t_light, NULL};
+    return p;
+}
+
+static UndexSphMaterial ideal_gas(double gamma) {
+    UndexSphMaterial m;
+    memset(&m, 0, sizeof m);
+    m.kind = MATERIAL_IDEAL_GAS;
+    m.ideal_gas.gamma = gamma;
+    return m;
+}
+
+/* Sod: 200 particles per unit length on the left (ρ = 1, p = 1), equal masses, 8x spacing on the
+ * right (ρ = 0.125, p = 0.1), free ends far away; run to t = 0.2 with undex_sph_step. */
+static void test_sod_from_c(void) {
+    const size_t nl = 200, nr = 25, n = nl + nr;
+    const double dx = 1.0 / (double)nl;
+    Arrays a = alloc_arrays(n);
+    for (size_t i = 0; i < n; i++) {
+        int left = i < nl;
+        a.x[i] = left ? -1.0 + ((double)i + 0.5) * dx : ((double)(i - nl) + 0.5) * 8.0 * dx;
+        a.rho[i] = left ? 1.0 : 0.125;
+        a.e[i] = (left ? 1.0 : 0.1) / (0.4 * a.rho[i]);
+        a.m[i] = dx;
+        a.h[i] = 1.3 * (left ? dx : 8.0 * dx);
+        a.kind[i] = KIND_FLUID;
+    }
+    const double lo[3] = {-1.5, 0, 0}, hi[3] = {1.5, 0, 0};
+    UndexSphConfig cfg;
+    CHECK_OK(undex_sph_params_default(GEOMETRY_CARTESIAN, lo, hi, &cfg));
+    cfg.alpha = 1.0;
+    cfg.beta = 2.0;
+    cfg.cfl = 0.3;
+    UndexSphMaterial gas = ideal_gas(1.4);
+    size_t cells = 0, cap = 16;
+    CHECK_OK(undex_sph_cells_needed(&cfg, 1, n, a.h, &cells));
+    cells *= 4; /* room for the smoothing lengths to change */
+    UndexSphWorkspaceLen wl;
+    CHECK_OK(undex_sph_workspace_len(1, n, cap, cells, &wl));
+    double *dw = calloc(wl.doubles, sizeof(double));
+    uint32_t *iw = calloc(wl.indices, sizeof(uint32_t));
+    UndexSphParticles pv = view(&a);
+    double t = 0.0;
+    int steps = 0;
+    UndexStatus st = UNDEX_STATUS_OK;
+    while (t < 0.2 - 1e-12 && st == UNDEX_STATUS_OK) {
+        UndexSphStepInfo info;
+        st = undex_sph_step(&cfg, &gas, 1, 1, &pv, t, 0.2 - t, cap, cells, dw, wl.doubles, iw, wl.indices, &info);
+        t += info.dt;
+        steps++;
+    }
+    CHECK(st == UNDEX_STATUS_OK);
+    /* Post-shock plateau between the contact (u* t = 0.1855) and the shock (0.3504). */
+    double rho_sum = 0, p_sum = 0;
+    int cnt = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (a.x[i] > 0.23 && a.x[i] < 0.32) {
+            rho_sum += a.rho[i];
+            p_sum += 0.4 * a.rho[i] * a.e[i];
+            cnt++;
+        }
+    }
+    CHECK(cnt > 0);
+    printf("  Sod from C: %d steps, %d plateau particles, rho = %.4f (exact 0.26557), p = %.4f (exact 0.30313)\n",
+           steps, cnt, rho_sum / cnt, p_sum / cnt);
+    CHECK_CLOSE(rho_sum / cnt, 0.26557, 0.05);
+    CHECK_CLOSE(p_sum / cnt, 0.30313, 0.05);
+    /* Momentum: zero to round-off. */
+    double pm = 0, pabs = 0;
+    for (size_t i = 0; i < n; i++) pm += a.m[i] * a.v[i], pabs += a.m[i] * fabs(a.v[i]);
+    CHECK(fabs(pm) < 1e-12 * pabs);
+    free(dw), free(iw);
+    free_arrays(&a);
+}
+
+/* 2-D lattice: neighbour counts against a brute-force count; capacity overflow status. */
+static void test_neighbours_and_overflow(void) {
+    const size_t side = 20, n = side * side;
+    double *x = malloc(2 * n * sizeof(double)), *h = malloc(n * sizeof(double));
+    uint32_t *kind = calloc(n, sizeof(uint32_t));
+    const double dx = 0.05;
+    for (size_t i = 0; i < n; i++) {
+        x[2 * i] = ((double)(i % side) + 0.5) * dx;
+        x[2 * i + 1] = ((double)(i / side) + 0.5) * dx;
+        h[i] = 1.3 * dx;
+    }
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 0};
+    UndexSphConfig cfg;
+    CHECK_OK(undex_sph_params_default(GEOMETRY_CARTESIAN, lo, hi, &cfg));
+    size_t cells = 0;
+    CHECK_OK(undex_sph_cells_needed(&cfg, 2, n, h, &cells));
+    const size_t cap = 64;
+    uint32_t *nbr = malloc(n * cap * sizeof(uint32_t)), *count = malloc(n * sizeof(uint32_t));
+    uint32_t *iw = malloc((cells + 1 + n) * sizeof(uint32_t));
+    double *dw = malloc(cells * sizeof(double));
+    CHECK_OK(undex_sph_neighbours(&cfg, 2, n, x, h, kind, cap, nbr, count, cells, iw, cells + 1 + n, dw, cells));
+    const double reach = (1.0 + cfg.skin) * 2.0 * 1.3 * dx; /* (1 + skin)(h_i + h_j) */
+    int mismatches = 0;
+    for (size_t i = 0; i < n; i++) {
+        uint32_t bf = 0;
+        for (size_t j = 0; j < n; j++) {
+            double dxx = x[2 * i] - x[2 * j], dyy = x[2 * i + 1] - x[2 * j + 1];
+            if (j != i && dxx * dxx + dyy * dyy < reach * reach) bf++;
+        }
+        if (bf != count[i]) mismatches++;
+    }
+    CHECK_MSG(mismatches == 0, "%d particles with a neighbour count different from brute force", mismatches);
+    /* Capacity too small: overflow status. */
+    CHECK_STATUS(undex_sph_neighbours(&cfg, 2, n, x, h, kind, 4, nbr, count, cells, iw, cells + 1 + n, dw, cells),
+                 UNDEX_STATUS_NEIGHBOUR_OVERFLOW);
+    /* Cell buffers too short: workspace status. */
+    CHECK_STATUS(undex_sph_neighbours(&cfg, 2, n, x, h, kind, cap, nbr, count, cells, iw, cells, dw, cells),
+                 UNDEX_STATUS_WORKSPACE_TOO_SMALL);
+    /* Bad input. */
+    CHECK_STATUS(undex_sph_neighbours(&cfg, 4, n, x, h, kind, cap, nbr, count, cells, iw, cells + 1 + n, dw, cells),
+                 UNDEX_STATUS_OUT_OF_RANGE);
+    CHECK_STATUS(undex_sph_neighbours(&cfg, 2, n, NULL, h, kind, cap, nbr, count, cells, iw, cells + 1 + n, dw, cells),
+                 UNDEX_STATUS_NULL_POINTER);
+    CHECK_STATUS(undex_sph_neighbours(NULL, 2, n, x, h, kind, cap, nbr, count, cells, iw, cells + 1 + n, dw, cells),
+                 UNDEX_STATUS_NULL_POINTER);
+    x[7] = NAN;
+    CHECK_STATUS(undex_sph_neighbours(&cfg, 2, n, x, h, kind, cap, nbr, count, cells, iw, cells + 1 + n, dw, cells),
+                 UNDEX_STATUS_PARTICLE_LOST);
+    free(x), free(h), free(kind), free(nbr), free(count), free(iw), free(dw);
+}
+
+static void test_bad_step_inputs(void) {
+    Arrays a = alloc_arrays(10);
+    for (size_t i = 0; i < 10; i++) a.x[i] = 0.1 * (double)i, a.rho[i] = 1, a.e[i] = 1, a.m[i] = 0.1, a.h[i] = 0.13;
+    const double lo[3] = {-1, 0, 0}, hi[3] = {2, 0, 0};
+    UndexSphConfig cfg;
+    CHECK_OK(undex_sph_params_default(GEOMETRY_CARTESIAN, lo, hi, &cfg));
+    UndexSphMaterial gas = ideal_gas(1.4);
+    size_t cells = 64, cap = 16;
+    UndexSphWorkspaceLen wl;
+    CHECK_OK(undex_sph_workspace_len(1, 10, cap, cells, &wl));
+    double *dw = calloc(wl.doubles, sizeof(double));
+    uint32_t *iw = calloc(wl.indices, sizeof(uint32_t));
+    UndexSphParticles pv = view(&a);
+    UndexSphStepInfo info;
+    CHECK_OK(undex_sph_step(&cfg, &gas, 1, 1, &pv, 0.0, 1e-3, cap, cells, dw, wl.doubles, iw, wl.indices, &info));
+    CHECK(info.dt > 0.0 && info.dt <= 1e-3);
+    /* Workspace too small. */
+    CHECK_STATUS(undex_sph_step(&cfg, &gas, 1, 1, &pv, 0.0, 1e-3, cap, cells, dw, wl.doubles - 1, iw, wl.indices, &info),
+                 UNDEX_STATUS_WORKSPACE_TOO_SMALL);
+    /* Material id out of range; bad material parameters; bad geometry code. */
+    a.mat[3] = 5;
+    CHECK_STATUS(undex_sph_step(&cfg, &gas, 1, 1, &pv, 0.0, 1e-3, cap, cells, dw, wl.doubles, iw, wl.indices, &info),
+                 UNDEX_STATUS_OUT_OF_RANGE);
+    a.mat[3] = 0;
+    UndexSphMaterial bad = ideal_gas(0.9);
+    CHECK_STATUS(undex_sph_step(&cfg, &bad, 1, 1, &pv, 0.0, 1e-3, cap, cells, dw, wl.doubles, iw, wl.indices, &info),
+                 UNDEX_STATUS_INVALID_PARAMETER);
+    UndexSphConfig badcfg = cfg;
+    badcfg.geometry = 7;
+    CHECK_STATUS(undex_sph_step(&badcfg, &gas, 1, 1, &pv, 0.0, 1e-3, cap, cells, dw, wl.doubles, iw, wl.indices, &info),
+                 UNDEX_STATUS_OUT_OF_RANGE);
+    /* A NaN velocity: the particle is reported lost, not propagated. */
+    a.v[4] = NAN;
+    CHECK_STATUS(undex_sph_step(&cfg, &gas, 1, 1, &pv, 0.0, 1e-3, cap, cells, dw, wl.doubles, iw, wl.indices, &info),
+                 UNDEX_STATUS_PARTICLE_LOST);
+    free(dw), free(iw);
+    free_arrays(&a);
+}
+
+int main(void) {
+    RUN(test_sod_from_c);
+    RUN(test_neighbours_and_overflow);
+    RUN(test_bad_step_inputs);
+    return check_summary("test_sph");
+}
