@@ -46,7 +46,11 @@ fn main() {
             if r >= r_out {
                 continue;
             }
-            let (rho, e, mat) = if r < rc { (rho_e, jwl.params().e0, 0) } else { (1000.0, e_water, 1) };
+            let (rho, e, mat) = if r < rc {
+                (rho_e, jwl.params().e0, 0)
+            } else {
+                (1000.0, e_water, 1)
+            };
             let m = sys.lattice_mass(&x, rho, dx);
             if mat == 0 {
                 w_charge += m;
@@ -71,7 +75,9 @@ fn main() {
     let mut steps = 0;
     let mut next_report = 0.0;
     while sys.t < t_end {
-        let info = sys.step(t_end - sys.t + 1e-12).unwrap_or_else(|e| panic!("step {steps} at t = {:.4e} s: {e}", sys.t));
+        let info = sys
+            .step(t_end - sys.t + 1e-12)
+            .unwrap_or_else(|e| panic!("step {steps} at t = {:.4e} s: {e}", sys.t));
         steps += 1;
         if sys.t >= next_report {
             println!(
@@ -90,7 +96,10 @@ fn main() {
     let mut r_over = Vec::new();
     let mut p_sph = Vec::new();
     let mut p_cole = Vec::new();
-    println!("{:>8} {:>10} {:>12} {:>12} {:>8}", "R/Rc", "R [m]", "SPH [MPa]", "Cole [MPa]", "diff");
+    println!(
+        "{:>8} {:>10} {:>12} {:>12} {:>8}",
+        "R/Rc", "R [m]", "SPH [MPa]", "Cole [MPa]", "diff"
+    );
     for (k, (pk, tk)) in ks.iter().zip(&peaks) {
         let r = k * rc;
         let cole = 52.4 * (w_charge.cbrt() / r).powf(1.13);

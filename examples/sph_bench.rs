@@ -100,10 +100,10 @@ fn main() {
     }
     let mut js = String::from("[\n");
     for (k, r) in recs.iter().enumerate() {
-        let _ = write!(
+        let _ = writeln!(
             js,
             "  {{\"dim\": {}, \"n\": {}, \"threads\": {}, \"neighbours_mean\": {:.3}, \"rates_s\": {:.6e}, \"rebuild_s\": {:.6e}, \
-             \"interactions_per_s\": {:.6e}, \"bytes_per_particle\": {:.1}}}{}\n",
+             \"interactions_per_s\": {:.6e}, \"bytes_per_particle\": {:.1}}}{}",
             r.dim,
             r.n,
             r.threads,

@@ -37,7 +37,11 @@ fn params(geo: Geometry) -> SphParams {
 
 fn add<const D: usize>(sys: &mut SphSystem<D>, x: [f64; D], r: f64) {
     let water_e = P_AMB / (0.5 * 1000.0); // E = p_amb/γ0 per unit volume (physics.md §2)
-    let (rho, e, mat) = if r < RC { (1630.0, 4.29e6, 0) } else { (1000.0, water_e, 1) };
+    let (rho, e, mat) = if r < RC {
+        (1630.0, 4.29e6, 0)
+    } else {
+        (1000.0, water_e, 1)
+    };
     let m = sys.lattice_mass(&x, rho, DX);
     sys.add_fluid(x, [0.0; D], rho, e, m, 1.2 * DX, mat);
 }

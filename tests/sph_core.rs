@@ -1,6 +1,8 @@
 //! Neighbour search against brute force, pair symmetry and kernel signs, conservation to
 //! round-off, wall action–reaction, and bit-identical results across thread counts.
 
+#![allow(clippy::needless_range_loop)]
+
 use undex::driver::sph_par::{Rayon, SphSystem};
 use undex::eos::{IdealGas, IdealGasParams, Material};
 use undex::kernel::CubicSpline;
@@ -34,8 +36,16 @@ fn check_lists<const D: usize>(x: &[[f64; D]], h: &[f64], kind: &[u32], geo: Geo
     let (mut start, mut hmax, mut sorted) = (vec![0u32; nc + 1], vec![0.0; nc], vec![0u32; n]);
     let cap = 400;
     let (mut idx, mut count) = (vec![0u32; n * cap], vec![0u32; n]);
-    let mut cells = Cells { start: &mut start, hmax: &mut hmax, sorted: &mut sorted };
-    let mut lists = NeighbourLists { idx: &mut idx, count: &mut count, cap };
+    let mut cells = Cells {
+        start: &mut start,
+        hmax: &mut hmax,
+        sorted: &mut sorted,
+    };
+    let mut lists = NeighbourLists {
+        idx: &mut idx,
+        count: &mut count,
+        cap,
+    };
     build(&Serial, &grid, x, h, kind, p.skin, axi, &mut cells, &mut lists).unwrap();
     let mut bf = vec![0u32; n];
     let mut total = 0;
@@ -56,8 +66,16 @@ fn check_lists<const D: usize>(x: &[[f64; D]], h: &[f64], kind: &[u32], geo: Geo
     let small = maxc - 1;
     let mut idx2 = vec![0u32; n * small];
     let mut count2 = vec![0u32; n];
-    let mut l2 = NeighbourLists { idx: &mut idx2, count: &mut count2, cap: small };
-    let mut cells = Cells { start: &mut start, hmax: &mut hmax, sorted: &mut sorted };
+    let mut l2 = NeighbourLists {
+        idx: &mut idx2,
+        count: &mut count2,
+        cap: small,
+    };
+    let mut cells = Cells {
+        start: &mut start,
+        hmax: &mut hmax,
+        sorted: &mut sorted,
+    };
     match build(&Serial, &grid, x, h, kind, p.skin, axi, &mut cells, &mut l2) {
         Err(Error::NeighbourOverflow { needed, capacity, .. }) => {
             assert_eq!(capacity, small);
@@ -105,9 +123,17 @@ fn neighbour_lists_match_brute_force_random_and_lattice() {
     }
     let hl = vec![1.3 / m as f64; xl.len()];
     check_lists(&xl, &hl, &vec![FLUID; xl.len()], Geometry::Cartesian, "3-D lattice");
-    let xl2: Vec<[f64; 2]> = (0..900).map(|i| [((i % 30) as f64 + 0.5) / 30.0, ((i / 30) as f64 + 0.5) / 30.0]).collect();
+    let xl2: Vec<[f64; 2]> = (0..900)
+        .map(|i| [((i % 30) as f64 + 0.5) / 30.0, ((i / 30) as f64 + 0.5) / 30.0])
+        .collect();
     let hl2 = vec![1.3 / 30.0; 900];
-    check_lists(&xl2, &hl2, &vec![FLUID; 900], Geometry::Axisymmetric, "2-D lattice, axisymmetric");
+    check_lists(
+        &xl2,
+        &hl2,
+        &vec![FLUID; 900],
+        Geometry::Axisymmetric,
+        "2-D lattice, axisymmetric",
+    );
 }
 
 #[test]
@@ -121,12 +147,20 @@ fn heapless_lists_equal_flat_lists() {
     let grid = grid_for::<2>(&p, &h, 10_000).unwrap();
     let nc = grid.len();
     let (mut start, mut hmax, mut sorted) = (vec![0u32; nc + 1], vec![0.0; nc], vec![0u32; n]);
-    let mut cells = Cells { start: &mut start, hmax: &mut hmax, sorted: &mut sorted };
+    let mut cells = Cells {
+        start: &mut start,
+        hmax: &mut hmax,
+        sorted: &mut sorted,
+    };
     let mut hl: Vec<heapless::Vec<u32, 64>> = vec![heapless::Vec::new(); n];
     build_heapless(&Serial, &grid, &x, &h, &kind, p.skin, false, &mut cells, &mut hl).unwrap();
     let cap = 64;
     let (mut idx, mut count) = (vec![0u32; n * cap], vec![0u32; n]);
-    let mut lists = NeighbourLists { idx: &mut idx, count: &mut count, cap };
+    let mut lists = NeighbourLists {
+        idx: &mut idx,
+        count: &mut count,
+        cap,
+    };
     build(&Rayon, &grid, &x, &h, &kind, p.skin, false, &mut cells, &mut lists).unwrap();
     for i in 0..n {
         assert_eq!(&hl[i][..], lists.view_of(i));
@@ -137,10 +171,20 @@ fn heapless_lists_equal_flat_lists() {
     assert!(matches!(r, Err(Error::NeighbourOverflow { capacity: 2, .. })), "{r:?}");
     // Cell overflow: binning into a cell buffer shorter than the grid.
     let (mut s2, mut h2, mut o2) = (vec![0u32; 10], vec![0.0; 9], vec![0u32; n]);
-    let mut small = Cells { start: &mut s2, hmax: &mut h2, sorted: &mut o2 };
+    let mut small = Cells {
+        start: &mut s2,
+        hmax: &mut h2,
+        sorted: &mut o2,
+    };
     let r = undex::sph::neighbours::bin(&grid, &x, &h, &mut small);
     println!("cell overflow: {r:?} (grid has {nc} cells)");
-    assert_eq!(r, Err(Error::CellOverflow { needed: nc + 1, capacity: 10 }));
+    assert_eq!(
+        r,
+        Err(Error::CellOverflow {
+            needed: nc + 1,
+            capacity: 10
+        })
+    );
 }
 
 fn packed<const D: usize>(rng: &mut Rng, x: [f64; D], h: f64) -> Packed<D> {
@@ -149,7 +193,14 @@ fn packed<const D: usize>(rng: &mut Rng, x: [f64; D], h: f64) -> Packed<D> {
     for a in v.iter_mut() {
         *a = rng.next() - 0.5;
     }
-    let mut pk = Packed { x, v, vv: v, h, m: 0.5 + rng.next(), ..Packed::default() };
+    let mut pk = Packed {
+        x,
+        v,
+        vv: v,
+        h,
+        m: 0.5 + rng.next(),
+        ..Packed::default()
+    };
     pk.set_thermo(&p, 1.0 + rng.next(), 1.0 + rng.next(), 1.0 + rng.next(), pk.m);
     pk
 }
@@ -205,7 +256,9 @@ fn symmetric_pair_update_equals_two_one_sided_and_pressure_repels() {
 }
 
 fn gas() -> Vec<Material> {
-    vec![Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap())]
+    vec![Material::IdealGas(
+        IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap(),
+    )]
 }
 
 fn blob<const D: usize>(n_side: usize, seed: u64, geo: Geometry) -> SphSystem<D> {
@@ -241,7 +294,9 @@ fn closed_system_conserves_mass_momentum_energy() {
     fn run<const D: usize>(n_side: usize, steps: usize, geo: Geometry) {
         let mut sys = blob::<D>(n_side, 11, geo);
         let t0 = sys.totals();
-        let pscale: f64 = (0..sys.len()).map(|i| sys.m[i] * sys.v[i].iter().map(|x| x.abs()).sum::<f64>()).sum();
+        let pscale: f64 = (0..sys.len())
+            .map(|i| sys.m[i] * sys.v[i].iter().map(|x| x.abs()).sum::<f64>())
+            .sum();
         for _ in 0..steps {
             sys.step(f64::INFINITY).unwrap();
         }
@@ -284,7 +339,15 @@ fn fluid_wall_forces_balance_and_threads_are_bit_identical() {
     let build = || {
         let mut sys = blob::<2>(24, 5, Geometry::Cartesian);
         sys.params = p;
-        let plane = WallPlane { axis: 1, side: 1.0, position: -0.5, lo: [-0.7, 0.0], hi: [0.7, 0.0], dx: 1.0 / 24.0, layers: 4 };
+        let plane = WallPlane {
+            axis: 1,
+            side: 1.0,
+            position: -0.5,
+            lo: [-0.7, 0.0],
+            hi: [0.7, 0.0],
+            dx: 1.0 / 24.0,
+            layers: 4,
+        };
         sys.add_wall_plane(&plane, 1.0, 1.5, 1.3 / 24.0, 0).unwrap();
         sys
     };

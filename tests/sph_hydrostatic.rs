@@ -12,8 +12,13 @@ fn hydrostatic_tank_with_dummy_walls() {
     let n = 20;
     let dx = h_w / n as f64;
     // Weakly compressible water, c0 = 10 √(gH) (Adami §6 uses the same Mach scaling).
-    let c0 = 10.0 * (g * h_w as f64).sqrt();
-    let tait = TaitParams { rho0: 1000.0, b0: 1000.0 * c0 * c0 / 7.0, gamma: 7.0, p_background: 0.0 };
+    let c0 = 10.0 * (g * h_w).sqrt();
+    let tait = TaitParams {
+        rho0: 1000.0,
+        b0: 1000.0 * c0 * c0 / 7.0,
+        gamma: 7.0,
+        p_background: 0.0,
+    };
     let water = Tait::new(tait).unwrap();
     let mut p = SphParams::new(Geometry::Cartesian, [-0.03, -0.03, 0.0], [w + 0.03, 0.2, 0.0]);
     p.gravity = [0.0, -g, 0.0];
@@ -35,9 +40,33 @@ fn hydrostatic_tank_with_dummy_walls() {
         }
     }
     let walls = [
-        WallPlane { axis: 1, side: 1.0, position: 0.0, lo: [-4.0 * dx, 0.0], hi: [w + 4.0 * dx, 0.0], dx, layers: 4 },
-        WallPlane { axis: 0, side: 1.0, position: 0.0, lo: [0.0, 0.0], hi: [0.0, 0.15], dx, layers: 4 },
-        WallPlane { axis: 0, side: -1.0, position: w, lo: [0.0, 0.0], hi: [0.0, 0.15], dx, layers: 4 },
+        WallPlane {
+            axis: 1,
+            side: 1.0,
+            position: 0.0,
+            lo: [-4.0 * dx, 0.0],
+            hi: [w + 4.0 * dx, 0.0],
+            dx,
+            layers: 4,
+        },
+        WallPlane {
+            axis: 0,
+            side: 1.0,
+            position: 0.0,
+            lo: [0.0, 0.0],
+            hi: [0.0, 0.15],
+            dx,
+            layers: 4,
+        },
+        WallPlane {
+            axis: 0,
+            side: -1.0,
+            position: w,
+            lo: [0.0, 0.0],
+            hi: [0.0, 0.15],
+            dx,
+            layers: 4,
+        },
     ];
     for pl in &walls {
         sys.add_wall_plane(pl, 1000.0, 0.0, h, 0).unwrap();

@@ -183,7 +183,7 @@ fn sod_nd<const D: usize>(nl: usize, width_cells: usize) -> (f64, f64) {
     let dx = 1.0 / nl as f64;
     let ratio = 8f64.powf(1.0 / D as f64);
     let w = width_cells as f64 * dx * 2.0;
-    let mut add_block = |sys: &mut SphSystem<D>, x0: f64, x1: f64, sp: f64, rho: f64, pr: f64| {
+    let add_block = |sys: &mut SphSystem<D>, x0: f64, x1: f64, sp: f64, rho: f64, pr: f64| {
         let nx = ((x1 - x0) / sp).round() as usize;
         let nt = (w / sp).round() as usize;
         let mut idx = vec![0usize; D];
@@ -218,7 +218,15 @@ fn sod_nd<const D: usize>(nl: usize, width_cells: usize) -> (f64, f64) {
             let mut hi = [w; D];
             lo[0] = -0.7;
             hi[0] = 0.7;
-            let plane = WallPlane { axis: k, side, position: pos, lo, hi, dx, layers: 3 };
+            let plane = WallPlane {
+                axis: k,
+                side,
+                position: pos,
+                lo,
+                hi,
+                dx,
+                layers: 3,
+            };
             // Wall dummies carry the gas EoS; their density comes from the EoS inverse at e = 2.5.
             sys.add_wall_plane(&plane, 1.0, 2.5, 1.3 * dx, 0).unwrap();
         }

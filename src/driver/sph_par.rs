@@ -24,6 +24,8 @@
 //! sys.run_until(1e-4, f64::INFINITY).unwrap();
 //! ```
 
+#![allow(clippy::needless_range_loop)]
+
 use rayon::prelude::*;
 use std::vec;
 use std::vec::Vec;
@@ -47,7 +49,11 @@ impl Exec for Rayon {
         F: Fn(usize, &mut [T]) -> Result<()> + Sync,
     {
         let c = chunk.max(1);
-        let r = out.par_chunks_mut(c).with_min_len(64 / c + 1).enumerate().try_for_each(|(i, o)| f(i, o));
+        let r = out
+            .par_chunks_mut(c)
+            .with_min_len(64 / c + 1)
+            .enumerate()
+            .try_for_each(|(i, o)| f(i, o));
         if r.is_err() {
             // Deterministic report: the error of the lowest index.
             return Serial.run(out, chunk, f);
@@ -202,7 +208,18 @@ impl<const D: usize> SphSystem<D> {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn push(&mut self, x: [f64; D], v: [f64; D], rho: f64, e: f64, m: f64, h: f64, mat: u32, kind: u32, n: [f64; D]) -> usize {
+    fn push(
+        &mut self,
+        x: [f64; D],
+        v: [f64; D],
+        rho: f64,
+        e: f64,
+        m: f64,
+        h: f64,
+        mat: u32,
+        kind: u32,
+        n: [f64; D],
+    ) -> usize {
         self.x.push(x);
         self.v.push(v);
         self.rho.push(rho);
@@ -220,7 +237,14 @@ impl<const D: usize> SphSystem<D> {
 
     /// Adds the dummies of an axis-aligned wall plane (density `rho` [kg/m³], energy `e` [J/kg],
     /// material `mat`, smoothing length `h` [m]); returns the index range.
-    pub fn add_wall_plane(&mut self, plane: &WallPlane<D>, rho: f64, e: f64, h: f64, mat: u32) -> Result<core::ops::Range<usize>> {
+    pub fn add_wall_plane(
+        &mut self,
+        plane: &WallPlane<D>,
+        rho: f64,
+        e: f64,
+        h: f64,
+        mat: u32,
+    ) -> Result<core::ops::Range<usize>> {
         let n = plane.len()?;
         let mut xs = vec![[0.0; D]; n];
         let mut ns = vec![[0.0; D]; n];
@@ -354,7 +378,11 @@ impl<const D: usize> SphSystem<D> {
         self.resize();
         let parallel = self.parallel;
         let (parts, mut ws, params, _) = self.split();
-        let r = if parallel { rebuild(&Rayon, params, &parts, &mut ws) } else { rebuild(&Serial, params, &parts, &mut ws) };
+        let r = if parallel {
+            rebuild(&Rayon, params, &parts, &mut ws)
+        } else {
+            rebuild(&Serial, params, &parts, &mut ws)
+        };
         r.map(|(_, h)| h)
     }
 
@@ -402,7 +430,14 @@ impl<const D: usize> SphSystem<D> {
 
     /// Mass, momentum and energy of the fluid.
     pub fn totals(&self) -> Totals<D> {
-        totals(&self.x, &self.v, &self.e, &self.m, &self.kind, &SphParams::vec_pub::<D>(&self.params.gravity))
+        totals(
+            &self.x,
+            &self.v,
+            &self.e,
+            &self.m,
+            &self.kind,
+            &SphParams::vec_pub::<D>(&self.params.gravity),
+        )
     }
 
     /// Peak gauge pressures [Pa] over the recorded history, and the time [s] of each peak.
@@ -423,8 +458,9 @@ impl<const D: usize> SphSystem<D> {
         let n = self.len().max(1) as f64;
         let f = core::mem::size_of::<f64>() as f64;
         let state = (4 * D + 9) as f64 * f; // x v normal x0.. counted below
-        let ws = (core::mem::size_of::<Packed<D>>() + core::mem::size_of::<Rate<D>>() + core::mem::size_of::<WallAux<D>>())
-            as f64
+        let ws = (core::mem::size_of::<Packed<D>>()
+            + core::mem::size_of::<Rate<D>>()
+            + core::mem::size_of::<WallAux<D>>()) as f64
             + (2 * D + 2) as f64 * f
             + 8.0;
         let lists = (self.cap * 4) as f64;

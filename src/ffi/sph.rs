@@ -7,8 +7,12 @@
 //! as [`SphMaterial`] (a tag plus the four parameter structs). Wall dummies carry their volume in
 //! `m` (see `undex::sph::Particles`).
 
+#![allow(clippy::needless_range_loop)]
+
 use super::{guard, in_ref, out_mut, slice_mut, slice_ref};
-use crate::eos::{IdealGas, IdealGasParams, Jwl, JwlParams, Material, MieGruneisen, MieGruneisenParams, Tait, TaitParams};
+use crate::eos::{
+    IdealGas, IdealGasParams, Jwl, JwlParams, Material, MieGruneisen, MieGruneisenParams, Tait, TaitParams,
+};
 use crate::error::{Error, Result};
 use crate::sph::integrate::{evaluate, step, Workspace};
 use crate::sph::neighbours::{build, grid_for, Cells, NeighbourLists};
@@ -136,7 +140,12 @@ pub struct SphConfig {
 }
 
 fn code_err(what: &'static str, v: u32, max: f64) -> Error {
-    Error::OutOfRange { what, value: v as f64, min: 0.0, max }
+    Error::OutOfRange {
+        what,
+        value: v as f64,
+        min: 0.0,
+        max,
+    }
 }
 
 impl SphConfig {
@@ -163,7 +172,7 @@ impl SphConfig {
         }
     }
 
-    fn to_params(&self) -> Result<SphParams> {
+    fn to_params(self) -> Result<SphParams> {
         let kernel = crate::kernel::KernelKind::from_u32(self.kernel).ok_or(code_err("kernel", self.kernel, 1.0))?;
         let geometry = Geometry::from_u32(self.geometry).ok_or(code_err("geometry", self.geometry, 1.0))?;
         let wall_slip = match self.wall_slip {
@@ -210,7 +219,14 @@ fn material(m: &SphMaterial) -> Result<Material> {
         1 => Material::MieGruneisen(MieGruneisen::new(m.mie_gruneisen)?),
         2 => Material::Tait(Tait::new(m.tait)?),
         3 => Material::IdealGas(IdealGas::new(m.ideal_gas)?),
-        k => return Err(Error::OutOfRange { what: "material kind", value: k as f64, min: 0.0, max: 3.0 }),
+        k => {
+            return Err(Error::OutOfRange {
+                what: "material kind",
+                value: k as f64,
+                min: 0.0,
+                max: 3.0,
+            })
+        }
     })
 }
 
@@ -218,7 +234,12 @@ const MAX_MATERIALS: usize = 16;
 
 fn materials(ptr: *const SphMaterial, n: usize, out: &mut [Material; MAX_MATERIALS]) -> Result<usize> {
     if n == 0 || n > MAX_MATERIALS {
-        return Err(Error::OutOfRange { what: "material count", value: n as f64, min: 1.0, max: MAX_MATERIALS as f64 });
+        return Err(Error::OutOfRange {
+            what: "material count",
+            value: n as f64,
+            min: 1.0,
+            max: MAX_MATERIALS as f64,
+        });
     }
     // SAFETY: the caller passes `n` materials.
     let ms = unsafe { slice_ref(ptr, n, "materials") }?;
@@ -233,7 +254,8 @@ fn doubles_per<T>() -> usize {
 }
 
 fn ws_len<const D: usize>(n: usize, cap: usize, cells: usize) -> SphWorkspaceLen {
-    let d = n * (doubles_per::<Packed<D>>() + doubles_per::<Rate<D>>() + doubles_per::<WallAux<D>>() + 2 * D + 2) + cells;
+    let d =
+        n * (doubles_per::<Packed<D>>() + doubles_per::<Rate<D>>() + doubles_per::<WallAux<D>>() + 2 * D + 2) + cells;
     let i = (cells + 1) + n + n * cap + n;
     SphWorkspaceLen { doubles: d, indices: i }
 }
@@ -276,8 +298,16 @@ unsafe fn particles<'a, const D: usize>(p: &SphParticles) -> Result<Particles<'a
             m: slice_ref(p.m, n, "m")?,
             mat: slice_ref(p.mat, n, "mat")?,
             kind: slice_ref(p.kind, n, "kind")?,
-            t_light: if p.t_light.is_null() { &INF[..0] } else { slice_ref(p.t_light, n, "t_light")? },
-            normal: if p.normal.is_null() { &[] } else { slice_ref(p.normal as *const [f64; D], n, "normal")? },
+            t_light: if p.t_light.is_null() {
+                &INF[..0]
+            } else {
+                slice_ref(p.t_light, n, "t_light")?
+            },
+            normal: if p.normal.is_null() {
+                &[]
+            } else {
+                slice_ref(p.normal as *const [f64; D], n, "normal")?
+            },
         })
     }
 }
@@ -290,7 +320,12 @@ static INF: [f64; 0] = [];
 /// # Safety
 /// `lo` and `hi` point to 3 doubles; `out` is writable.
 #[no_mangle]
-pub unsafe extern "C" fn undex_sph_params_default(geometry: u32, lo: *const f64, hi: *const f64, out: *mut SphConfig) -> Status {
+pub unsafe extern "C" fn undex_sph_params_default(
+    geometry: u32,
+    lo: *const f64,
+    hi: *const f64,
+    out: *mut SphConfig,
+) -> Status {
     guard(|| {
         let g = Geometry::from_u32(geometry).ok_or(Error::OutOfRange {
             what: "geometry",
@@ -326,7 +361,14 @@ pub unsafe extern "C" fn undex_sph_cells_needed(
             1 => grid_for::<1>(params, h, usize::MAX)?.len(),
             2 => grid_for::<2>(params, h, usize::MAX)?.len(),
             3 => grid_for::<3>(params, h, usize::MAX)?.len(),
-            _ => return Err(Error::OutOfRange { what: "dim", value: dim as f64, min: 1.0, max: 3.0 }),
+            _ => {
+                return Err(Error::OutOfRange {
+                    what: "dim",
+                    value: dim as f64,
+                    min: 1.0,
+                    max: 3.0,
+                })
+            }
         };
         Ok(())
     })
@@ -338,7 +380,13 @@ pub unsafe extern "C" fn undex_sph_cells_needed(
 /// # Safety
 /// `out` writable.
 #[no_mangle]
-pub unsafe extern "C" fn undex_sph_workspace_len(dim: u32, n: usize, cap: usize, cells: usize, out: *mut SphWorkspaceLen) -> Status {
+pub unsafe extern "C" fn undex_sph_workspace_len(
+    dim: u32,
+    n: usize,
+    cap: usize,
+    cells: usize,
+    out: *mut SphWorkspaceLen,
+) -> Status {
     guard(|| {
         // SAFETY: caller contract.
         let out = unsafe { out_mut(out, "out")? };
@@ -346,7 +394,14 @@ pub unsafe extern "C" fn undex_sph_workspace_len(dim: u32, n: usize, cap: usize,
             1 => ws_len::<1>(n, cap, cells),
             2 => ws_len::<2>(n, cap, cells),
             3 => ws_len::<3>(n, cap, cells),
-            _ => return Err(Error::OutOfRange { what: "dim", value: dim as f64, min: 1.0, max: 3.0 }),
+            _ => {
+                return Err(Error::OutOfRange {
+                    what: "dim",
+                    value: dim as f64,
+                    min: 1.0,
+                    max: 3.0,
+                })
+            }
         };
         Ok(())
     })
@@ -376,6 +431,7 @@ pub unsafe extern "C" fn undex_sph_neighbours(
     dwork: *mut f64,
     ldwork: usize,
 ) -> Status {
+    #[allow(clippy::too_many_arguments)]
     unsafe fn go<const D: usize>(
         params: &SphParams,
         n: usize,
@@ -392,8 +448,22 @@ pub unsafe extern "C" fn undex_sph_neighbours(
         let x = unsafe { slice_ref(x as *const [f64; D], n, "x")? };
         let grid = grid_for::<D>(params, h, cells)?;
         let (start, sorted) = iw.split_at_mut(cells + 1);
-        let mut c = Cells { start, hmax: &mut dw[..cells], sorted };
-        build(&Serial, &grid, x, h, kind, params.skin, params.geometry.axi(), &mut c, lists)?;
+        let mut c = Cells {
+            start,
+            hmax: &mut dw[..cells],
+            sorted,
+        };
+        build(
+            &Serial,
+            &grid,
+            x,
+            h,
+            kind,
+            params.skin,
+            params.geometry.axi(),
+            &mut c,
+            lists,
+        )?;
         Ok(())
     }
     guard(|| {
@@ -401,12 +471,20 @@ pub unsafe extern "C" fn undex_sph_neighbours(
         let params = &config(params)?;
         let (h, kind) = unsafe { (slice_ref(h, n, "h")?, slice_ref(kind, n, "kind")?) };
         if liwork < cells + 1 + n {
-            return Err(Error::WorkspaceTooSmall { needed: cells + 1 + n, got: liwork });
+            return Err(Error::WorkspaceTooSmall {
+                needed: cells + 1 + n,
+                got: liwork,
+            });
         }
         if ldwork < cells {
-            return Err(Error::WorkspaceTooSmall { needed: cells, got: ldwork });
+            return Err(Error::WorkspaceTooSmall {
+                needed: cells,
+                got: ldwork,
+            });
         }
-        let ncap = n.checked_mul(cap).ok_or(Error::InvalidParameter { what: "n * cap overflows" })?;
+        let ncap = n.checked_mul(cap).ok_or(Error::InvalidParameter {
+            what: "n * cap overflows",
+        })?;
         let (nbr, count, iw, dw) = unsafe {
             (
                 slice_mut(nbr, ncap, "nbr")?,
@@ -421,7 +499,12 @@ pub unsafe extern "C" fn undex_sph_neighbours(
                 1 => go::<1>(params, n, x, h, kind, &mut lists, cells, iw, dw),
                 2 => go::<2>(params, n, x, h, kind, &mut lists, cells, iw, dw),
                 3 => go::<3>(params, n, x, h, kind, &mut lists, cells, iw, dw),
-                _ => Err(Error::OutOfRange { what: "dim", value: dim as f64, min: 1.0, max: 3.0 }),
+                _ => Err(Error::OutOfRange {
+                    what: "dim",
+                    value: dim as f64,
+                    min: 1.0,
+                    max: 3.0,
+                }),
             }
         }
     })
@@ -452,10 +535,16 @@ fn workspace<'a, const D: usize>(
 ) -> Result<Bufs<'a, D>> {
     let need = ws_len::<D>(n, cap, cells);
     if dw.len() < need.doubles {
-        return Err(Error::WorkspaceTooSmall { needed: need.doubles, got: dw.len() });
+        return Err(Error::WorkspaceTooSmall {
+            needed: need.doubles,
+            got: dw.len(),
+        });
     }
     if iw.len() < need.indices {
-        return Err(Error::WorkspaceTooSmall { needed: need.indices, got: iw.len() });
+        return Err(Error::WorkspaceTooSmall {
+            needed: need.indices,
+            got: iw.len(),
+        });
     }
     let packed = carve::<Packed<D>>(&mut dw, n);
     let rate = carve::<Rate<D>>(&mut dw, n);
@@ -470,7 +559,21 @@ fn workspace<'a, const D: usize>(
     let nbr = carve_u32(&mut iw, n * cap);
     let nbr_count = carve_u32(&mut iw, n);
     Ok(Bufs {
-        ws: Workspace { packed, rate, aux, x0, v0, rho0, e0, cell_start, cell_hmax, sorted, nbr, nbr_count, cap },
+        ws: Workspace {
+            packed,
+            rate,
+            aux,
+            x0,
+            v0,
+            rho0,
+            e0,
+            cell_start,
+            cell_hmax,
+            sorted,
+            nbr,
+            nbr_count,
+            cap,
+        },
     })
 }
 
@@ -496,6 +599,7 @@ pub unsafe extern "C" fn undex_sph_step(
     liwork: usize,
     info: *mut SphStepInfo,
 ) -> Status {
+    #[allow(clippy::too_many_arguments)]
     unsafe fn go<const D: usize>(
         params: &SphParams,
         m: &[Material],
@@ -514,7 +618,11 @@ pub unsafe extern "C" fn undex_sph_step(
         parts.validate(m, params)?;
         let mut b = workspace::<D>(p.n, cap, cells, dw, iw)?;
         let s = step(&Serial, params, m, &mut parts, &mut b.ws, t, dt_max, &[], &mut [])?;
-        Ok(SphStepInfo { dt: s.dt, h_max: s.h_max, neighbours_max: s.neighbours_max })
+        Ok(SphStepInfo {
+            dt: s.dt,
+            h_max: s.h_max,
+            neighbours_max: s.neighbours_max,
+        })
     }
     guard(|| {
         let mut mb = [Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 1.4 })?); MAX_MATERIALS];
@@ -529,7 +637,14 @@ pub unsafe extern "C" fn undex_sph_step(
                 1 => go::<1>(params, &mb[..k], p, t, dt_max, cap, cells, dw, iw)?,
                 2 => go::<2>(params, &mb[..k], p, t, dt_max, cap, cells, dw, iw)?,
                 3 => go::<3>(params, &mb[..k], p, t, dt_max, cap, cells, dw, iw)?,
-                _ => return Err(Error::OutOfRange { what: "dim", value: dim as f64, min: 1.0, max: 3.0 }),
+                _ => {
+                    return Err(Error::OutOfRange {
+                        what: "dim",
+                        value: dim as f64,
+                        min: 1.0,
+                        max: 3.0,
+                    })
+                }
             }
         };
         Ok(())
@@ -538,7 +653,9 @@ pub unsafe extern "C" fn undex_sph_step(
 
 fn check_t_light<const D: usize>(parts: &Particles<'_, D>) -> Result<()> {
     if parts.t_light.len() != parts.m.len() {
-        return Err(Error::NullPointer { what: "t_light (needed: pass an array of INFINITY without explosives)" });
+        return Err(Error::NullPointer {
+            what: "t_light (needed: pass an array of INFINITY without explosives)",
+        });
     }
     Ok(())
 }
@@ -587,8 +704,13 @@ pub unsafe extern "C" fn undex_sph_evaluate(
         let mut parts = unsafe { particles::<D>(p)? };
         check_t_light(&parts)?;
         parts.validate(m, params)?;
-        let (drho, dv, de) =
-            unsafe { (slice_mut(drho, n, "drho")?, slice_mut(dv as *mut [f64; D], n, "dv")?, slice_mut(de, n, "de")?) };
+        let (drho, dv, de) = unsafe {
+            (
+                slice_mut(drho, n, "drho")?,
+                slice_mut(dv as *mut [f64; D], n, "dv")?,
+                slice_mut(de, n, "de")?,
+            )
+        };
         let mut b = workspace::<D>(n, cap, cells, dw, iw)?;
         crate::sph::integrate::rebuild(&Serial, params, &parts, &mut b.ws)?;
         evaluate(&Serial, params, m, &mut parts, &mut b.ws, t)?;
@@ -612,7 +734,12 @@ pub unsafe extern "C" fn undex_sph_evaluate(
                 1 => go::<1>(params, &mb[..k], p, t, cap, cells, dw, iw, drho, dv, de),
                 2 => go::<2>(params, &mb[..k], p, t, cap, cells, dw, iw, drho, dv, de),
                 3 => go::<3>(params, &mb[..k], p, t, cap, cells, dw, iw, drho, dv, de),
-                _ => Err(Error::OutOfRange { what: "dim", value: dim as f64, min: 1.0, max: 3.0 }),
+                _ => Err(Error::OutOfRange {
+                    what: "dim",
+                    value: dim as f64,
+                    min: 1.0,
+                    max: 3.0,
+                }),
             }
         }
     })
@@ -628,7 +755,10 @@ mod tests {
         assert_eq!(core::mem::size_of::<SphConfig>(), 208);
         assert_eq!(core::mem::size_of::<SphMaterial>(), 184);
         assert_eq!(core::mem::size_of::<SphParticles>(), 13 * core::mem::size_of::<usize>());
-        assert_eq!(core::mem::size_of::<SphWorkspaceLen>(), 2 * core::mem::size_of::<usize>());
+        assert_eq!(
+            core::mem::size_of::<SphWorkspaceLen>(),
+            2 * core::mem::size_of::<usize>()
+        );
         assert_eq!(core::mem::size_of::<SphStepInfo>(), 24);
     }
 }

@@ -68,10 +68,18 @@ pub fn lighting_times<const D: usize>(
 ) -> Result<()> {
     let n = x.len();
     if mat.len() != n || t_light.len() != n {
-        return Err(Error::LengthMismatch { what: "lighting-time arrays", expected: n, got: t_light.len() });
+        return Err(Error::LengthMismatch {
+            what: "lighting-time arrays",
+            expected: n,
+            got: t_light.len(),
+        });
     }
     if t0.len() != points.len() {
-        return Err(Error::LengthMismatch { what: "initiation times", expected: points.len(), got: t0.len() });
+        return Err(Error::LengthMismatch {
+            what: "initiation times",
+            expected: points.len(),
+            got: t0.len(),
+        });
     }
     for i in 0..n {
         let m = materials.get(mat[i] as usize).ok_or(Error::OutOfRange {

@@ -76,7 +76,13 @@ pub fn totals<const D: usize>(
     kind: &[u32],
     gravity: &[f64; D],
 ) -> Totals<D> {
-    let mut t = Totals { mass: 0.0, momentum: [0.0; D], energy: 0.0, kinetic: 0.0, internal: 0.0 };
+    let mut t = Totals {
+        mass: 0.0,
+        momentum: [0.0; D],
+        energy: 0.0,
+        kinetic: 0.0,
+        internal: 0.0,
+    };
     let mut pot = 0.0;
     for i in 0..m.len() {
         if kind[i] == WALL {

@@ -89,7 +89,10 @@ impl<const D: usize> Workspace<'_, D> {
             }
         }
         if self.nbr.len() < n * self.cap {
-            return Err(Error::WorkspaceTooSmall { needed: n * self.cap, got: self.nbr.len() });
+            return Err(Error::WorkspaceTooSmall {
+                needed: n * self.cap,
+                got: self.nbr.len(),
+            });
         }
         if self.cell_start.len() != self.cell_hmax.len() + 1 {
             return Err(Error::LengthMismatch {
@@ -111,8 +114,16 @@ pub fn rebuild<E: Exec, const D: usize>(
     ws: &mut Workspace<'_, D>,
 ) -> Result<(Grid<D>, f64)> {
     let grid = grid_for::<D>(params, parts.h, ws.cell_hmax.len())?;
-    let mut cells = Cells { start: ws.cell_start, hmax: ws.cell_hmax, sorted: ws.sorted };
-    let mut lists = NeighbourLists { idx: ws.nbr, count: ws.nbr_count, cap: ws.cap };
+    let mut cells = Cells {
+        start: ws.cell_start,
+        hmax: ws.cell_hmax,
+        sorted: ws.sorted,
+    };
+    let mut lists = NeighbourLists {
+        idx: ws.nbr,
+        count: ws.nbr_count,
+        cap: ws.cap,
+    };
     let hm = build(
         exec,
         &grid,
@@ -163,7 +174,11 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
         parts.p[i] = ws.packed[i].p;
         parts.c[i] = ws.packed[i].c;
     }
-    let lists = ListsRef { idx: ws.nbr, count: ws.nbr_count, cap: ws.cap };
+    let lists = ListsRef {
+        idx: ws.nbr,
+        count: ws.nbr_count,
+        cap: ws.cap,
+    };
     if parts.kind.contains(&WALL) {
         let packed: &[Packed<D>] = ws.packed;
         let (kind, mat, e, normal) = (parts.kind, parts.mat, &*parts.e, parts.normal);
@@ -173,7 +188,9 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
             }
             Ok(())
         })?;
-        apply(params, parts.kind, ws.aux, parts.m, ws.packed, parts.rho, parts.p, parts.c);
+        apply(
+            params, parts.kind, ws.aux, parts.m, ws.packed, parts.rho, parts.p, parts.c,
+        );
     }
     let packed: &[Packed<D>] = ws.packed;
     exec.run(ws.rate, 1, |i, out| {
@@ -225,9 +242,19 @@ pub fn read_gauges<const D: usize>(
     out: &mut [f64],
 ) -> Result<()> {
     if out.len() != points.len() {
-        return Err(Error::LengthMismatch { what: "gauge output", expected: points.len(), got: out.len() });
+        return Err(Error::LengthMismatch {
+            what: "gauge output",
+            expected: points.len(),
+            got: out.len(),
+        });
     }
-    let cref = CellsRef { grid, start: ws.cell_start, hmax: ws.cell_hmax, sorted: ws.sorted, h_all };
+    let cref = CellsRef {
+        grid,
+        start: ws.cell_start,
+        hmax: ws.cell_hmax,
+        sorted: ws.sorted,
+        h_all,
+    };
     for (o, x) in out.iter_mut().zip(points) {
         let v = match params.kernel {
             KernelKind::CubicSpline => {
@@ -286,8 +313,11 @@ pub fn step<E: Exec, const D: usize>(
     params.validate::<D>()?;
     let n = parts.len();
     ws.check(n)?;
-    if !(dt_max > 0.0) {
-        return Err(Error::NonPositive { what: "dt_max", value: dt_max });
+    if dt_max.is_nan() || dt_max <= 0.0 {
+        return Err(Error::NonPositive {
+            what: "dt_max",
+            value: dt_max,
+        });
     }
     let (grid, h_all) = rebuild(exec, params, parts, ws)?;
     evaluate(exec, params, materials, parts, ws, t)?;
@@ -304,7 +334,12 @@ pub fn step<E: Exec, const D: usize>(
         cmax = cmax.max(c as usize);
         csum += c as usize;
     }
-    let info = StepInfo { dt, h_max: h_all, neighbours_max: cmax, neighbours_mean: csum as f64 / n.max(1) as f64 };
+    let info = StepInfo {
+        dt,
+        h_max: h_all,
+        neighbours_max: cmax,
+        neighbours_mean: csum as f64 / n.max(1) as f64,
+    };
     let aw = SphParams::vec::<D>(&params.wall_accel);
     // Predictor.
     let half = 0.5 * dt;

@@ -24,6 +24,9 @@
 //! axisymmetric mode `x[i] = [r, z]`, `v[i] = [v_r, v_z]`, and `m[i]` is the mass of
 //! the whole ring (2π r ρ A for a particle of meridian area A).
 
+// Index loops over the `D` components read clearer than iterator chains in the vector algebra here.
+#![allow(clippy::needless_range_loop)]
+
 pub mod burn;
 pub mod exec;
 pub mod gauges;
@@ -146,10 +149,14 @@ impl SphParams {
     /// Checks the parameters for dimension `D`.
     pub fn validate<const D: usize>(&self) -> Result<()> {
         if !(1..=3).contains(&D) {
-            return Err(Error::InvalidParameter { what: "SPH dimension must be 1, 2 or 3" });
+            return Err(Error::InvalidParameter {
+                what: "SPH dimension must be 1, 2 or 3",
+            });
         }
         if self.geometry == Geometry::Axisymmetric && D != 2 {
-            return Err(Error::InvalidParameter { what: "axisymmetric geometry needs D = 2 (r, z)" });
+            return Err(Error::InvalidParameter {
+                what: "axisymmetric geometry needs D = 2 (r, z)",
+            });
         }
         for (x, w) in [
             (self.alpha, "viscosity alpha"),
@@ -163,28 +170,38 @@ impl SphParams {
             }
             let _ = w;
         }
-        for (x, w) in [(self.eta, "viscosity eta"), (self.cfl, "cfl"), (self.cfl_force, "cfl_force")] {
+        for (x, w) in [
+            (self.eta, "viscosity eta"),
+            (self.cfl, "cfl"),
+            (self.cfl_force, "cfl_force"),
+        ] {
             if !x.is_finite() || x <= 0.0 {
                 return Err(Error::InvalidParameter { what: w });
             }
         }
         for k in 0..3 {
             if !(self.gravity[k].is_finite() && self.wall_accel[k].is_finite()) {
-                return Err(Error::NonFinite { what: "gravity or wall acceleration" });
+                return Err(Error::NonFinite {
+                    what: "gravity or wall acceleration",
+                });
             }
         }
         for k in 0..D {
             if !(self.lo[k].is_finite() && self.hi[k].is_finite() && self.hi[k] > self.lo[k]) {
-                return Err(Error::InvalidParameter { what: "domain box: need finite lo < hi" });
+                return Err(Error::InvalidParameter {
+                    what: "domain box: need finite lo < hi",
+                });
             }
         }
         if self.geometry == Geometry::Axisymmetric && self.lo[0] > 0.0 {
-            return Err(Error::InvalidParameter { what: "axisymmetric domain must contain the axis (lo[0] <= 0)" });
+            return Err(Error::InvalidParameter {
+                what: "axisymmetric domain must contain the axis (lo[0] <= 0)",
+            });
         }
-        if self.wall_density == WallDensity::Tait
-            && !(self.wall_tait.iter().all(|x| x.is_finite() && *x > 0.0))
-        {
-            return Err(Error::InvalidParameter { what: "wall_tait must be positive" });
+        if self.wall_density == WallDensity::Tait && !(self.wall_tait.iter().all(|x| x.is_finite() && *x > 0.0)) {
+            return Err(Error::InvalidParameter {
+                what: "wall_tait must be positive",
+            });
         }
         if !self.wall_p_default.is_finite() {
             return Err(Error::NonFinite { what: "wall_p_default" });
@@ -273,11 +290,20 @@ impl<const D: usize> Particles<'_, D> {
         }
         let need_normals = params.wall_slip == WallSlip::FreeSlip && self.kind.contains(&WALL);
         if need_normals && self.normal.len() != n {
-            return Err(Error::LengthMismatch { what: "normal", expected: n, got: self.normal.len() });
+            return Err(Error::LengthMismatch {
+                what: "normal",
+                expected: n,
+                got: self.normal.len(),
+            });
         }
         for i in 0..n {
             if self.kind[i] > WALL {
-                return Err(Error::OutOfRange { what: "particle kind", value: self.kind[i] as f64, min: 0.0, max: 1.0 });
+                return Err(Error::OutOfRange {
+                    what: "particle kind",
+                    value: self.kind[i] as f64,
+                    min: 0.0,
+                    max: 1.0,
+                });
             }
             if self.mat[i] as usize >= materials.len() {
                 return Err(Error::OutOfRange {
@@ -288,16 +314,24 @@ impl<const D: usize> Particles<'_, D> {
                 });
             }
             if !(self.m[i].is_finite() && self.m[i] > 0.0) {
-                return Err(Error::NonPositive { what: "particle mass", value: self.m[i] });
+                return Err(Error::NonPositive {
+                    what: "particle mass",
+                    value: self.m[i],
+                });
             }
             if !(self.h[i].is_finite() && self.h[i] > 0.0) {
-                return Err(Error::NonPositive { what: "smoothing length", value: self.h[i] });
+                return Err(Error::NonPositive {
+                    what: "smoothing length",
+                    value: self.h[i],
+                });
             }
             if !(self.rho[i].is_finite() && self.rho[i] > 0.0) {
-                return Err(Error::NonPositive { what: "density", value: self.rho[i] });
+                return Err(Error::NonPositive {
+                    what: "density",
+                    value: self.rho[i],
+                });
             }
-            let ok = self.e[i].is_finite()
-                && (0..D).all(|k| self.x[i][k].is_finite() && self.v[i][k].is_finite());
+            let ok = self.e[i].is_finite() && (0..D).all(|k| self.x[i][k].is_finite() && self.v[i][k].is_finite());
             if !ok {
                 return Err(Error::ParticleLost { particle: i });
             }

@@ -58,7 +58,9 @@ impl<const D: usize> Grid<D> {
         crate::error::positive(cell, "cell size")?;
         for k in 0..D {
             if !(lo[k].is_finite() && hi[k].is_finite() && hi[k] > lo[k]) {
-                return Err(Error::InvalidParameter { what: "grid box: need finite lo < hi" });
+                return Err(Error::InvalidParameter {
+                    what: "grid box: need finite lo < hi",
+                });
             }
         }
         let mut cs = cell;
@@ -70,7 +72,10 @@ impl<const D: usize> Grid<D> {
             needed = Self::cells_needed(&lo, &hi, cs);
             tries += 1;
             if tries > 200 {
-                return Err(Error::CellOverflow { needed: first, capacity: max_cells });
+                return Err(Error::CellOverflow {
+                    needed: first,
+                    capacity: max_cells,
+                });
             }
         }
         let mut dims = [1usize; D];
@@ -150,13 +155,22 @@ pub fn bin<const D: usize>(grid: &Grid<D>, x: &[[f64; D]], h: &[f64], cells: &mu
     let n = x.len();
     let nc = grid.len();
     if cells.start.len() < nc + 1 || cells.hmax.len() < nc {
-        return Err(Error::CellOverflow { needed: nc + 1, capacity: cells.start.len().min(cells.hmax.len() + 1) });
+        return Err(Error::CellOverflow {
+            needed: nc + 1,
+            capacity: cells.start.len().min(cells.hmax.len() + 1),
+        });
     }
     if cells.sorted.len() < n || h.len() != n {
-        return Err(Error::LengthMismatch { what: "cell sort buffer", expected: n, got: cells.sorted.len() });
+        return Err(Error::LengthMismatch {
+            what: "cell sort buffer",
+            expected: n,
+            got: cells.sorted.len(),
+        });
     }
     if n >= GHOST as usize {
-        return Err(Error::InvalidParameter { what: "too many particles for 31-bit indices" });
+        return Err(Error::InvalidParameter {
+            what: "too many particles for 31-bit indices",
+        });
     }
     let start = &mut cells.start[..nc + 1];
     let hmax = &mut cells.hmax[..nc];
@@ -218,7 +232,11 @@ impl<const D: usize> CellsRef<'_, D> {
                 return;
             }
             lo[k] = if a < 0.0 { 0 } else { a as usize };
-            hi[k] = if b > (g.dims[k] - 1) as f64 { g.dims[k] - 1 } else { b as usize };
+            hi[k] = if b > (g.dims[k] - 1) as f64 {
+                g.dims[k] - 1
+            } else {
+                b as usize
+            };
         }
         let mut c = lo;
         loop {
@@ -257,6 +275,7 @@ pub fn reach_factor(skin: f64) -> f64 {
 /// Visits the neighbours of particle `i` (see the module docs for the criterion and order), calling
 /// `push(entry)`; returns how many there were.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn visit_neighbours<const D: usize, F: FnMut(u32)>(
     i: usize,
     x: &[[f64; D]],
@@ -331,7 +350,11 @@ pub struct NeighbourLists<'a> {
 impl NeighbourLists<'_> {
     /// A read-only view.
     pub fn view(&self) -> ListsRef<'_> {
-        ListsRef { idx: self.idx, count: self.count, cap: self.cap }
+        ListsRef {
+            idx: self.idx,
+            count: self.count,
+            cap: self.cap,
+        }
     }
 }
 
@@ -384,7 +407,12 @@ pub fn grid_for<const D: usize>(params: &SphParams, h: &[f64], max_cells: usize)
             hi[k] = lo[k] + 1.0;
         }
     }
-    Grid::new(lo, hi, 2.0 * reach_factor(params.skin) * mean.max(f64::MIN_POSITIVE), max_cells)
+    Grid::new(
+        lo,
+        hi,
+        2.0 * reach_factor(params.skin) * mean.max(f64::MIN_POSITIVE),
+        max_cells,
+    )
 }
 
 /// Bins the particles and fills the flat lists (through `exec`, one particle per call). Returns the
@@ -404,14 +432,26 @@ pub fn build<E: Exec, const D: usize>(
 ) -> Result<f64> {
     let n = x.len();
     if lists.count.len() != n || lists.idx.len() < n * lists.cap || kind.len() != n {
-        return Err(Error::LengthMismatch { what: "neighbour list buffers", expected: n * lists.cap, got: lists.idx.len() });
+        return Err(Error::LengthMismatch {
+            what: "neighbour list buffers",
+            expected: n * lists.cap,
+            got: lists.idx.len(),
+        });
     }
     bin(grid, x, h, cells)?;
     let h_all = h_max(h);
-    let cref = CellsRef { grid, start: cells.start, hmax: cells.hmax, sorted: cells.sorted, h_all };
+    let cref = CellsRef {
+        grid,
+        start: cells.start,
+        hmax: cells.hmax,
+        sorted: cells.sorted,
+        h_all,
+    };
     let cap = lists.cap;
     if cap == 0 {
-        return Err(Error::InvalidParameter { what: "neighbour capacity must be > 0" });
+        return Err(Error::InvalidParameter {
+            what: "neighbour capacity must be > 0",
+        });
     }
     exec.run2(&mut lists.idx[..n * cap], cap, lists.count, |i, out, cnt| {
         let mut k = 0;
@@ -423,7 +463,11 @@ pub fn build<E: Exec, const D: usize>(
         });
         if c > cap {
             *cnt = 0;
-            return Err(Error::NeighbourOverflow { particle: i, needed: c, capacity: cap });
+            return Err(Error::NeighbourOverflow {
+                particle: i,
+                needed: c,
+                capacity: cap,
+            });
         }
         *cnt = c as u32;
         Ok(())
@@ -446,11 +490,21 @@ pub fn build_heapless<E: Exec, const D: usize, const C: usize>(
 ) -> Result<f64> {
     let n = x.len();
     if lists.len() != n || kind.len() != n {
-        return Err(Error::LengthMismatch { what: "neighbour lists", expected: n, got: lists.len() });
+        return Err(Error::LengthMismatch {
+            what: "neighbour lists",
+            expected: n,
+            got: lists.len(),
+        });
     }
     bin(grid, x, h, cells)?;
     let h_all = h_max(h);
-    let cref = CellsRef { grid, start: cells.start, hmax: cells.hmax, sorted: cells.sorted, h_all };
+    let cref = CellsRef {
+        grid,
+        start: cells.start,
+        hmax: cells.hmax,
+        sorted: cells.sorted,
+        h_all,
+    };
     exec.run(lists, 1, |i, out| {
         let l = &mut out[0];
         l.clear();
@@ -461,7 +515,11 @@ pub fn build_heapless<E: Exec, const D: usize, const C: usize>(
             }
         });
         if over {
-            return Err(Error::NeighbourOverflow { particle: i, needed: c, capacity: C });
+            return Err(Error::NeighbourOverflow {
+                particle: i,
+                needed: c,
+                capacity: C,
+            });
         }
         Ok(())
     })?;

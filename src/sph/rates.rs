@@ -7,9 +7,9 @@
 //! * continuity (seed eq. 1): dρ_i/dt = ρ_i Σ_j V_j v_ij·∇_iW_ij [− ρ_i v_r,i/r_i];
 //! * momentum (seed eq. 2, σ = −p I): dv_i/dt = −Σ_j [(q_i + q_j)V_j/ρ*_i + m_j Π_ij] ∇_iW_ij + g
 //!   [+ 2π p_i/η_i ê_r];
-//! * energy (seed eq. 3): de_i/dt = ½ Σ_j [(q_i + q_j)V_j/ρ*_i] v_ij·∇_iW_ij
-//!   + ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij; in the axisymmetric mode instead
-//!   de_i/dt = (p_i/ρ_i²) dρ_i/dt + ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij (the hoop work is inside dρ/dt),
+//! * energy (seed eq. 3): de_i/dt = ½ Σ_j [(q_i + q_j)V_j/ρ*_i] v_ij·∇_iW_ij plus the viscous
+//!   heating ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij; in the axisymmetric mode instead de_i/dt =
+//!   (p_i/ρ_i²) dρ_i/dt plus the same viscous heating (the hoop work is inside dρ/dt),
 //!
 //! where W is evaluated with h̄_ij = (h_i + h_j)/2, the bracketed terms are the axisymmetric hoop
 //! terms, and ṽ is the velocity used for viscosity (the dummy velocity for walls, Adami et al. 2012
@@ -137,7 +137,13 @@ pub struct Rate<const D: usize> {
 
 impl<const D: usize> Default for Rate<D> {
     fn default() -> Self {
-        Rate { drho: 0.0, dv: [0.0; D], de: 0.0, mu_max: 0.0, heat: 0.0 }
+        Rate {
+            drho: 0.0,
+            dv: [0.0; D],
+            de: 0.0,
+            mu_max: 0.0,
+            heat: 0.0,
+        }
     }
 }
 
@@ -157,7 +163,14 @@ pub fn pack_one<const D: usize>(
     if !ok {
         return Err(Error::ParticleLost { particle: i });
     }
-    let mut pk = Packed { x, v, vv: v, h: parts.h[i], m: parts.m[i], ..Packed::default() };
+    let mut pk = Packed {
+        x,
+        v,
+        vv: v,
+        h: parts.h[i],
+        m: parts.m[i],
+        ..Packed::default()
+    };
     let mat = &materials[parts.mat[i] as usize];
     let wall = parts.kind[i] == WALL;
     pk.wall = if wall { 1.0 } else { 0.0 };

@@ -12,6 +12,7 @@
 ///
 /// `vr` = v_ij · x_ij [m²/s], `r2` = r_ij² [m²], `hbar` [m], `cbar` [m/s], `rhobar` [kg/m^D].
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn monaghan(alpha: f64, beta: f64, eta: f64, vr: f64, r2: f64, hbar: f64, cbar: f64, rhobar: f64) -> (f64, f64) {
     if vr >= 0.0 {
         return (0.0, 0.0);

@@ -39,7 +39,12 @@ pub struct WallAux<const D: usize> {
 
 impl<const D: usize> Default for WallAux<D> {
     fn default() -> Self {
-        WallAux { p: 0.0, rho: 1.0, c: 0.0, vv: [0.0; D] }
+        WallAux {
+            p: 0.0,
+            rho: 1.0,
+            c: 0.0,
+            vv: [0.0; D],
+        }
     }
 }
 
@@ -62,7 +67,7 @@ fn wall_density(params: &SphParams, mat: &Material, e: f64, p: f64, rho_guess: f
                 let pr = mat.pressure_from_density_energy(rho, e)?;
                 let dr = 1e-7 * rho;
                 let slope = (mat.pressure_from_density_energy(rho + dr, e)? - pr) / dr;
-                if !(slope > 0.0) {
+                if slope.is_nan() || slope <= 0.0 {
                     break;
                 }
                 let mut nr = rho - (pr - p) / slope;
@@ -76,7 +81,9 @@ fn wall_density(params: &SphParams, mat: &Material, e: f64, p: f64, rho_guess: f
                 }
                 rho = nr;
             }
-            Err(Error::NotConverged { what: "wall density from the EoS inverse" })
+            Err(Error::NotConverged {
+                what: "wall density from the EoS inverse",
+            })
         }
     }
 }
@@ -100,7 +107,11 @@ pub fn wall_one<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     let mut sr = [0.0; D];
     let mut sv = [0.0; D];
     for &en in lists.of(i) {
-        let pf = if en & GHOST != 0 { packed[(en & !GHOST) as usize].mirrored() } else { packed[en as usize] };
+        let pf = if en & GHOST != 0 {
+            packed[(en & !GHOST) as usize].mirrored()
+        } else {
+            packed[en as usize]
+        };
         let mut r2 = 0.0;
         let mut dx = [0.0; D];
         for a in 0..D {
@@ -145,7 +156,9 @@ pub fn wall_one<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
             }
         }
         WallSlip::FreeSlip => {
-            let n = normal.ok_or(Error::InvalidParameter { what: "free-slip walls need normals" })?;
+            let n = normal.ok_or(Error::InvalidParameter {
+                what: "free-slip walls need normals",
+            })?;
             let mut dn = 0.0;
             for a in 0..D {
                 dn += (pw.v[a] - uh[a]) * n[a];
@@ -159,6 +172,7 @@ pub fn wall_one<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
 }
 
 /// Copies the dummy states into the packed array and the particle arrays (serial, O(N)).
+#[allow(clippy::too_many_arguments)]
 pub fn apply<const D: usize>(
     params: &SphParams,
     kind: &[u32],
@@ -206,7 +220,9 @@ pub struct WallPlane<const D: usize> {
 impl<const D: usize> WallPlane<D> {
     fn counts(&self) -> Result<[usize; D]> {
         if self.axis >= D || !(self.side == 1.0 || self.side == -1.0) || self.layers == 0 {
-            return Err(Error::InvalidParameter { what: "wall plane: axis < D, side = ±1, layers > 0" });
+            return Err(Error::InvalidParameter {
+                what: "wall plane: axis < D, side = ±1, layers > 0",
+            });
         }
         crate::error::positive(self.dx, "wall spacing")?;
         let mut c = [1usize; D];
@@ -216,7 +232,9 @@ impl<const D: usize> WallPlane<D> {
             } else {
                 let l = self.hi[k] - self.lo[k];
                 if !(l.is_finite() && l > 0.0) {
-                    return Err(Error::InvalidParameter { what: "wall plane: need lo < hi" });
+                    return Err(Error::InvalidParameter {
+                        what: "wall plane: need lo < hi",
+                    });
                 }
                 c[k] = (l / self.dx + 0.5) as usize;
                 c[k] = c[k].max(1);
@@ -226,6 +244,7 @@ impl<const D: usize> WallPlane<D> {
     }
 
     /// Number of dummies.
+    #[allow(clippy::len_without_is_empty)]
     pub fn len(&self) -> Result<usize> {
         Ok(self.counts()?.iter().product())
     }
@@ -235,7 +254,11 @@ impl<const D: usize> WallPlane<D> {
         let c = self.counts()?;
         let n: usize = c.iter().product();
         if x.len() < n || normal.len() < n {
-            return Err(Error::LengthMismatch { what: "wall plane output", expected: n, got: x.len().min(normal.len()) });
+            return Err(Error::LengthMismatch {
+                what: "wall plane output",
+                expected: n,
+                got: x.len().min(normal.len()),
+            });
         }
         let mut idx = [0usize; D];
         for out in 0..n {
