@@ -1,0 +1,70 @@
+//! Planar shock in Mie–Grüneisen water: two water slabs colliding at ±u_p. By symmetry the
+//! interface is at rest, so each shock is a piston shock of particle speed u_p and the shocked
+//! pressure is the Hugoniot value p = ρ0 Us(u_p) u_p (Rankine–Hugoniot with the Us–up fit of
+//! physics.md §2, computed independently here).
+
+use undex::driver::sph_par::SphSystem;
+use undex::eos::{Material, MieGruneisen};
+use undex::sph::{Geometry, SphParams};
+
+#[test]
+fn symmetric_water_impact_reaches_the_hugoniot_pressure() {
+    let water = MieGruneisen::water();
+    let wp = *water.params();
+    for &up in &[200.0, 1000.0] {
+        // Us from the cubic fit Us = C0/(1 − S1η − S2η² − S3η³), η = up/Us: bisection on
+        // g(η) = C0 η − up (1 − S1η − S2η² − S3η³), increasing from −up at η = 0.
+        let g = |eta: f64| wp.c0 * eta - up * (1.0 - eta * (wp.s1 + eta * (wp.s2 + eta * wp.s3)));
+        let (mut lo, mut hi) = (0.0, 0.9);
+        assert!(g(hi) > 0.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if g(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let us = up / (0.5 * (lo + hi));
+        let p_h = wp.rho0 * us * up;
+        let rho_h = wp.rho0 * us / (us - up);
+        let n = 400;
+        let dx = 0.1 / n as f64;
+        let mut p = SphParams::new(Geometry::Cartesian, [-0.3, 0.0, 0.0], [0.3, 0.0, 0.0]);
+        p.alpha = 1.0;
+        p.beta = 10.0;
+        let mut sys = SphSystem::<1>::new(p, vec![Material::MieGruneisen(water)]);
+        for i in 0..2 * n {
+            let x = -0.1 + (i as f64 + 0.5) * dx;
+            let v = if x < 0.0 { up } else { -up };
+            sys.add_fluid([x], [v], 1000.0, 0.0, 1000.0 * dx, 1.3 * dx, 0);
+        }
+        // Run until each shock has crossed ~40 % of its slab.
+        sys.run_until(0.04 / us, f64::INFINITY).unwrap();
+        sys.rebuild().unwrap();
+        sys.evaluate().unwrap();
+        // Shocked region: |x| < 0.6 × (shock position), away from the impact plane's start-up
+        // transient (|x| > 10 dx) and from the shock front.
+        let xs = (us - up) * sys.t;
+        let (mut ps, mut rs, mut k) = (0.0, 0.0, 0);
+        for i in 0..sys.len() {
+            let x = sys.x[i][0].abs();
+            if x > 10.0 * dx && x < 0.6 * xs {
+                ps += sys.p[i];
+                rs += sys.rho[i];
+                k += 1;
+            }
+        }
+        let (pm, rm) = (ps / k as f64, rs / k as f64);
+        println!(
+            "water impact u_p = {up} m/s: Us = {us:.1} m/s; shocked p = {:.4} GPa (Hugoniot {:.4} GPa, {:+.2} %), \
+             rho = {rm:.2} (Hugoniot {rho_h:.2}, {:+.2} %), {k} particles",
+            pm / 1e9,
+            p_h / 1e9,
+            100.0 * (pm / p_h - 1.0),
+            100.0 * (rm / rho_h - 1.0)
+        );
+        assert!((pm / p_h - 1.0).abs() < 0.02, "pressure");
+        assert!((rm / rho_h - 1.0).abs() < 0.01, "density");
+    }
+}
