@@ -563,6 +563,204 @@ typedef struct UndexAdiabaticGasParams {
  */
 #define UndexAdiabaticGasParams_SEED_BUBBLE (UndexAdiabaticGasParams){ .k = 1.39e5, .gamma = 1.25 }
 
+/**
+ * Solver parameters for the C ABI: the fields of `undex::sph::SphParams`, with the enums as codes
+ * (`kernel`: `UndexKernelKind`; `geometry`: `UndexGeometry`; `wall_slip`: `UndexWallSlip`;
+ * `wall_density`: `UndexWallDensity`). Fill it with [`undex_sph_params_default`] and adjust.
+ */
+typedef struct UndexSphConfig {
+    /**
+     * Kernel code (0 cubic spline, 1 Wendland C2).
+     */
+    uint32_t kernel;
+    /**
+     * Geometry code (0 Cartesian, 1 axisymmetric).
+     */
+    uint32_t geometry;
+    /**
+     * Monaghan α [-].
+     */
+    double alpha;
+    /**
+     * Monaghan β [-].
+     */
+    double beta;
+    /**
+     * Viscosity regulariser η / h̄ [-].
+     */
+    double eta;
+    /**
+     * Courant number [-].
+     */
+    double cfl;
+    /**
+     * Force time-step coefficient [-].
+     */
+    double cfl_force;
+    /**
+     * Smoothing-length factor κ (0: fixed h) [-].
+     */
+    double h_factor;
+    /**
+     * Neighbour-list skin [-].
+     */
+    double skin;
+    /**
+     * Gravity [m/s²].
+     */
+    double gravity[3];
+    /**
+     * Wall acceleration [m/s²].
+     */
+    double wall_accel[3];
+    /**
+     * Wall slip code (0 free slip, 1 no slip).
+     */
+    uint32_t wall_slip;
+    /**
+     * Wall density code (0 seed eq. 9, 1 EoS inverse).
+     */
+    uint32_t wall_density;
+    /**
+     * Seed eq. (9) parameters [ρ_r kg/m³, B0 Pa, δ -].
+     */
+    double wall_tait[3];
+    /**
+     * Pressure of a dummy without fluid neighbours [Pa].
+     */
+    double wall_p_default;
+    /**
+     * Programmed-burn ramp length [m].
+     */
+    double burn_width;
+    /**
+     * Domain lower corner [m].
+     */
+    double lo[3];
+    /**
+     * Domain upper corner [m].
+     */
+    double hi[3];
+} UndexSphConfig;
+
+/**
+ * Workspace lengths for [`undex_sph_step`] and [`undex_sph_evaluate`].
+ */
+typedef struct UndexSphWorkspaceLen {
+    /**
+     * Doubles in `dwork`.
+     */
+    size_t doubles;
+    /**
+     * `uint32_t`s in `iwork`.
+     */
+    size_t indices;
+} UndexSphWorkspaceLen;
+
+/**
+ * A material for the C ABI: `kind` ([`SphMaterialKind`] as a number) selects which parameter set
+ * is used; the others are ignored.
+ */
+typedef struct UndexSphMaterial {
+    /**
+     * [`SphMaterialKind`] code.
+     */
+    uint32_t kind;
+    /**
+     * JWL parameters.
+     */
+    struct UndexJwlParams jwl;
+    /**
+     * Mie–Grüneisen parameters.
+     */
+    struct UndexMieGruneisenParams mie_gruneisen;
+    /**
+     * Tait parameters.
+     */
+    struct UndexTaitParams tait;
+    /**
+     * Ideal-gas parameters.
+     */
+    struct UndexIdealGasParams ideal_gas;
+} UndexSphMaterial;
+
+/**
+ * Views of the caller's particle arrays (all of length `n`; `x`, `v`, `normal`: `n × dim`).
+ * `normal` may be NULL when no wall uses free slip; `t_light` may be NULL without explosives.
+ */
+typedef struct UndexSphParticles {
+    /**
+     * Number of particles.
+     */
+    size_t n;
+    /**
+     * Positions [m], n × dim.
+     */
+    double *x;
+    /**
+     * Velocities [m/s], n × dim.
+     */
+    double *v;
+    /**
+     * Densities [kg/m³].
+     */
+    double *rho;
+    /**
+     * Specific internal energies [J/kg].
+     */
+    double *e;
+    /**
+     * Smoothing lengths [m].
+     */
+    double *h;
+    /**
+     * Pressures [Pa] (output).
+     */
+    double *p;
+    /**
+     * Sound speeds [m/s] (output).
+     */
+    double *c;
+    /**
+     * Masses [kg] (wall dummies: volume [m^dim]).
+     */
+    const double *m;
+    /**
+     * Material ids (index into the material array).
+     */
+    const uint32_t *mat;
+    /**
+     * Kinds: 0 fluid, 1 wall.
+     */
+    const uint32_t *kind;
+    /**
+     * Lighting times [s] (NULL: none lit).
+     */
+    const double *t_light;
+    /**
+     * Wall normals, n × dim (NULL allowed without free-slip walls).
+     */
+    const double *normal;
+} UndexSphParticles;
+
+/**
+ * What [`undex_sph_step`] reports.
+ */
+typedef struct UndexSphStepInfo {
+    /**
+     * Time step taken [s].
+     */
+    double dt;
+    /**
+     * Largest smoothing length [m].
+     */
+    double h_max;
+    /**
+     * Largest neighbour count.
+     */
+    size_t neighbours_max;
+} UndexSphStepInfo;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -1332,6 +1530,114 @@ UndexStatus undex_kernel_axisymmetric_density(double eta, double r, double *rho)
  * `support` must be NULL or point to a writable double.
  */
 UndexStatus undex_kernel_support(uint32_t kind, double *support);
+
+/**
+ * Default solver parameters for a geometry (0 Cartesian, 1 axisymmetric) and domain box
+ * `lo`, `hi` (3 doubles each; only the first `dim` are used) [m].
+ *
+ * # Safety
+ * `lo` and `hi` point to 3 doubles; `out` is writable.
+ */
+UndexStatus undex_sph_params_default(uint32_t geometry,
+                                     const double *lo,
+                                     const double *hi,
+                                     struct UndexSphConfig *out);
+
+/**
+ * Number of grid cells the solver needs for smoothing lengths `h` (n of them) [m]; pass at least
+ * this as `cells` to the workspace query.
+ *
+ * # Safety
+ * `params` readable, `h` has `n` doubles, `cells` writable.
+ */
+UndexStatus undex_sph_cells_needed(const struct UndexSphConfig *params,
+                                   uint32_t dim,
+                                   size_t n,
+                                   const double *h,
+                                   size_t *cells);
+
+/**
+ * Workspace lengths for `n` particles, neighbour capacity `cap` and `cells` grid cells (a grid
+ * needing more cells is coarsened to fit, never truncated).
+ *
+ * # Safety
+ * `out` writable.
+ */
+UndexStatus undex_sph_workspace_len(uint32_t dim,
+                                    size_t n,
+                                    size_t cap,
+                                    size_t cells,
+                                    struct UndexSphWorkspaceLen *out);
+
+/**
+ * Builds the neighbour lists of `n` particles (positions `x`, n × dim; smoothing lengths `h`;
+ * kinds `kind`) into `nbr` (n × cap entries, axis ghosts flagged with bit 31) and `count` (n).
+ * `iwork` needs `cells + 1 + n` entries and `dwork` `cells` doubles. Overflow of a list is
+ * `UNDEX_STATUS_NEIGHBOUR_OVERFLOW`, a cell buffer too short `UNDEX_STATUS_CELL_OVERFLOW`.
+ *
+ * # Safety
+ * All pointers point to arrays of the stated lengths.
+ */
+UndexStatus undex_sph_neighbours(const struct UndexSphConfig *params,
+                                 uint32_t dim,
+                                 size_t n,
+                                 const double *x,
+                                 const double *h,
+                                 const uint32_t *kind,
+                                 size_t cap,
+                                 uint32_t *nbr,
+                                 uint32_t *count,
+                                 size_t cells,
+                                 uint32_t *iwork,
+                                 size_t liwork,
+                                 double *dwork,
+                                 size_t ldwork);
+
+/**
+ * Advances the particles by one step from time `t` [s] (at most `dt_max` [s]); `dwork`/`iwork`
+ * have the lengths [`undex_sph_workspace_len`] reports for (dim, n, cap, cells).
+ *
+ * # Safety
+ * All pointers point to arrays of the documented lengths.
+ */
+UndexStatus undex_sph_step(const struct UndexSphConfig *params,
+                           const struct UndexSphMaterial *mats,
+                           size_t n_mats,
+                           uint32_t dim,
+                           const struct UndexSphParticles *parts,
+                           double t,
+                           double dt_max,
+                           size_t cap,
+                           size_t cells,
+                           double *dwork,
+                           size_t ldwork,
+                           uint32_t *iwork,
+                           size_t liwork,
+                           struct UndexSphStepInfo *info);
+
+/**
+ * Evaluates at time `t` [s]: neighbour lists, EoS (writes `p`, `c`), wall dummies (writes their
+ * `p`, `rho`: seed eqs. 8–9) and the rates, written to `drho` (n), `dv` (n × dim; for walls the
+ * load per unit dummy mass) and `de` (n).
+ *
+ * # Safety
+ * All pointers point to arrays of the documented lengths.
+ */
+UndexStatus undex_sph_evaluate(const struct UndexSphConfig *params,
+                               const struct UndexSphMaterial *mats,
+                               size_t n_mats,
+                               uint32_t dim,
+                               const struct UndexSphParticles *parts,
+                               double t,
+                               size_t cap,
+                               size_t cells,
+                               double *dwork,
+                               size_t ldwork,
+                               uint32_t *iwork,
+                               size_t liwork,
+                               double *drho,
+                               double *dv,
+                               double *de);
 
 /**
  * Returns a static, NUL-terminated English message for a status code (unknown codes included).

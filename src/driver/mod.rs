@@ -4,6 +4,9 @@
 //! * [`output`] — writers for everything a run leaves in `output/<case>/`: VTK files for ParaView
 //!   (`.vtu` particles, `.vtp` surfaces, `.pvd` collections), CSV time histories, PNG plots, the JSON
 //!   summary, per-stage progress bars and the run log. The file layout is described there.
+//! * [`cases`] — the seed's two cases and their resolutions.
+//! * [`sph_par`] — the rayon executor and the `Vec`-owning [`sph_par::SphSystem`].
 
 pub mod cases;
 pub mod output;
+pub mod sph_par;
