@@ -11,8 +11,8 @@
 //! The meridian is sampled along n rays from the products' centroid on the axis, at polar angles
 //! θ_k = π k/(n − 1) from the top pole (θ = 0, +z) to the bottom pole (θ = π), which assumes the
 //! bubble is star-shaped about its centroid (true from the column charge's near-spherical products at
-//! hand-off, seed Fig. 4). Along each ray the crossing c = ½ is bracketed from the outermost products
-//! particle near the ray and found by bisection.
+//! hand-off, seed Fig. 4). Each ray is sampled out beyond the farthest products particle; the
+//! outermost crossing c = ½ is bracketed on that scan and found by bisection.
 
 use super::meridian;
 use crate::error::{Error, Result};
@@ -68,11 +68,11 @@ impl MeridianParticles<'_> {
     }
 
     /// Colour c and water-side Shepard velocity at meridian point x (mirror images included).
-    fn sample<K: Kernel>(&self, k: &K, x: [f64; 2]) -> (f64, [f64; 2], f64) {
+    fn sample<K: Kernel>(&self, k: &K, x: [f64; 2], hc: f64) -> (f64, [f64; 2], f64) {
         let (mut num, mut den, mut wsum) = (0.0, 0.0, 0.0);
         let mut v = [0.0; 2];
         for j in 0..self.pos.len() {
-            let hj = self.h[j];
+            let hj = hc;
             let [rj, zj] = self.pos[j];
             for (img, sign) in [(rj, 1.0), (-rj, -1.0)] {
                 let dx = [x[0] - img, x[1] - zj];
@@ -163,42 +163,48 @@ pub fn extract_interface<K: Kernel>(
         });
     }
     let zc = mz / m;
+    // One kernel width for the whole colour field: with each particle's own h the Shepard sums
+    // are biased towards the expanded products (their h is several times the water's), and the
+    // c = ½ level drifts into the water. The products' largest h resolves their side.
+    let hc = hmax;
+    // Farthest products particle from the centre: every ray is scanned out beyond it.
+    let mut d_far = 0.0f64;
+    for j in 0..n_part {
+        if p.material[j] == p.gas_material {
+            let (xr, xz) = (p.pos[j][0], p.pos[j][1] - zc);
+            d_far = d_far.max(sqrt(xr * xr + xz * xz));
+        }
+    }
     for k in 0..n {
         let th = PI * k as f64 / (n - 1) as f64;
         let (dr, dz) = (sin(th), cos(th));
-        // Outermost products particle within one smoothing length of the ray.
-        let mut s_far = 0.0f64;
-        for j in 0..n_part {
-            if p.material[j] != p.gas_material {
-                continue;
-            }
-            let (xr, xz) = (p.pos[j][0], p.pos[j][1] - zc);
-            let s = xr * dr + xz * dz;
-            let perp = (xr * dz - xz * dr).abs();
-            if s > 0.0 && perp < p.h[j] {
-                s_far = s_far.max(s);
+        let at = |s: f64| [s * dr, zc + s * dz];
+        // Scan out to beyond the outermost products particle and keep the last sample with c ≥ ½:
+        // the outermost crossing (the products may have left a low-c core or mixed cells inside).
+        let s_max = d_far + 2.0 * SUPPORT * hc;
+        let steps = 128;
+        let mut last = None;
+        for i in 0..=steps {
+            let s = s_max * i as f64 / steps as f64;
+            if p.sample(kernel, at(s), hc).0 >= 0.5 {
+                last = Some(i);
             }
         }
-        let at = |s: f64| [s * dr, zc + s * dz];
-        let mut lo = 0.0;
-        let mut hi = s_far + 2.0 * SUPPORT * hmax;
-        if p.sample(kernel, at(lo)).0 < 0.5 || p.sample(kernel, at(hi)).0 >= 0.5 {
+        let Some(i_last) = last else {
             return Err(Error::NotConverged {
-                what: "interface ray bracketing (bubble not star-shaped or unresolved)",
+                what: "interface ray: no products (c >= 1/2) along a ray",
+            });
+        };
+        if i_last == steps {
+            return Err(Error::NotConverged {
+                what: "interface ray: colour still >= 1/2 beyond the products",
             });
         }
-        // Move lo out as far as c stays ≥ ½ on a coarse scan, so we find the outermost crossing.
-        let steps = 64;
-        for i in 1..steps {
-            let s = hi * i as f64 / steps as f64;
-            if p.sample(kernel, at(s)).0 >= 0.5 {
-                lo = s;
-            }
-        }
-        hi = hi.min(lo + hi / steps as f64);
+        let mut lo = s_max * i_last as f64 / steps as f64;
+        let mut hi = s_max * (i_last + 1) as f64 / steps as f64;
         for _ in 0..50 {
             let mid = 0.5 * (lo + hi);
-            if p.sample(kernel, at(mid)).0 >= 0.5 {
+            if p.sample(kernel, at(mid), hc).0 >= 0.5 {
                 lo = mid;
             } else {
                 hi = mid;
@@ -208,7 +214,7 @@ pub fn extract_interface<K: Kernel>(
         let x = at(s);
         r_out[k] = if k == 0 || k == n - 1 { 0.0 } else { x[0] };
         z_out[k] = x[1];
-        u_out[k] = p.sample(kernel, x).1;
+        u_out[k] = p.sample(kernel, x, hc).1;
     }
     // Mean outward normal speed, weighted by the area of each node's surface band.
     let (mut a_sum, mut un_sum) = (0.0, 0.0);
@@ -316,6 +322,64 @@ mod tests {
             "{}",
             st.mean_normal_speed
         );
+    }
+
+    #[test]
+    fn coarse_expanded_products_in_fine_water() {
+        // Products on a lattice 3× coarser than the water (as after a large expansion, with h ∝
+        // spacing): the interface must still sit at the material boundary.
+        let (a, zc, dx) = (0.03, 0.0, 0.001);
+        let (pos0, _, _, _, mat0, _) = lattice(a, zc, dx, 0.0);
+        let (mut pos, mut area, mut h, mut mat) = (vec![], vec![], vec![], vec![]);
+        for (x, m) in pos0.iter().zip(&mat0) {
+            if *m == 1 {
+                pos.push(*x);
+                area.push(dx * dx);
+                h.push(1.3 * dx);
+                mat.push(1);
+            }
+        }
+        let dg = 3.0 * dx;
+        for i in 0..(a / dg) as usize + 1 {
+            for j in 0..(2.0 * a / dg) as usize + 2 {
+                let x = [(i as f64 + 0.5) * dg, zc - a + (j as f64 + 0.5) * dg];
+                if (x[0] * x[0] + (x[1] - zc) * (x[1] - zc)).sqrt() < a - 0.5 * dg {
+                    pos.push(x);
+                    area.push(dg * dg);
+                    h.push(1.3 * dg);
+                    mat.push(0);
+                }
+            }
+        }
+        let n_all = pos.len();
+        let (vel, mass, p) = (vec![[0.0; 2]; n_all], vec![1.0; n_all], vec![1.0e6; n_all]);
+        let set = MeridianParticles {
+            pos: &pos,
+            vel: &vel,
+            area: &area,
+            h: &h,
+            mass: &mass,
+            pressure: &p,
+            material: &mat,
+            gas_material: 0,
+        };
+        let n = 33;
+        let (mut r, mut z, mut uu) = (vec![0.0; n], vec![0.0; n], vec![[0.0; 2]; n]);
+        let st = extract_interface(&CubicSpline, &set, &mut r, &mut z, &mut uu).unwrap();
+        let v_exact = 4.0 / 3.0 * PI * a * a * a;
+        let mut worst = 0.0f64;
+        for k in 0..n {
+            let d = (r[k] * r[k] + (z[k] - zc) * (z[k] - zc)).sqrt();
+            worst = worst.max((d - a).abs());
+        }
+        std::println!(
+            "coarse products: V0 = {:.4e} (exact {v_exact:.4e}), worst radius error {:.2e} m",
+            st.v0,
+            worst
+        );
+        // The products fill their lattice out to a − dg/2 … a: the interface within one coarse spacing.
+        assert!(worst < dg, "{worst}");
+        assert!((st.v0 / v_exact - 1.0).abs() < 0.1);
     }
 
     #[test]

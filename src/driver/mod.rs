@@ -8,5 +8,8 @@
 //! * [`sph_par`] — the rayon executor and the `Vec`-owning [`sph_par::SphSystem`].
 
 pub mod cases;
+pub mod error;
+pub mod handoff;
 pub mod output;
 pub mod sph_par;
+pub mod sph_stage;

@@ -1,0 +1,280 @@
+//! Stage 1 of the pipeline: detonation of the column charge and the shock in the water (seed §2.1,
+//! §3.2), by the axisymmetric SPH solver, until the SPH → BEM hand-off.
+//!
+//! Set-up (all from [`CaseConfig`]): a lattice of spacing about `sph1_dx` (snapped so that the charge
+//! radius is a whole number of spacings and the lattice charge has the charge's mass) in the
+//! meridian plane (r, z),
+//! z up with the origin at the charge centre; the charge (JWL products, material [`PRODUCTS`]) is the
+//! column r ≤ d/2, |z| ≤ L/2, lit at its centre at t = 0 (programmed burn at the explosive's D, ramp
+//! of two spacings); the water (Mie–Grüneisen, material [`WATER`]) fills r < R, −R < z < R with
+//! R = `sph1_extent` and starts at the hydrostatic pressure of the charge depth P∞ (energy offset
+//! e = P∞/(γ0 ρ0), physics.md §2) — gravity is left out of this sub-millisecond stage. In the
+//! near-wall case the water ends at the plate z = −standoff, below which lie four layers of Adami
+//! dummy particles (seed §2.1). The outer water surface is free: the run must end before the wave
+//! reflected there comes back to the bubble (R/c ≈ 0.17 ms out, as long back, at R = 0.25 m).
+//! Monaghan viscosity α = 1, β = 10 (physics.md §5).
+
+use std::prelude::rust_2021::*;
+
+use crate::driver::cases::CaseConfig;
+use crate::driver::error::{InStage, RunResult};
+use crate::driver::output::vtk::to_xyz;
+use crate::driver::output::{CaseDir, CsvWriter, FrameSeries, RunLog, StageProgress, VtuWriter};
+use crate::driver::sph_par::SphSystem;
+use crate::eos::{Eos, Jwl, Material, MieGruneisen};
+use crate::sph::walls::WallPlane;
+use crate::sph::{Geometry, SphParams, WallDensity, FLUID};
+
+/// Material id of the explosive / detonation products in the stage-1 and stage-3 particle sets.
+pub const PRODUCTS: u32 = 0;
+/// Material id of the water.
+pub const WATER: u32 = 1;
+
+const STAGE: &str = "stage 1 (SPH detonation)";
+
+/// A pressure gauge of a stage and what it recorded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gauge {
+    /// Name (CSV column).
+    pub name: String,
+    /// Position (r, z) [m].
+    pub pos: [f64; 2],
+    /// Peak pressure [Pa].
+    pub peak: f64,
+    /// Time of the peak [s].
+    pub t_peak: f64,
+}
+
+/// What stage 1 hands on.
+pub struct DetonationResult {
+    /// The particle set at the hand-off time.
+    pub sys: SphSystem<2>,
+    /// Gauges and their peaks.
+    pub gauges: Vec<Gauge>,
+    /// Mass of the charge at t = 0 [kg] (lattice mass of the products particles).
+    pub products_mass: f64,
+    /// Steps taken.
+    pub steps: usize,
+    /// Wall-clock time [s].
+    pub wall_time: f64,
+}
+
+/// Builds the stage-1 particle set (no stepping); returns it with the gauge names and the particle
+/// spacing actually used [m].
+pub fn build_detonation(case: &CaseConfig) -> RunResult<(SphSystem<2>, Vec<String>, f64)> {
+    let res = &case.resolution;
+    let (half_d, half_l) = (0.5 * case.charge.diameter(), 0.5 * case.charge.length());
+    // Snap the spacing so that the charge radius is a whole number of spacings: the lattice charge
+    // then has exactly the charge's volume and mass (a staircase would add up to 40 % at 4 particles
+    // per radius).
+    let n_half = (half_d / res.sph1_dx).round().max(1.0);
+    let dx = half_d / n_half;
+    let big_r = res.sph1_extent;
+    let jwl = Jwl::new(case.charge.explosive).in_stage(STAGE)?;
+    let water = MieGruneisen::water();
+    let p_inf = case.ambient.p_inf();
+    let e_w = water
+        .energy_from_density_pressure(water.params().rho0, p_inf)
+        .in_stage(STAGE)?;
+    let rho_w = water.params().rho0;
+    let z_lo = case.wall_standoff.map_or(-big_r, |s| -s);
+    let margin = 0.3 * big_r;
+    let mut params = SphParams::new(
+        Geometry::Axisymmetric,
+        [
+            0.0,
+            z_lo - 8.0 * dx - margin * (case.wall_standoff.is_none() as u8 as f64),
+            0.0,
+        ],
+        [big_r + margin, big_r + margin, 0.0],
+    );
+    params.alpha = 1.0;
+    params.beta = 10.0;
+    params.h_factor = 1.3;
+    params.cfl = 0.3;
+    params.burn_width = 2.0 * dx;
+    params.wall_density = WallDensity::MaterialInverse;
+    params.wall_p_default = p_inf;
+    let mut sys = SphSystem::<2>::new(params, std::vec![Material::Jwl(jwl), Material::MieGruneisen(water)]);
+    let ni = (big_r / dx).round() as i64;
+    let nj_lo = (z_lo / dx).round() as i64;
+    let nj_hi = (big_r / dx).round() as i64;
+    let h = 1.3 * dx;
+    for i in 0..ni {
+        for j in nj_lo..nj_hi {
+            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
+            if x[0] * x[0] + x[1] * x[1] > big_r * big_r && case.wall_standoff.is_none() {
+                continue;
+            }
+            let charge = x[0] < half_d && x[1].abs() < half_l;
+            let (rho, e, mat) = if charge {
+                (jwl.params().rho0, jwl.params().e0, PRODUCTS)
+            } else {
+                (rho_w, e_w, WATER)
+            };
+            let m = sys.lattice_mass(&x, rho, dx);
+            sys.add_fluid(x, [0.0, 0.0], rho, e, m, h, mat);
+        }
+    }
+    if case.wall_standoff.is_some() {
+        let plane = WallPlane::<2> {
+            axis: 1,
+            side: 1.0,
+            position: z_lo,
+            lo: [0.0, 0.0],
+            hi: [ni as f64 * dx, 0.0],
+            dx,
+            layers: 4,
+        };
+        sys.add_wall_plane(&plane, rho_w, e_w, h, WATER).in_stage(STAGE)?;
+    }
+    sys.ignite(&[[0.0, 0.0]], &[0.0]).in_stage(STAGE)?;
+    // Gauges: on the equator at 5, 10, 15 and 20 cm (shock vs Cole's law), and at the wall centre.
+    let mut names = Vec::new();
+    for d in [0.05, 0.10, 0.15, 0.20] {
+        if d < big_r - 3.0 * dx {
+            sys.gauges.push([d, 0.0]);
+            names.push(std::format!("p_r{:.0}cm_pa", d * 100.0));
+        }
+    }
+    if let Some(s) = case.wall_standoff {
+        sys.gauges.push([0.5 * dx, -s + 0.5 * dx]);
+        names.push("p_wall_centre_pa".into());
+    }
+    Ok((sys, names, dx))
+}
+
+/// One VTK frame of an axisymmetric particle set: (r, z) → (x, y), arrays pressure [Pa], density
+/// [kg/m³], specific energy [J/kg], velocity [m/s], material id and kind (0 fluid, 1 wall).
+pub fn particle_frame(sys: &SphSystem<2>) -> VtuWriter<'static> {
+    let mat: Vec<i32> = sys.mat.iter().map(|&m| m as i32).collect();
+    let kind: Vec<i32> = sys.kind.iter().map(|&k| k as i32).collect();
+    VtuWriter::new(to_xyz(&sys.x))
+        .scalar("pressure", sys.p.clone())
+        .scalar("density", sys.rho.clone())
+        .scalar("energy", sys.e.clone())
+        .vector("velocity", to_xyz(&sys.v))
+        .int("material", mat)
+        .int("kind", kind)
+        .time(sys.t)
+}
+
+/// Runs a prepared particle set to `t_end` [s], writing `frames` VTK frames into `series` and a
+/// progress bar; returns the number of steps.
+pub(crate) fn run_with_frames(
+    sys: &mut SphSystem<2>,
+    t_end: f64,
+    frames: usize,
+    series: Option<&mut FrameSeries>,
+    stage: &'static str,
+) -> RunResult<usize> {
+    sys.validate().in_stage(stage)?;
+    let mut bar = StageProgress::new(stage, t_end);
+    let frame_dt = t_end / frames.max(1) as f64;
+    let mut next_frame = sys.t;
+    let mut series = series;
+    let mut steps = 0;
+    while sys.t < t_end * (1.0 - 1e-12) {
+        if sys.t >= next_frame {
+            if let Some(s) = series.as_deref_mut() {
+                s.write_vtu(sys.t, particle_frame(sys))?;
+            }
+            next_frame += frame_dt;
+        }
+        let info = sys.step(t_end - sys.t).in_stage(stage)?;
+        steps += 1;
+        bar.update(
+            sys.t,
+            std::format_args!("dt {:.2e} s, h_max {:.2} mm", info.dt, info.h_max * 1e3),
+        );
+    }
+    if let Some(s) = series {
+        s.write_vtu(sys.t, particle_frame(sys))?;
+    }
+    bar.finish(std::format_args!("{steps} steps"));
+    Ok(steps)
+}
+
+/// Writes a stage's gauge history as CSV (t_ms, then one column per gauge in Pa).
+pub(crate) fn write_gauge_csv(sys: &SphSystem<2>, names: &[String], path: &std::path::Path) -> RunResult<()> {
+    let mut cols: Vec<&str> = std::vec!["t_ms"];
+    cols.extend(names.iter().map(|s| s.as_str()));
+    let mut csv = CsvWriter::create(path, &cols)?;
+    for (t, ps) in &sys.gauge_history {
+        let mut row = std::vec![t * 1e3];
+        row.extend_from_slice(ps);
+        csv.row(&row)?;
+    }
+    csv.flush()?;
+    Ok(())
+}
+
+/// Runs stage 1 to the hand-off time; with `out`, writes the particle frames (`1_sph_detonation`),
+/// the gauge history (`sph1_gauges.csv`) and log lines.
+pub fn run_detonation(case: &CaseConfig, out: Option<(&CaseDir, &RunLog)>) -> RunResult<DetonationResult> {
+    let start = std::time::Instant::now();
+    let (mut sys, names, dx) = build_detonation(case)?;
+    let products_mass: f64 = (0..sys.len())
+        .filter(|&i| sys.kind[i] == FLUID && sys.mat[i] == PRODUCTS)
+        .map(|i| sys.m[i])
+        .sum();
+    let res = &case.resolution;
+    if let Some((_, log)) = out {
+        log.log(
+            "stage 1",
+            std::format_args!(
+                "{}: {} particles at dx = {:.1} mm ({} products, {:.3} g lattice charge mass), to t = {:.3} ms",
+                case.charge.name,
+                sys.len(),
+                dx * 1e3,
+                sys.mat
+                    .iter()
+                    .zip(&sys.kind)
+                    .filter(|(&m, &k)| m == PRODUCTS && k == FLUID)
+                    .count(),
+                products_mass * 1e3,
+                res.t_handoff * 1e3
+            ),
+        )?;
+    }
+    let mut series = match out {
+        Some((dir, _)) => Some(dir.series("1_sph_detonation")?),
+        None => None,
+    };
+    let steps = run_with_frames(&mut sys, res.t_handoff, res.frames, series.as_mut(), STAGE)?;
+    let peaks = sys.gauge_peaks();
+    let gauges: Vec<Gauge> = names
+        .iter()
+        .zip(&sys.gauges)
+        .zip(&peaks)
+        .map(|((n, &pos), &(peak, t_peak))| Gauge {
+            name: n.clone(),
+            pos,
+            peak,
+            t_peak,
+        })
+        .collect();
+    if let Some((dir, log)) = out {
+        write_gauge_csv(&sys, &names, &dir.file("sph1_gauges.csv"))?;
+        for g in &gauges {
+            log.log(
+                "stage 1",
+                std::format_args!(
+                    "gauge {} at (r, z) = ({:.3}, {:.3}) m: peak {:.2} MPa at {:.4} ms",
+                    g.name,
+                    g.pos[0],
+                    g.pos[1],
+                    g.peak / 1e6,
+                    g.t_peak * 1e3
+                ),
+            )?;
+        }
+    }
+    Ok(DetonationResult {
+        sys,
+        gauges,
+        products_mass,
+        steps,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
+}
