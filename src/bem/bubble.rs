@@ -12,7 +12,20 @@
 //! Classical fourth-order Runge–Kutta with Δt = Δφ / (1 + ½ max|u|² + ε (V_ref/V)^λ)
 //! (physics.md §6); Longuet-Higgins & Cokelet (1976) five-point smoothing (−1, 4, 10, 4, −1)/16 with
 //! mirrored ghost nodes at the axis and redistribution of the nodes to equal arclength every few
-//! steps. After every step the velocity of the new state is solved for (and reused as the first
+//! steps.
+//!
+//! **Thin film on a wall.** A bubble that grows onto the wall (γ < 1) flattens on it with a water
+//! film of a few 10⁻³ R_max, much thinner than a panel, that ends in a rim of high curvature. The
+//! (−1, 4, 10, 4, −1) stencil and the cubic spline of z both undershoot next to such a rim: each
+//! smoothing or redistribution pushed the node beside it a little toward the wall until the film
+//! "closed", a purely numerical closure (at 54 ms for the seed's near-wall bubble with 65 nodes, 61 ms
+//! with 97; the node count changed it). With a wall both operations are therefore limited in the
+//! gap: a smoothed node keeps at least the smallest wall gap of itself and its two neighbours before
+//! smoothing, a redistributed node at least the smaller gap of the two old nodes around it (a
+//! positivity / no-new-minimum limiter, as for monotone interpolation). Away from a film it does not
+//! act (the smoothing of a convex bottom raises it). The flow itself stays potential flow: no
+//! contact model is needed for the seed's γ ≈ 0.63–0.7, whose film stays ≥ 3·10⁻³ R_max through
+//! the jet. After every step the velocity of the new state is solved for (and reused as the first
 //! Runge–Kutta stage of the next step), so the [`BemDiagnostics`] always describe the current state.
 
 use super::solver::{assemble, dirichlet_with_factors, solve_workspace_len, Wall};
@@ -352,12 +365,21 @@ struct Eval {
     gap: f64,
 }
 
+/// +1 when the bubble lies above the wall, −1 below.
+fn wall_side(p: &BemParams, z: &[f64]) -> f64 {
+    let n = z.len();
+    if 0.5 * (z[0] + z[n - 1]) >= p.wall_z {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
 fn wall_gap(p: &BemParams, z: &[f64]) -> f64 {
     if p.has_wall == 0 {
         return f64::INFINITY;
     }
-    let n = z.len();
-    let side = if 0.5 * (z[0] + z[n - 1]) >= p.wall_z { 1.0 } else { -1.0 };
+    let side = wall_side(p, z);
     let mut g = f64::INFINITY;
     for &zi in z.iter() {
         g = g.min((zi - p.wall_z) * side);
@@ -411,18 +433,7 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
     let mut max_u2: f64 = 0.0;
     let d2 = p.delta * p.delta;
     for i in 0..n {
-        let (tr, tz) = surf.node_tangent(i);
-        let (nr, nz) = (tz, -tr);
-        let ps = if i == 0 || i == n - 1 {
-            0.0
-        } else {
-            spline_node_derivative(w.s, phi, w.mphi, i)
-        };
-        let mut ur = ps * tr + w.q[i] * nr;
-        let uz = ps * tz + w.q[i] * nz;
-        if i == 0 || i == n - 1 {
-            ur = 0.0;
-        }
+        let (ur, uz) = fluid_velocity(&surf, phi, w.q, w.mphi, i);
         let u2 = ur * ur + uz * uz;
         max_u2 = max_u2.max(u2);
         kout[i] = ur;
@@ -436,6 +447,25 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
         p_gas,
         gap,
     })
+}
+
+/// Fluid velocity ∇φ = (∂φ/∂s) t + (∂φ/∂n) n at node `i` (tangential part from the spline of φ
+/// with second derivatives `mphi`, normal part `q`; u_r = 0 on the axis).
+fn fluid_velocity(surf: &Surface<'_>, phi: &[f64], q: &[f64], mphi: &[f64], i: usize) -> (f64, f64) {
+    let n = surf.len();
+    let (tr, tz) = surf.node_tangent(i);
+    let (nr, nz) = (tz, -tr);
+    let ps = if i == 0 || i == n - 1 {
+        0.0
+    } else {
+        spline_node_derivative(surf.s, phi, mphi, i)
+    };
+    let mut ur = ps * tr + q[i] * nr;
+    let uz = ps * tz + q[i] * nz;
+    if i == 0 || i == n - 1 {
+        ur = 0.0;
+    }
+    (ur, uz)
 }
 
 fn check_nodes(st: &BubbleState, r: &[f64], z: &[f64], phi: &[f64]) -> Result<usize> {
@@ -576,10 +606,28 @@ pub fn step(
     st.dt = dt;
     st.steps += 1;
     if p.smooth_every > 0 && st.steps % p.smooth_every as u64 == 0 {
+        let film = film_guard(p, z);
+        if film.is_some() {
+            w.acc[..n].copy_from_slice(z);
+        }
         smooth_lhc(r, z, phi, w.tmp);
+        if let Some((wall, side)) = film {
+            // the (−1, 4, 10, 4, −1) stencil undershoots next to the rim of a film: no smoothed
+            // gap below the smallest gap of the node and its neighbours before smoothing
+            for i in 0..n {
+                let lo = i.saturating_sub(1);
+                let hi = (i + 1).min(n - 1);
+                let gmin = (lo..=hi)
+                    .map(|k| (w.acc[k] - wall) * side)
+                    .fold(f64::INFINITY, f64::min);
+                if (z[i] - wall) * side < gmin {
+                    z[i] = wall + side * gmin;
+                }
+            }
+        }
     }
     if p.redistribute_every > 0 && st.steps % p.redistribute_every as u64 == 0 {
-        redistribute(r, z, phi, &mut w)?;
+        redistribute(r, z, phi, &mut w, film_guard(p, z))?;
     }
     let mut k1 = core::mem::take(&mut w.k1);
     let e = evaluate(p, r, z, phi, &mut w, k1);
@@ -678,8 +726,22 @@ pub fn smooth_lhc(r: &mut [f64], z: &mut [f64], phi: &mut [f64], tmp: &mut [f64]
     r[n - 1] = 0.0;
 }
 
-/// Moves the nodes to equal arclength along the current splines of r, z and φ.
-fn redistribute(r: &mut [f64], z: &mut [f64], phi: &mut [f64], w: &mut Work<'_>) -> Result<()> {
+/// The wall (height, side of the bubble) for the film limiter of the smoothing and the
+/// redistribution, when there is a wall.
+fn film_guard(p: &BemParams, z: &[f64]) -> Option<(f64, f64)> {
+    (p.has_wall != 0).then(|| (p.wall_z, wall_side(p, z)))
+}
+
+/// Moves the nodes to equal arclength along the current splines of r, z and φ. With `film`
+/// (wall height, side), a new node's wall gap is kept at least the smaller gap of the two old nodes
+/// around it: the cubic spline of z undershoots next to the rim of a thin film.
+fn redistribute(
+    r: &mut [f64],
+    z: &mut [f64],
+    phi: &mut [f64],
+    w: &mut Work<'_>,
+    film: Option<(f64, f64)>,
+) -> Result<()> {
     let n = r.len();
     build_surface(r, z, w.s, w.mr, w.mz, w.scratch)?;
     spline_second_derivatives(w.s, phi, End::Clamped(0.0), End::Clamped(0.0), w.mphi, w.scratch)?;
@@ -698,6 +760,12 @@ fn redistribute(r: &mut [f64], z: &mut [f64], phi: &mut [f64], w: &mut Work<'_>)
         let u = x - w.s[j];
         nr[k] = spline_eval(w.s, r, w.mr, j, u).0;
         nz[k] = spline_eval(w.s, z, w.mz, j, u).0;
+        if let Some((wall, side)) = film {
+            let gmin = ((z[j] - wall) * side).min((z[j + 1] - wall) * side);
+            if (nz[k] - wall) * side < gmin {
+                nz[k] = wall + side * gmin;
+            }
+        }
         np[k] = spline_eval(w.s, phi, w.mphi, j, u).0;
     }
     r.copy_from_slice(nr);
@@ -778,11 +846,20 @@ pub fn phi_t_boundary(
     let mut k = core::mem::take(&mut w.k);
     let e = evaluate(p, r, z, phi, &mut w, k);
     w.k = core::mem::take(&mut k);
-    e?;
+    let e = e?;
     q.copy_from_slice(w.q);
+    let surf = Surface {
+        r,
+        z,
+        s: w.s,
+        mr: w.mr,
+        mz: w.mz,
+    };
+    let d2 = p.delta * p.delta;
     for i in 0..n {
-        let (ur, uz, dphidt) = (w.k[i], w.k[n + i], w.k[2 * n + i]);
-        phit[i] = dphidt - (ur * ur + uz * uz);
+        // Bernoulli on the surface: φ_t = 1 − ½|∇φ|² − p_g − δ² (z − z_ref)
+        let (ur, uz) = fluid_velocity(&surf, phi, w.q, w.mphi, i);
+        phit[i] = 1.0 - 0.5 * (ur * ur + uz * uz) - e.p_gas - d2 * (z[i] - p.z_ref);
     }
     dirichlet_with_factors(w.g, w.h, w.piv, n, phit, qt)
 }
