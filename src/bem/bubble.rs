@@ -328,6 +328,10 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
     let (cache, rest) = rest.split_at_mut(super::panel::panel_cache_len(n));
     let (mphi, rest) = rest.split_at_mut(n);
     let (q, rest) = rest.split_at_mut(n);
+    debug_assert_eq!(
+        q.as_ptr() as usize - base,
+        (k1_offset(n) - 7 * n) * core::mem::size_of::<f64>()
+    );
     let (y0, rest) = rest.split_at_mut(3 * n);
     let (acc, rest) = rest.split_at_mut(3 * n);
     let (k1, rest) = rest.split_at_mut(3 * n);
@@ -803,6 +807,36 @@ pub fn node_velocities(st: &BubbleState, ws: &[f64], ur: &mut [f64], uz: &mut [f
     ur.copy_from_slice(&k1[..n]);
     uz.copy_from_slice(&k1[n..2 * n]);
     dphidt.copy_from_slice(&k1[2 * n..]);
+    Ok(())
+}
+
+/// Normal derivative ∂φ/∂n (normal into the bubble, so minus the outward normal velocity of the
+/// bubble wall) at the current nodes, as solved by the last [`step`] or [`refresh`] with this
+/// workspace (`st.velocity_valid` must be 1).
+pub fn node_normal_derivative(st: &BubbleState, ws: &[f64], q: &mut [f64]) -> Result<()> {
+    let n = st.n_nodes;
+    if st.velocity_valid == 0 {
+        return Err(Error::InvalidState {
+            what: "no velocity for the current nodes: call refresh first",
+        });
+    }
+    if q.len() != n {
+        return Err(Error::LengthMismatch {
+            what: "q",
+            expected: n,
+            got: q.len(),
+        });
+    }
+    let need = workspace_len(n);
+    if ws.len() < need {
+        return Err(Error::WorkspaceTooSmall {
+            needed: need,
+            got: ws.len(),
+        });
+    }
+    // q sits 7n before the first-stage buffer (q, y0 = 3n, acc = 3n, k1; see `split_work`)
+    let o = k1_offset(n) - 7 * n;
+    q.copy_from_slice(&ws[o..o + n]);
     Ok(())
 }
 

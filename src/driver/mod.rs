@@ -5,5 +5,7 @@
 //!   (`.vtu` particles, `.vtp` surfaces, `.pvd` collections), CSV time histories, PNG plots, the JSON
 //!   summary, per-stage progress bars and the run log. The file layout is described there.
 
+pub mod bem_stage;
 pub mod cases;
+pub mod error;
 pub mod output;

@@ -1,0 +1,807 @@
+//! Stage 2 of the pipeline: the bubble pulsation by the axisymmetric BEM (seed §2.2, §3.3), in SI
+//! units, from a start surface (the SPH → BEM hand-off, or a gas sphere) until the jet detector
+//! fires or a time limit.
+//!
+//! * [`run_bem_stage`] takes a [`BemStart`] (meridian, surface potential, gas pressure, in SI) and a
+//!   [`BemStageConfig`], resamples the start surface to the configured node count (cubic splines in
+//!   arclength, [`resample_meridian`]), makes the nondimensional problem through
+//!   [`crate::bem::setup_si`] (the one SI ↔ nondimensional conversion, with the start volume's
+//!   equivalent radius and the given gas pressure, so V_ref = the start volume and ε = p_gas/Δp), runs
+//!   [`crate::bem::step`] and returns the [`BemStageResult`]: the SI history, R_max, the jet, and
+//!   the [`BemFinal`] state that the BEM → SPH hand-off reads (surface, φ, ∂φ/∂n, φ_t, ∂φ_t/∂n and
+//!   [`BemFinal::water_state`] for velocity and pressure anywhere in the water).
+//! * [`potential_from_normal_velocity`]: the surface potential of a bubble whose wall moves with a
+//!   given outward normal velocity (the Neumann problem; the SPH → BEM hand-off of the surface
+//!   velocity, seed §2.3.1).
+//!
+//! Coordinates: meridian (r, z) [m], z up, origin at the charge centre (where the undisturbed
+//! pressure is p∞ = p_atm + ρ g H), nodes from the top pole to the bottom pole, a rigid plate at
+//! z = −`wall_standoff`.
+//!
+//! Output (when given a [`CaseDir`] and [`RunLog`]): a [`StageProgress`] bar over simulated time; the
+//! surface every (t_max − t0)/frames as `.vtp` frames in `2_bem_pulsation/` — the meridian polyline
+//! (`2_bem_pulsation_meridian.pvd`) and its surface of revolution (`2_bem_pulsation_surface.pvd`),
+//! with point arrays `phi` [m²/s], `normal_velocity` (outward) [m/s] and `velocity` [m/s]; the history
+//! `bem_history.csv` (t_ms, r_eq_m, z_top_m, z_bottom_m, w_top_mps, w_bottom_mps, z_centroid_m,
+//! p_gas_pa, wall_gap_m, e_total_j); the plots `bem_radius.png` (R_eq(t)) and `bem_poles.png` (top and
+//! bottom pole and centroid heights, the plate) with the reference lines of
+//! [`BemStageConfig::references`]; log lines for the start, the scales and the end.
+
+use std::prelude::rust_2021::*;
+
+use rayon::prelude::*;
+
+use crate::bem::spline::{spline_eval, spline_second_derivatives, spline_segment, End};
+use crate::bem::surface::{build_surface, surface_scratch_len, Surface};
+use crate::bem::{
+    field_workspace_len, node_normal_derivative, node_velocities, phi_t_boundary, pressure_nd, refresh, setup_si,
+    solve_neumann, solve_workspace_len, step, workspace_len, BemParams, BemScaling, BubbleState, FieldEvaluator,
+    SiBubbleParams, Wall,
+};
+use crate::driver::cases::Ambient;
+use crate::driver::error::{InStage, RunError, RunResult};
+use crate::driver::output::vtk::to_xyz;
+use crate::driver::output::{
+    CaseDir, FrameSeries, History, LinePlot, RunLog, StageProgress, SurfaceOfRevolution, VtpWriter,
+};
+use crate::error::Error;
+use crate::math::PI;
+
+const STAGE: &str = "stage 2 (BEM pulsation)";
+
+/// The start of stage 2, in SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BemStart {
+    /// Time [s] (the hand-off time; 0 for a bubble started by hand).
+    pub t0: f64,
+    /// Meridian radii r [m], top pole → bottom pole (r = 0 at both ends).
+    pub r: Vec<f64>,
+    /// Meridian heights z [m], z up, origin at the charge centre.
+    pub z: Vec<f64>,
+    /// Velocity potential on the surface [m²/s] (0 for a bubble at rest; see
+    /// [`potential_from_normal_velocity`]).
+    pub phi: Vec<f64>,
+    /// Gas pressure at this volume [Pa].
+    pub p_gas: f64,
+}
+
+impl BemStart {
+    /// A sphere of radius `radius` [m] centred at the charge centre with `n` nodes, gas pressure
+    /// `p_gas` [Pa] and uniform outward wall speed `r_dot` [m/s] (φ = −R Ṙ, the potential of a
+    /// pulsating sphere in free field).
+    pub fn sphere(radius: f64, p_gas: f64, r_dot: f64, n: usize) -> Self {
+        let m = n.max(2) - 1;
+        let th = |i: usize| PI * i as f64 / m as f64;
+        let mut r: Vec<f64> = (0..=m).map(|i| radius * th(i).sin()).collect();
+        r[0] = 0.0;
+        r[m] = 0.0;
+        BemStart {
+            t0: 0.0,
+            r,
+            z: (0..=m).map(|i| radius * th(i).cos()).collect(),
+            phi: vec![-radius * r_dot; m + 1],
+            p_gas,
+        }
+    }
+}
+
+/// Reference values drawn on the plots (they do not change the run).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BemReferences {
+    /// Horizontal lines on the radius plot [m] with their labels (e.g. the experimental R_max).
+    pub radius: Vec<(f64, String)>,
+    /// Vertical lines on both plots [s] with their labels (e.g. the seed's jet time).
+    pub times: Vec<(f64, String)>,
+}
+
+/// Configuration of stage 2.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BemStageConfig {
+    /// Ambient water (density, p_atm, depth of the charge centre, g, vapour pressure).
+    pub ambient: Ambient,
+    /// Distance from the charge centre down to a rigid plate [m] (None: free field).
+    pub wall_standoff: Option<f64>,
+    /// Polytropic exponent λ of the bubble gas [-] (seed eq. 15: 1.25).
+    pub lambda: f64,
+    /// Number of BEM nodes on the meridian (the start surface is resampled to it).
+    pub n_nodes: usize,
+    /// Stop at this time even without a jet [s] (same clock as [`BemStart::t0`]).
+    pub t_max: f64,
+    /// Number of VTK frames over [t0, t_max] (0: none; the last state is always written).
+    pub frames: usize,
+    /// Segments around the axis of the VTK surface of revolution.
+    pub n_theta: usize,
+    /// Potential increment Δφ of the time-step rule [-] (nondimensional, see [`BemParams::dphi`]).
+    pub dphi: f64,
+    /// Largest time step [-] (nondimensional).
+    pub dt_max: f64,
+    /// Smoothing every this many steps (0: never).
+    pub smooth_every: u32,
+    /// Redistribution to equal arclength every this many steps (0: never).
+    pub redistribute_every: u32,
+    /// Jet detector distance between the poles [-] (in units of the length scale R_max).
+    pub jet_distance: f64,
+    /// Smallest admissible node–wall gap [-] (in units of R_max; below it the run stops).
+    pub film_gap: f64,
+    /// Lines drawn on the plots.
+    pub references: BemReferences,
+}
+
+impl BemStageConfig {
+    /// Defaults for the seed's bubble: λ = 1.25, t_max = 0.1 s, 40 frames, 48 segments, Δφ = 0.01,
+    /// Δt ≤ 0.005, smoothing every 2 and redistribution every 4 steps, jet distance 0.05, film gap
+    /// 10⁻⁴ (the numerics of `examples/bubble.rs`, with which the seed's near-wall bubble reaches
+    /// the jet at 65 and 97 nodes).
+    pub fn new(ambient: Ambient, wall_standoff: Option<f64>, n_nodes: usize) -> Self {
+        BemStageConfig {
+            ambient,
+            wall_standoff,
+            lambda: 1.25,
+            n_nodes,
+            t_max: 0.1,
+            frames: 40,
+            n_theta: 48,
+            dphi: 0.01,
+            dt_max: 0.005,
+            smooth_every: 2,
+            redistribute_every: 4,
+            jet_distance: 0.05,
+            film_gap: 1e-4,
+            references: BemReferences::default(),
+        }
+    }
+}
+
+/// One sample of the stage-2 history, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BemSample {
+    /// Time [s].
+    pub t: f64,
+    /// Equivalent radius (3V/4π)^{1/3} [m].
+    pub r_eq: f64,
+    /// Bubble volume [m³].
+    pub volume: f64,
+    /// Height of the top pole [m].
+    pub z_top: f64,
+    /// Height of the bottom pole [m].
+    pub z_bottom: f64,
+    /// Vertical velocity of the top pole [m/s].
+    pub w_top: f64,
+    /// Vertical velocity of the bottom pole [m/s].
+    pub w_bottom: f64,
+    /// Height of the centroid [m].
+    pub z_centroid: f64,
+    /// Gas pressure [Pa].
+    pub p_gas: f64,
+    /// Smallest node–plate gap [m] (NaN in free field).
+    pub wall_gap: f64,
+    /// Kinetic energy of the water + potential energy (work against p∞ and gravity) + gas internal
+    /// energy [J] (constant in exact potential flow).
+    pub e_total: f64,
+}
+
+/// What stage 2 hands on.
+#[derive(Debug, Clone)]
+pub struct BemStageResult {
+    /// One sample per step (and the start).
+    pub history: Vec<BemSample>,
+    /// Largest equivalent radius [m].
+    pub r_max: f64,
+    /// Time of the largest equivalent radius [s].
+    pub t_r_max: f64,
+    /// Time at which the jet detector fired [s].
+    pub t_jet: Option<f64>,
+    /// Speed of the jet tip when it fired [m/s].
+    pub jet_speed: Option<f64>,
+    /// Jet direction: −1 downward (from the top pole, toward a plate below), +1 upward, 0 no jet.
+    pub jet_direction: i32,
+    /// Largest pole speed seen [m/s].
+    pub peak_pole_speed: f64,
+    /// Smallest node–plate gap over the run [m] (NaN in free field).
+    pub min_wall_gap: f64,
+    /// Why the run ended ("jet detector fired", "time limit", or "stopped: <error>").
+    pub end_reason: String,
+    /// The error that stopped the run early (the final state is then the last good one).
+    pub error: Option<Error>,
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall-clock time [s].
+    pub wall_time: f64,
+    /// The last state.
+    pub final_state: BemFinal,
+}
+
+/// The last state of stage 2: the surface and both boundary problems (φ and φ_t), in SI, with the
+/// nondimensional data and scales that [`BemFinal::water_state`] evaluates.
+#[derive(Debug, Clone)]
+pub struct BemFinal {
+    /// Time [s].
+    pub t: f64,
+    /// Meridian radii [m], top → bottom.
+    pub r: Vec<f64>,
+    /// Meridian heights [m].
+    pub z: Vec<f64>,
+    /// Surface potential φ [m²/s].
+    pub phi: Vec<f64>,
+    /// ∂φ/∂n with n into the bubble [m/s] (minus the outward normal velocity of the wall).
+    pub dphi_dn: Vec<f64>,
+    /// φ_t = ∂φ/∂t on the surface [m²/s²] (Bernoulli: 1 − ½|∇φ|² − p_g − δ²z in scaled units).
+    pub phi_t: Vec<f64>,
+    /// ∂φ_t/∂n, n into the bubble [m/s²] (the second boundary problem, physics.md §7).
+    pub dphi_t_dn: Vec<f64>,
+    /// Node velocity (u_r, u_z) [m/s].
+    pub velocity: Vec<[f64; 2]>,
+    /// Bubble volume [m³].
+    pub volume: f64,
+    /// Gas pressure [Pa].
+    pub p_gas: f64,
+    /// Nondimensional parameters of the run.
+    pub params: BemParams,
+    /// The scales.
+    pub scaling: BemScaling,
+    nd: NdState,
+}
+
+#[derive(Debug, Clone)]
+struct NdState {
+    r: Vec<f64>,
+    z: Vec<f64>,
+    phi: Vec<f64>,
+    q: Vec<f64>,
+    phit: Vec<f64>,
+    qt: Vec<f64>,
+}
+
+/// Water state at one point, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaterSample {
+    /// Velocity potential φ [m²/s].
+    pub phi: f64,
+    /// ∂φ/∂t [m²/s²].
+    pub phi_t: f64,
+    /// Velocity ∇φ = (u_r, u_z) [m/s].
+    pub velocity: [f64; 2],
+    /// Pressure p = p∞ − ρ (φ_t + ½|∇φ|² + g z) [Pa].
+    pub pressure: f64,
+}
+
+impl BemFinal {
+    /// Water state at meridian points (r, z) [m] (r ≥ 0): velocity ∇φ [m/s], pressure
+    /// p = p∞ − ρ (φ_t + ½|∇φ|² + g z) [Pa], φ and φ_t, by Green's representation formula of both
+    /// boundary problems (see [`FieldEvaluator::evaluate`]). An error for a point inside the bubble
+    /// or beyond the plate. Parallel over the points (rayon), deterministic: each point's value does
+    /// not depend on the others or on the thread count.
+    pub fn water_state(&self, points: &[[f64; 2]]) -> RunResult<Vec<WaterSample>> {
+        let nd = &self.nd;
+        let n = nd.r.len();
+        let mut ws = vec![0.0; field_workspace_len(n)];
+        let fe = FieldEvaluator::new(&nd.r, &nd.z, self.params.wall(), &mut ws).in_stage(STAGE)?;
+        let sc = self.scaling;
+        let p = self.params;
+        points
+            .par_iter()
+            .map(|pt| {
+                let (r0, z0) = (pt[0] / sc.length, pt[1] / sc.length);
+                let v = fe.evaluate(&nd.phi, &nd.q, &nd.phit, &nd.qt, r0, z0).in_stage(STAGE)?;
+                let pn = pressure_nd(&p, v.phi_t, v.u_r * v.u_r + v.u_z * v.u_z, z0);
+                Ok(WaterSample {
+                    phi: v.phi * sc.potential(),
+                    phi_t: v.phi_t * sc.velocity * sc.velocity,
+                    velocity: [v.u_r * sc.velocity, v.u_z * sc.velocity],
+                    pressure: sc.pressure_si(pn),
+                })
+            })
+            .collect()
+    }
+
+    /// Surface nodes (r, z) [m].
+    pub fn nodes(&self) -> Vec<[f64; 2]> {
+        self.r.iter().zip(&self.z).map(|(&r, &z)| [r, z]).collect()
+    }
+
+    /// Outward normal velocity of the bubble wall at the nodes [m/s].
+    pub fn normal_velocity(&self) -> Vec<f64> {
+        self.dphi_dn.iter().map(|q| -q).collect()
+    }
+}
+
+/// Resamples a meridian (r, z) with values `phi` to `n` nodes equally spaced in arclength, along
+/// cubic splines in arclength (r odd, z and φ even about the poles, as in the BEM surface).
+pub fn resample_meridian(r: &[f64], z: &[f64], phi: &[f64], n: usize) -> crate::Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let m = r.len();
+    if z.len() != m || phi.len() != m {
+        return Err(Error::LengthMismatch {
+            what: "start surface arrays r, z, phi",
+            expected: m,
+            got: z.len().min(phi.len()),
+        });
+    }
+    if n < 5 {
+        return Err(Error::OutOfRange {
+            what: "number of BEM nodes",
+            value: n as f64,
+            min: 5.0,
+            max: f64::INFINITY,
+        });
+    }
+    let (mut s, mut mr, mut mz, mut mp) = (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    let mut scratch = vec![0.0; surface_scratch_len(m).max(2 * m)];
+    build_surface(r, z, &mut s, &mut mr, &mut mz, &mut scratch)?;
+    spline_second_derivatives(&s, phi, End::Clamped(0.0), End::Clamped(0.0), &mut mp, &mut scratch)?;
+    let total = s[m - 1];
+    let (mut nr, mut nz, mut np) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for k in 0..n {
+        let x = total * k as f64 / (n - 1) as f64;
+        let j = spline_segment(&s, x);
+        let u = x - s[j];
+        nr[k] = spline_eval(&s, r, &mr, j, u).0;
+        nz[k] = spline_eval(&s, z, &mz, j, u).0;
+        np[k] = spline_eval(&s, phi, &mp, j, u).0;
+    }
+    nr[0] = 0.0;
+    nr[n - 1] = 0.0;
+    (nz[0], np[0], nz[n - 1], np[n - 1]) = (z[0], phi[0], z[m - 1], phi[m - 1]);
+    Ok((nr, nz, np))
+}
+
+fn check_meridian(r: &[f64], z: &[f64]) -> crate::Result<()> {
+    let m = r.len();
+    if m < 5 || z.len() != m {
+        return Err(Error::LengthMismatch {
+            what: "meridian r, z (at least 5 nodes, equal lengths)",
+            expected: m.max(5),
+            got: z.len().min(m),
+        });
+    }
+    let size = r.iter().chain(z.iter()).fold(0.0f64, |a, v| a.max(v.abs()));
+    for i in 0..m {
+        if !(r[i].is_finite() && z[i].is_finite()) {
+            return Err(Error::NonFinite { what: "meridian node" });
+        }
+        if r[i] < 0.0 {
+            return Err(Error::NonPositive {
+                what: "meridian radius",
+                value: r[i],
+            });
+        }
+    }
+    if r[0] > 1e-9 * size || r[m - 1] > 1e-9 * size {
+        return Err(Error::InvalidParameter {
+            what: "the meridian must start and end on the axis (r = 0)",
+        });
+    }
+    if z[0] <= z[m - 1] {
+        return Err(Error::InvalidParameter {
+            what: "the meridian must run from the top pole down to the bottom pole",
+        });
+    }
+    Ok(())
+}
+
+/// φ on the surface [m²/s] from the outward normal velocity of the bubble wall `un_outward` [m/s] at
+/// the nodes (r, z) [m] (top → bottom, origin at the charge centre), with a rigid plate
+/// `wall_standoff` [m] below the origin: the Neumann problem (ζ + H) φ = G ∂φ/∂n with ∂φ/∂n =
+/// −`un_outward` (normal into the bubble) by [`solve_neumann`]. The equation is homogeneous in the
+/// length scale, so it is solved directly in SI.
+pub fn potential_from_normal_velocity(
+    r: &[f64],
+    z: &[f64],
+    wall_standoff: Option<f64>,
+    un_outward: &[f64],
+) -> RunResult<Vec<f64>> {
+    const HANDOFF: &str = "potential from normal velocity";
+    check_meridian(r, z).in_stage(HANDOFF)?;
+    let n = r.len();
+    if un_outward.len() != n {
+        return Err(RunError::Physics {
+            stage: HANDOFF,
+            source: Error::LengthMismatch {
+                what: "un_outward",
+                expected: n,
+                got: un_outward.len(),
+            },
+        });
+    }
+    let wall = match wall_standoff {
+        Some(d) => Wall::Plane(-d),
+        None => Wall::None,
+    };
+    let q: Vec<f64> = un_outward.iter().map(|u| -u).collect();
+    let mut r0 = r.to_vec();
+    r0[0] = 0.0;
+    r0[n - 1] = 0.0;
+    let mut phi = vec![0.0; n];
+    let mut ws = vec![0.0; solve_workspace_len(n)];
+    solve_neumann(&r0, z, wall, &q, &mut phi, &mut ws).in_stage(HANDOFF)?;
+    Ok(phi)
+}
+
+/// Volume of the meridian's surface of revolution [same unit³].
+fn meridian_volume(r: &[f64], z: &[f64]) -> crate::Result<f64> {
+    let n = r.len();
+    let (mut s, mut mr, mut mz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut scratch = vec![0.0; surface_scratch_len(n)];
+    build_surface(r, z, &mut s, &mut mr, &mut mz, &mut scratch)?;
+    let surf = Surface {
+        r,
+        z,
+        s: &s,
+        mr: &mr,
+        mz: &mz,
+    };
+    Ok(surf.volume_moment().0)
+}
+
+struct Outputs<'a> {
+    log: &'a RunLog,
+    meridian: FrameSeries,
+    surface: FrameSeries,
+    history: History,
+    progress: StageProgress,
+    n_theta: usize,
+}
+
+impl Outputs<'_> {
+    fn frame(&mut self, t: f64, r: &[f64], z: &[f64], phi: &[f64], un: &[f64], vel: &[[f64; 2]]) -> RunResult<()> {
+        let rz: Vec<[f64; 2]> = r.iter().zip(z).map(|(&a, &b)| [a, b]).collect();
+        self.meridian.write_vtp(
+            t,
+            VtpWriter::polyline(to_xyz(&rz))
+                .scalar("phi", phi.to_vec())
+                .scalar("normal_velocity", un.to_vec())
+                .vector("velocity", to_xyz(vel))
+                .time(t),
+        )?;
+        let s = SurfaceOfRevolution::new(&rz, self.n_theta)?;
+        let w = s
+            .writer()
+            .scalar("phi", s.scalar(phi)?)
+            .scalar("normal_velocity", s.scalar(un)?)
+            .vector("velocity", s.vector(vel)?)
+            .time(t);
+        self.surface.write_vtp(t, w)?;
+        Ok(())
+    }
+}
+
+/// The SI state of the current nodes: (r, z, φ) [m, m, m²/s], outward normal velocity [m/s] and
+/// node velocity [m/s].
+#[allow(clippy::type_complexity)]
+fn si_nodes(
+    sc: &BemScaling,
+    st: &BubbleState,
+    ws: &[f64],
+    r: &[f64],
+    z: &[f64],
+    phi: &[f64],
+) -> RunResult<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<[f64; 2]>)> {
+    let n = r.len();
+    let mut q = vec![0.0; n];
+    node_normal_derivative(st, ws, &mut q).in_stage(STAGE)?;
+    let (mut ur, mut uz, mut dp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    node_velocities(st, ws, &mut ur, &mut uz, &mut dp).in_stage(STAGE)?;
+    let l = sc.length;
+    Ok((
+        r.iter().map(|v| v * l).collect(),
+        z.iter().map(|v| v * l).collect(),
+        phi.iter().map(|v| v * sc.potential()).collect(),
+        q.iter().map(|v| -v * sc.velocity).collect(),
+        ur.iter()
+            .zip(&uz)
+            .map(|(a, b)| [a * sc.velocity, b * sc.velocity])
+            .collect(),
+    ))
+}
+
+fn sample(sc: &BemScaling, t0: f64, st: &BubbleState) -> BemSample {
+    let d = &st.diag;
+    let l = sc.length;
+    BemSample {
+        t: t0 + d.t * sc.time,
+        r_eq: d.r_eq * l,
+        volume: d.volume * l * l * l,
+        z_top: d.z_top * l,
+        z_bottom: d.z_bottom * l,
+        w_top: d.w_top * sc.velocity,
+        w_bottom: d.w_bottom * sc.velocity,
+        z_centroid: d.z_centroid * l,
+        p_gas: d.p_gas * sc.pressure,
+        wall_gap: if d.wall_gap.is_finite() {
+            d.wall_gap * l
+        } else {
+            f64::NAN
+        },
+        e_total: d.e_total * sc.energy(),
+    }
+}
+
+/// Runs stage 2 from `start` (see the [module documentation](self) for the set-up and the output).
+/// Set-up errors (bad start surface, parameters) are returned as errors; a failure during the run
+/// (e.g. the film between bubble and plate closing) ends it early with the last good state, the
+/// reason in [`BemStageResult::end_reason`] and the error in [`BemStageResult::error`]. A `t_max` at
+/// or before `t0` takes no step (the result then describes the start state).
+pub fn run_bem_stage(
+    cfg: &BemStageConfig,
+    start: &BemStart,
+    out: Option<(&CaseDir, &RunLog)>,
+) -> RunResult<BemStageResult> {
+    let wall_clock = std::time::Instant::now();
+    check_meridian(&start.r, &start.z).in_stage(STAGE)?;
+    if start.phi.len() != start.r.len() {
+        return Err(RunError::Physics {
+            stage: STAGE,
+            source: Error::LengthMismatch {
+                what: "start phi",
+                expected: start.r.len(),
+                got: start.phi.len(),
+            },
+        });
+    }
+    crate::error::finite(start.t0, "t0").in_stage(STAGE)?;
+    crate::error::finite(cfg.t_max, "t_max").in_stage(STAGE)?;
+    if start.phi.iter().any(|v| !v.is_finite()) {
+        return Err(RunError::Physics {
+            stage: STAGE,
+            source: Error::NonFinite { what: "start phi" },
+        });
+    }
+    let n = cfg.n_nodes;
+    let (r_si, z_si, phi_si) = resample_meridian(&start.r, &start.z, &start.phi, n).in_stage(STAGE)?;
+    let v0 = meridian_volume(&r_si, &z_si).in_stage(STAGE)?;
+    crate::error::positive(v0, "start volume").in_stage(STAGE)?;
+    let r_init = (3.0 * v0 / (4.0 * PI)).cbrt();
+    let amb = &cfg.ambient;
+    let si = SiBubbleParams {
+        rho: amb.rho,
+        p_atm: amb.p_atm,
+        gravity: amb.g,
+        depth: amb.depth,
+        p_vapour: amb.p_vapour,
+        r_init,
+        p_gas_init: start.p_gas,
+        lambda: cfg.lambda,
+        wall_distance: cfg.wall_standoff.unwrap_or(0.0),
+        has_wall: cfg.wall_standoff.is_some() as u32,
+        reserved: 0,
+    };
+    let setup = setup_si(&si).in_stage(STAGE)?;
+    let sc = setup.scaling;
+    let mut p = setup.params;
+    // V_ref = the resampled start volume exactly (setup_si's sphere of radius r_init has it)
+    p.v_ref = v0 / (sc.length * sc.length * sc.length);
+    p.dphi = cfg.dphi;
+    p.dt_max = cfg.dt_max;
+    p.smooth_every = cfg.smooth_every;
+    p.redistribute_every = cfg.redistribute_every;
+    p.jet_distance = cfg.jet_distance;
+    p.film_gap = cfg.film_gap;
+    p.validate().in_stage(STAGE)?;
+    let l = sc.length;
+    let mut r: Vec<f64> = r_si.iter().map(|v| v / l).collect();
+    let mut z: Vec<f64> = z_si.iter().map(|v| v / l).collect();
+    let mut phi: Vec<f64> = phi_si.iter().map(|v| v / sc.potential()).collect();
+    let mut st = BubbleState::new(n);
+    let mut ws = vec![0.0; workspace_len(n)];
+    refresh(&p, &mut st, &r, &z, &phi, &mut ws).in_stage(STAGE)?;
+
+    let mut outs = match out {
+        Some((case, log)) => {
+            log.log(
+                STAGE,
+                format_args!(
+                    "start t = {:.4} ms: {} nodes (from {}), V0 = {:.4e} m³ (R_eq {:.4} m), p_gas = {:.4e} Pa, \
+                     scales R_max = {:.4} m, T = {:.4} ms, eps = {:.2}, lambda = {}, delta = {:.4}, gamma = {}",
+                    start.t0 * 1e3,
+                    n,
+                    start.r.len(),
+                    v0,
+                    r_init,
+                    start.p_gas,
+                    l,
+                    sc.time * 1e3,
+                    p.epsilon,
+                    p.lambda,
+                    p.delta,
+                    cfg.wall_standoff
+                        .map_or("free field".to_string(), |d| format!("{:.4}", d / l)),
+                ),
+            )?;
+            Some(Outputs {
+                log,
+                meridian: FrameSeries::with_prefix(case.path(), "2_bem_pulsation", "meridian")?,
+                surface: FrameSeries::with_prefix(case.path(), "2_bem_pulsation", "surface")?,
+                history: History::create(
+                    case.file("bem_history.csv"),
+                    &[
+                        "t_ms",
+                        "r_eq_m",
+                        "z_top_m",
+                        "z_bottom_m",
+                        "w_top_mps",
+                        "w_bottom_mps",
+                        "z_centroid_m",
+                        "p_gas_pa",
+                        "wall_gap_m",
+                        "e_total_j",
+                    ],
+                )?,
+                progress: StageProgress::new("BEM pulsation", cfg.t_max),
+                n_theta: cfg.n_theta.max(3),
+            })
+        }
+        None => None,
+    };
+
+    let frame_dt = if cfg.frames > 0 && cfg.t_max > start.t0 {
+        (cfg.t_max - start.t0) / cfg.frames as f64
+    } else {
+        f64::INFINITY
+    };
+    let mut next_frame = start.t0;
+    let mut history = Vec::new();
+    let (mut r_max, mut t_r_max) = (0.0, start.t0);
+    let mut min_gap = f64::NAN;
+    let mut end_reason = String::from("time limit");
+    let mut error = None;
+    loop {
+        let s = sample(&sc, start.t0, &st);
+        if s.r_eq > r_max {
+            (r_max, t_r_max) = (s.r_eq, s.t);
+        }
+        min_gap = min_gap.min(s.wall_gap);
+        if let Some(o) = outs.as_mut() {
+            o.history.push(&[
+                s.t * 1e3,
+                s.r_eq,
+                s.z_top,
+                s.z_bottom,
+                s.w_top,
+                s.w_bottom,
+                s.z_centroid,
+                s.p_gas,
+                s.wall_gap,
+                s.e_total,
+            ])?;
+            let last = st.jet_fired != 0 || s.t >= cfg.t_max;
+            if s.t >= next_frame || last {
+                let (fr, fz, fp, fun, fv) = si_nodes(&sc, &st, &ws, &r, &z, &phi)?;
+                o.frame(s.t, &fr, &fz, &fp, &fun, &fv)?;
+                while next_frame <= s.t {
+                    next_frame += frame_dt;
+                }
+            }
+            o.progress
+                .update(s.t, format_args!("R_eq {:.4} m, gap {:.2e} m", s.r_eq, s.wall_gap));
+        }
+        history.push(s);
+        if st.jet_fired != 0 {
+            end_reason = String::from("jet detector fired");
+            break;
+        }
+        if s.t >= cfg.t_max {
+            break;
+        }
+        if let Err(e) = step(&p, &mut st, &mut r, &mut z, &mut phi, &mut ws) {
+            end_reason = format!("stopped: {e}");
+            error = Some(e);
+            // the nodes are those before the failed step; solve them again for the final state
+            refresh(&p, &mut st, &r, &z, &phi, &mut ws).in_stage(STAGE)?;
+            if let Some(o) = outs.as_mut() {
+                let (fr, fz, fp, fun, fv) = si_nodes(&sc, &st, &ws, &r, &z, &phi)?;
+                o.frame(sample(&sc, start.t0, &st).t, &fr, &fz, &fp, &fun, &fv)?;
+            }
+            break;
+        }
+    }
+
+    // final state: both boundary problems
+    let (fr, fz, fp, fun, fv) = si_nodes(&sc, &st, &ws, &r, &z, &phi)?;
+    let (mut q, mut phit, mut qt) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    phi_t_boundary(&p, &st, &r, &z, &phi, &mut ws, &mut q, &mut phit, &mut qt).in_stage(STAGE)?;
+    let vs = sc.velocity;
+    let final_state = BemFinal {
+        t: start.t0 + st.t * sc.time,
+        r: fr,
+        z: fz,
+        phi: fp,
+        dphi_dn: fun.iter().map(|u| -u).collect(),
+        phi_t: phit.iter().map(|v| v * vs * vs).collect(),
+        dphi_t_dn: qt.iter().map(|v| v * vs * vs / l).collect(),
+        velocity: fv,
+        volume: st.diag.volume * l * l * l,
+        p_gas: st.diag.p_gas * sc.pressure,
+        params: p,
+        scaling: sc,
+        nd: NdState {
+            r: r.clone(),
+            z: z.clone(),
+            phi: phi.clone(),
+            q,
+            phit,
+            qt,
+        },
+    };
+    let jet = st.jet_fired != 0;
+    let result = BemStageResult {
+        r_max,
+        t_r_max,
+        t_jet: jet.then_some(start.t0 + st.t_jet * sc.time),
+        jet_speed: jet.then_some(st.jet_speed * vs),
+        jet_direction: if jet { st.jet_direction } else { 0 },
+        peak_pole_speed: st.peak_pole_speed * vs,
+        min_wall_gap: min_gap,
+        end_reason,
+        error,
+        steps: st.steps,
+        wall_time: wall_clock.elapsed().as_secs_f64(),
+        final_state,
+        history,
+    };
+    if let Some(mut o) = outs {
+        o.history.flush()?;
+        let msg = format!(
+            "{} at t = {:.3} ms after {} steps: R_max = {:.4} m at {:.2} ms, jet {}, min gap {}",
+            result.end_reason,
+            result.final_state.t * 1e3,
+            result.steps,
+            result.r_max,
+            result.t_r_max * 1e3,
+            match (result.t_jet, result.jet_speed) {
+                (Some(t), Some(u)) => format!(
+                    "at {:.3} ms, {:.1} m/s, {}",
+                    t * 1e3,
+                    u,
+                    if result.jet_direction < 0 { "downward" } else { "upward" }
+                ),
+                _ => "none".to_string(),
+            },
+            if result.min_wall_gap.is_finite() {
+                format!("{:.3e} m", result.min_wall_gap)
+            } else {
+                "- (free field)".to_string()
+            }
+        );
+        o.progress.finish(&msg);
+        o.log.log(STAGE, &msg)?;
+        write_plots(cfg, &result, out.map(|x| x.0).expect("output given"))?;
+    }
+    Ok(result)
+}
+
+fn write_plots(cfg: &BemStageConfig, res: &BemStageResult, case: &CaseDir) -> RunResult<()> {
+    let h = &res.history;
+    let t_ms: Vec<f64> = h.iter().map(|s| s.t * 1e3).collect();
+    let col = |f: fn(&BemSample) -> f64| -> Vec<f64> { h.iter().map(f).collect() };
+    let mut plot = LinePlot::new("BEM: equivalent bubble radius")
+        .x_label("t [ms]")
+        .y_label("R_eq [m]")
+        .line("R_eq (BEM)", t_ms.clone(), col(|s| s.r_eq))
+        .marker(res.t_r_max * 1e3, res.r_max, &format!("R_max = {:.4} m", res.r_max));
+    for (v, label) in &cfg.references.radius {
+        plot = plot.hline(*v, label);
+    }
+    for (t, label) in &cfg.references.times {
+        plot = plot.vline(t * 1e3, label);
+    }
+    if let Some(t) = res.t_jet {
+        plot = plot.vline(t * 1e3, &format!("jet detector {:.2} ms", t * 1e3));
+    }
+    plot.write(case.file("bem_radius.png"))?;
+    let mut plot = LinePlot::new("BEM: poles and centroid (z from the charge centre)")
+        .x_label("t [ms]")
+        .y_label("z [m]")
+        .line("top pole", t_ms.clone(), col(|s| s.z_top))
+        .line("bottom pole", t_ms.clone(), col(|s| s.z_bottom))
+        .line("centroid", t_ms, col(|s| s.z_centroid));
+    if let Some(d) = cfg.wall_standoff {
+        plot = plot.hline(-d, &format!("plate z = {:.3} m", -d));
+    }
+    for (t, label) in &cfg.references.times {
+        plot = plot.vline(t * 1e3, label);
+    }
+    if let Some(t) = res.t_jet {
+        plot = plot.vline(t * 1e3, &format!("jet detector {:.2} ms", t * 1e3));
+    }
+    plot.write(case.file("bem_poles.png"))?;
+    Ok(())
+}
