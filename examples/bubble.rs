@@ -1,199 +1,140 @@
 //! The seed's 4 g PETN bubble at 1 m depth (physics.md §0), in free field and with the charge
-//! 0.19 m above a rigid plate, by the BEM stage alone, from an initial gas sphere until the jet
-//! detector fires (or the film between bubble and plate closes).
+//! 0.19 m above a rigid plate, by the BEM stage alone (the stage-2 runner
+//! `undex::driver::bem_stage`), from an initial gas sphere until the jet detector fires.
 //!
 //! Initial state (model, not tuned to the experiment): a gas sphere with the volume of the charge
 //! (a 15 mm × 15 mm PETN cylinder, 2.651 cm³, 4 g → 1509 kg/m³) at rest, with the seed's
 //! adiabatic bubble-gas law, eq. (15): P_g = 1.39·10⁵ (W/V)^1.25 Pa (Cole 1948; Wang & Khoo 2004)
 //! evaluated at W/V = 1509 kg/m³, and λ = 1.25 for the expansion. Water 1000 kg/m³, g = 9.81 m/s²,
-//! p_atm = 101325 Pa, depth 1.0 m, no vapour pressure.
+//! p_atm = 101325 Pa, depth 1.0 m, no vapour pressure (`Ambient::seed()`).
 //!
-//! Run: `cargo run --release --example bubble [nodes]` (default 65 nodes). Writes `output/bubble/{free_field,near_wall}/`
-//! `summary.json`, `history.csv` and `surface_final.csv` (the last surface).
+//! Run: `cargo run --release --example bubble [nodes]` (default 65 nodes). Writes
+//! `output/bubble/{free_field,near_wall}/`: `summary.json`, `bem_history.csv`, `surface_final.csv`
+//! (the last surface with φ and the outward normal velocity), `bem_radius.png` and `bem_poles.png`
+//! (the experimental and the seed's R_max and the seed's jet window marked), the VTK frames
+//! `2_bem_pulsation_{meridian,surface}.pvd` and `log.txt`.
 
 use std::fmt::Write as _;
-use std::time::Instant;
-use undex::bem::*;
+use undex::driver::bem_stage::{run_bem_stage, BemStageConfig, BemStageResult, BemStart};
+use undex::driver::cases::{CaseConfig, Resolution};
+use undex::driver::output::{CaseDir, JsonObject};
 
-struct Outcome {
-    r_max_m: f64,
-    t_r_max_ms: f64,
-    t_jet_ms: Option<f64>,
-    jet_speed_mps: Option<f64>,
-    peak_pole_speed_mps: f64,
-    wall_time_s: f64,
-    end: String,
-}
-
-fn run(case: &str, wall: Option<f64>, n: usize) -> std::io::Result<Outcome> {
-    let w_charge = 0.004; // kg
+fn run(case: &CaseConfig, n: usize) -> Result<BemStageResult, Box<dyn std::error::Error>> {
     let v_charge = std::f64::consts::PI * 0.0075 * 0.0075 * 0.015; // m³
-    let rho_charge = w_charge / v_charge;
+    let w_charge = 0.004; // kg
     let gas = undex::eos::AdiabaticGasParams::SEED_BUBBLE;
-    let p_gas0 = gas.k * rho_charge.powf(gas.gamma);
+    let p_gas0 = gas.k * (w_charge / v_charge).powf(gas.gamma);
     let r_init = (3.0 * v_charge / (4.0 * std::f64::consts::PI)).cbrt();
-    let si = SiBubbleParams {
-        rho: 1000.0,
-        p_atm: 101_325.0,
-        gravity: 9.81,
-        depth: 1.0,
-        p_vapour: 0.0,
-        r_init,
-        p_gas_init: p_gas0,
-        lambda: gas.gamma,
-        wall_distance: wall.unwrap_or(0.0),
-        has_wall: wall.is_some() as u32,
-        reserved: 0,
-    };
-    let setup = setup_si(&si).expect("valid SI set-up");
-    let sc = setup.scaling;
-    let mut p = setup.params;
-    p.dphi = 0.01;
-    p.dt_max = 0.005;
-    p.smooth_every = 2;
-    p.redistribute_every = 4;
-    p.film_gap = 1e-4;
+    let refs = case.references;
+    let mut cfg = BemStageConfig::new(case.ambient, case.wall_standoff, n);
+    cfg.lambda = gas.gamma;
+    cfg.t_max = 0.1;
+    cfg.frames = 50;
+    cfg.references.radius = vec![
+        (refs.r_max_exp, format!("experiment R_max = {} m", refs.r_max_exp)),
+        (refs.r_max_seed, format!("seed BEM R_max = {} m", refs.r_max_seed)),
+    ];
+    cfg.references.times = vec![
+        (refs.t_jet_seed.0, format!("seed jet {:.2} ms", refs.t_jet_seed.0 * 1e3)),
+        (refs.t_jet_seed.1, format!("seed jet {:.2} ms", refs.t_jet_seed.1 * 1e3)),
+    ];
+    let dir = CaseDir::create("output", &format!("bubble/{}", case.name))?;
+    let log = dir.log()?;
     println!(
-        "[{case}] charge {:.2} kg/m³, R0 = {:.4} m, p_g0 = {:.3e} Pa (seed eq. 15), RP scale R_max = {:.4} m, \
-         eps = {:.1}, delta = {:.4}, gamma = {}",
-        rho_charge,
-        r_init,
-        p_gas0,
-        sc.length,
-        p.epsilon,
-        p.delta,
-        wall.map(|d| format!("{:.3}", d / sc.length)).unwrap_or("-".into())
+        "[{}] R0 = {r_init:.4} m, p_g0 = {p_gas0:.3e} Pa (seed eq. 15), {n} nodes, plate {}",
+        case.name,
+        case.wall_standoff.map_or("none".to_string(), |d| format!("{d} m below the charge"))
     );
-    let mut r = vec![0.0; n];
-    let mut z = vec![0.0; n];
-    let mut phi = vec![0.0; n];
-    init_sphere(setup.r_init, 0.0, 0.0, &mut r, &mut z, &mut phi).unwrap();
-    let mut st = BubbleState::new(n);
-    let mut ws = vec![0.0; workspace_len(n)];
-    let t0 = Instant::now();
-    refresh(&p, &mut st, &r, &z, &phi, &mut ws).expect("initial solve");
-    let mut csv = String::from("t_ms,r_eq_m,z_top_m,z_bottom_m,w_top_mps,w_bottom_mps,z_centroid_m,wall_gap_m\n");
-    let (mut r_max, mut t_r_max) = (0.0, 0.0);
-    let mut end = String::from("time limit");
-    let row = |st: &BubbleState, csv: &mut String| {
-        let d = &st.diag;
-        let _ = writeln!(
-            csv,
-            "{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6e}",
-            d.t * sc.time * 1e3,
-            d.r_eq * sc.length,
-            d.z_top * sc.length,
-            d.z_bottom * sc.length,
-            d.w_top * sc.velocity,
-            d.w_bottom * sc.velocity,
-            d.z_centroid * sc.length,
-            if d.wall_gap.is_finite() {
-                d.wall_gap * sc.length
-            } else {
-                -1.0
-            }
-        );
-    };
-    row(&st, &mut csv);
-    while st.t * sc.time < 0.1 {
-        match step(&p, &mut st, &mut r, &mut z, &mut phi, &mut ws) {
-            Ok(()) => {}
-            Err(e) => {
-                end = format!("stopped: {e}");
-                break;
-            }
-        }
-        if st.diag.r_eq > r_max {
-            r_max = st.diag.r_eq;
-            t_r_max = st.t;
-        }
-        row(&st, &mut csv);
-        if st.jet_fired != 0 {
-            end = String::from("jet detector fired");
-            break;
-        }
+    let res = run_bem_stage(&cfg, &BemStart::sphere(r_init, p_gas0, 0.0, n), Some((&dir, &log)))?;
+    let fin = &res.final_state;
+    let mut surf = String::from("r_m,z_m,phi_m2ps,un_outward_mps\n");
+    for (i, u) in fin.normal_velocity().iter().enumerate() {
+        let _ = writeln!(surf, "{:.6e},{:.6e},{:.6e},{:.6e}", fin.r[i], fin.z[i], fin.phi[i], u);
     }
-    let wall_time = t0.elapsed().as_secs_f64();
-    let dir = format!("output/bubble/{case}");
-    std::fs::create_dir_all(&dir)?;
-    std::fs::write(format!("{dir}/history.csv"), csv)?;
-    let mut surf = String::from("r_m,z_m,phi_m2ps\n");
-    for i in 0..n {
-        let _ = writeln!(
-            surf,
-            "{:.6e},{:.6e},{:.6e}",
-            r[i] * sc.length,
-            z[i] * sc.length,
-            phi[i] * sc.potential()
-        );
-    }
-    std::fs::write(format!("{dir}/surface_final.csv"), surf)?;
-    let out = Outcome {
-        r_max_m: r_max * sc.length,
-        t_r_max_ms: t_r_max * sc.time * 1e3,
-        t_jet_ms: (st.jet_fired != 0).then_some(st.t_jet * sc.time * 1e3),
-        jet_speed_mps: (st.jet_fired != 0).then_some(st.jet_speed * sc.velocity),
-        peak_pole_speed_mps: st.peak_pole_speed * sc.velocity,
-        wall_time_s: wall_time,
-        end,
-    };
-    let num = |x: Option<f64>| x.map(|v| format!("{v:.6}")).unwrap_or("null".into());
-    let json = format!(
-        "{{\n  \"r_max_m\": {:.6},\n  \"t_r_max_ms\": {:.6},\n  \"t_jet_ms\": {},\n  \"jet_speed_mps\": {},\n  \
-         \"peak_pole_speed_mps\": {:.6},\n  \"wall_time_s\": {:.6},\n  \"nodes\": {n},\n  \"steps\": {},\n  \
-         \"end\": \"{}\",\n  \"model\": \"gas sphere of the charge volume at rest, seed eq. 15 pressure, lambda 1.25\"\n}}\n",
-        out.r_max_m,
-        out.t_r_max_ms,
-        num(out.t_jet_ms),
-        num(out.jet_speed_mps),
-        out.peak_pole_speed_mps,
-        out.wall_time_s,
-        st.steps,
-        out.end
-    );
-    std::fs::write(format!("{dir}/summary.json"), json)?;
+    std::fs::write(dir.file("surface_final.csv"), surf)?;
+    let sc = fin.scaling;
+    JsonObject::new()
+        .with("case", case.name)
+        .with("nodes", n)
+        .with("r_max_m", res.r_max)
+        .with("t_r_max_ms", res.t_r_max * 1e3)
+        .with("t_jet_ms", res.t_jet.map(|t| t * 1e3))
+        .with("jet_speed_mps", res.jet_speed)
+        .with("jet_direction", res.jet_direction)
+        .with("peak_pole_speed_mps", res.peak_pole_speed)
+        .with("min_wall_gap_m", res.min_wall_gap.is_finite().then_some(res.min_wall_gap))
+        .with("steps", res.steps)
+        .with("end", res.end_reason.as_str())
+        .with("wall_time_s", res.wall_time)
+        .with("scale_r_max_m", sc.length)
+        .with("scale_time_ms", sc.time * 1e3)
+        .with("epsilon", fin.params.epsilon)
+        .with("delta", fin.params.delta)
+        .with("r_max_exp_m", refs.r_max_exp)
+        .with("r_max_seed_m", refs.r_max_seed)
+        .with(
+            "model",
+            "gas sphere of the charge volume at rest, seed eq. 15 pressure, lambda 1.25 (BEM stage alone)",
+        )
+        .write(dir.file("summary.json"))?;
     println!(
-        "[{case}] {}: t = {:.3} ms after {} steps, R_max = {:.4} m at {:.2} ms, jet at {} ms with {} m/s, \
-         peak pole speed {:.1} m/s, {:.2} s wall",
-        out.end,
-        st.t * sc.time * 1e3,
-        st.steps,
-        out.r_max_m,
-        out.t_r_max_ms,
-        num(out.t_jet_ms),
-        num(out.jet_speed_mps),
-        out.peak_pole_speed_mps,
-        wall_time
+        "[{}] {}: t = {:.3} ms after {} steps, R_max = {:.4} m at {:.2} ms, jet {} ms, {} m/s, direction {}, \
+         peak pole speed {:.1} m/s, min wall gap {}, {:.2} s wall",
+        case.name,
+        res.end_reason,
+        fin.t * 1e3,
+        res.steps,
+        res.r_max,
+        res.t_r_max * 1e3,
+        f(res.t_jet.map(|t| t * 1e3)),
+        f(res.jet_speed),
+        res.jet_direction,
+        res.peak_pole_speed,
+        if res.min_wall_gap.is_finite() {
+            format!("{:.3} mm", res.min_wall_gap * 1e3)
+        } else {
+            "-".to_string()
+        },
+        res.wall_time
     );
-    Ok(out)
+    Ok(res)
 }
 
-fn main() -> std::io::Result<()> {
+fn f(x: Option<f64>) -> String {
+    x.map(|v| format!("{v:.2}")).unwrap_or("—".into())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     // node count: first argument (default 65)
     let n = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(65usize);
-    let ff = run("free_field", None, n)?;
-    let nw = run("near_wall", Some(0.19), n)?;
-    let f = |x: Option<f64>| x.map(|v| format!("{v:.2}")).unwrap_or("—".into());
+    let ff = run(&CaseConfig::free_field(Resolution::default_run()), n)?;
+    let nw = run(&CaseConfig::near_wall(Resolution::default_run()), n)?;
     println!("\ncomparison with the seed (physics.md §0):");
     println!(
         "  free field: R_max {:.4} m (experiment 0.2705, seed 0.2633 at 22.25 ms); t(R_max) {:.2} ms",
-        ff.r_max_m, ff.t_r_max_ms
+        ff.r_max,
+        ff.t_r_max * 1e3
     );
     println!(
-        "              jet onset {} ms (experiment 43.23–44.56, seed 43.43–44.62), jet speed {} m/s",
-        f(ff.t_jet_ms),
-        f(ff.jet_speed_mps)
+        "              jet onset {} ms (experiment 43.23–44.56, seed 43.43–44.62), jet speed {} m/s, direction {}",
+        f(ff.t_jet.map(|t| t * 1e3)),
+        f(ff.jet_speed),
+        ff.jet_direction
     );
     println!(
         "  near wall:  R_max {:.4} m (experiment 0.2710, seed 0.2633); t(R_max) {:.2} ms",
-        nw.r_max_m, nw.t_r_max_ms
+        nw.r_max,
+        nw.t_r_max * 1e3
     );
     println!(
-        "              jet {} ms with {} m/s (seed ≈ 90 m/s at ≈ 50 ms); peak pole speed {:.1} m/s (seed ≈ 114.7)",
-        f(nw.t_jet_ms),
-        f(nw.jet_speed_mps),
-        nw.peak_pole_speed_mps
+        "              jet {} ms with {} m/s, direction {} (seed: toward the wall, ≈ 90 m/s at ≈ 50 ms); \
+         peak pole speed {:.1} m/s (seed ≈ 114.7); min film gap {:.3} mm",
+        f(nw.t_jet.map(|t| t * 1e3)),
+        f(nw.jet_speed),
+        nw.jet_direction,
+        nw.peak_pole_speed,
+        nw.min_wall_gap * 1e3
     );
-    println!("              ({})", nw.end);
+    println!("              ({})", nw.end_reason);
     Ok(())
 }

@@ -199,7 +199,7 @@ pub struct BemStageResult {
     pub peak_pole_speed: f64,
     /// Smallest node–plate gap over the run [m] (NaN in free field).
     pub min_wall_gap: f64,
-    /// Why the run ended ("jet detector fired", "time limit", or "stopped: <error>").
+    /// Why the run ended ("jet detector fired", "time limit", or "stopped: " and the error).
     pub end_reason: String,
     /// The error that stopped the run early (the final state is then the last good one).
     pub error: Option<Error>,
