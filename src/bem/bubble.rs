@@ -22,8 +22,8 @@
 //! with 97; the node count changed it). With a wall both operations are therefore limited in the
 //! gap: a smoothed node keeps at least the smallest wall gap of itself and its two neighbours before
 //! smoothing, a redistributed node at least the smaller gap of the two old nodes around it (a
-//! positivity / no-new-minimum limiter, as for monotone interpolation). Away from a film it does not
-//! act (the smoothing of a convex bottom raises it). The flow itself stays potential flow: no
+//! positivity / no-new-minimum limiter, as for monotone interpolation), wherever those gaps are
+//! below 0.05 R_max (`FILM_BAND`); elsewhere the operations are the plain ones. The flow itself stays potential flow: no
 //! contact model is needed for the seed's γ ≈ 0.63–0.7, whose film stays ≥ 3·10⁻³ R_max through
 //! the jet. After every step the velocity of the new state is solved for (and reused as the first
 //! Runge–Kutta stage of the next step), so the [`BemDiagnostics`] always describe the current state.
@@ -624,7 +624,7 @@ pub fn step(
                 let gmin = (lo..=hi)
                     .map(|k| (w.acc[k] - wall) * side)
                     .fold(f64::INFINITY, f64::min);
-                if (z[i] - wall) * side < gmin {
+                if gmin < FILM_BAND && (z[i] - wall) * side < gmin {
                     z[i] = wall + side * gmin;
                 }
             }
@@ -730,6 +730,11 @@ pub fn smooth_lhc(r: &mut [f64], z: &mut [f64], phi: &mut [f64], tmp: &mut [f64]
     r[n - 1] = 0.0;
 }
 
+/// The film limiter of the smoothing and the redistribution acts only where the wall gap of the
+/// nodes involved is below this [-] (in units of R_max; about a panel length at 65 nodes), i.e. in
+/// and next to a thin film, and leaves the rest of the surface to the plain operations.
+const FILM_BAND: f64 = 0.05;
+
 /// The wall (height, side of the bubble) for the film limiter of the smoothing and the
 /// redistribution, when there is a wall.
 fn film_guard(p: &BemParams, z: &[f64]) -> Option<(f64, f64)> {
@@ -766,7 +771,7 @@ fn redistribute(
         nz[k] = spline_eval(w.s, z, w.mz, j, u).0;
         if let Some((wall, side)) = film {
             let gmin = ((z[j] - wall) * side).min((z[j + 1] - wall) * side);
-            if (nz[k] - wall) * side < gmin {
+            if gmin < FILM_BAND && (nz[k] - wall) * side < gmin {
                 nz[k] = wall + side * gmin;
             }
         }
