@@ -43,7 +43,8 @@ fn run(case: &CaseConfig, n: usize) -> Result<BemStageResult, Box<dyn std::error
     println!(
         "[{}] R0 = {r_init:.4} m, p_g0 = {p_gas0:.3e} Pa (seed eq. 15), {n} nodes, plate {}",
         case.name,
-        case.wall_standoff.map_or("none".to_string(), |d| format!("{d} m below the charge"))
+        case.wall_standoff
+            .map_or("none".to_string(), |d| format!("{d} m below the charge"))
     );
     let res = run_bem_stage(&cfg, &BemStart::sphere(r_init, p_gas0, 0.0, n), Some((&dir, &log)))?;
     let fin = &res.final_state;
@@ -62,7 +63,10 @@ fn run(case: &CaseConfig, n: usize) -> Result<BemStageResult, Box<dyn std::error
         .with("jet_speed_mps", res.jet_speed)
         .with("jet_direction", res.jet_direction)
         .with("peak_pole_speed_mps", res.peak_pole_speed)
-        .with("min_wall_gap_m", res.min_wall_gap.is_finite().then_some(res.min_wall_gap))
+        .with(
+            "min_wall_gap_m",
+            res.min_wall_gap.is_finite().then_some(res.min_wall_gap),
+        )
         .with("steps", res.steps)
         .with("end", res.end_reason.as_str())
         .with("wall_time_s", res.wall_time)
