@@ -110,6 +110,72 @@ fn free_field_sphere_from_rest_matches_rayleigh_plesset_in_si() {
     assert_eq!(rows.len(), h.len());
 }
 
+/// (R, Ṙ) of the SI Rayleigh–Plesset solution from rest at R0 at time `t_at` [s].
+fn rp_si_state(r0: f64, p0: f64, lambda: f64, p_inf: f64, rho: f64, t_at: f64) -> (f64, f64) {
+    let f = |r: f64, v: f64| (p0 * (r0 / r).powf(3.0 * lambda) - p_inf) / (rho * r) - 1.5 * v * v / r;
+    let (mut r, mut v) = (r0, 0.0f64);
+    let steps = 200_000;
+    let dt = t_at / steps as f64;
+    for _ in 0..steps {
+        let (k1r, k1v) = (v, f(r, v));
+        let (k2r, k2v) = (v + 0.5 * dt * k1v, f(r + 0.5 * dt * k1r, v + 0.5 * dt * k1v));
+        let (k3r, k3v) = (v + 0.5 * dt * k2v, f(r + 0.5 * dt * k2r, v + 0.5 * dt * k2v));
+        let (k4r, k4v) = (v + dt * k3v, f(r + dt * k3r, v + dt * k3v));
+        v += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        r += dt / 6.0 * (k1r + 2.0 * k2r + 2.0 * k3r + k4r);
+    }
+    (r, v)
+}
+
+#[test]
+fn moving_start_continues_the_rayleigh_plesset_solution() {
+    // a sphere handed over at t0 = 1 ms of the RP solution from rest (R, Ṙ > 0, p_g on the
+    // adiabat; φ = −R Ṙ): the BEM run from there must reach the R_max and the period of the solution
+    // from rest, which checks that a nonzero start potential and t0 are carried through the scaling
+    let amb = ambient_no_gravity();
+    let (r0, p0, lambda) = (0.02, 5.0e6, 1.25);
+    let (rm, tm, period) = rp_si(r0, p0, lambda, amb.p_inf(), amb.rho);
+    let t0 = 1.0e-3;
+    let (r1, v1) = rp_si_state(r0, p0, lambda, amb.p_inf(), amb.rho, t0);
+    let p1 = p0 * (r0 / r1).powf(3.0 * lambda);
+    let mut cfg = BemStageConfig::new(amb, None, 33);
+    cfg.lambda = lambda;
+    cfg.t_max = tm;
+    let start = BemStart {
+        t0,
+        ..BemStart::sphere(r1, p1, v1, 33)
+    };
+    let res = run_bem_stage(&cfg, &start, None).unwrap();
+    // R_max by a parabola through the samples around the largest one
+    let h = &res.history;
+    let k = (1..h.len() - 1)
+        .max_by(|&a, &b| h[a].r_eq.total_cmp(&h[b].r_eq))
+        .unwrap();
+    let (t, y) = (
+        [h[k - 1].t, h[k].t, h[k + 1].t],
+        [h[k - 1].r_eq, h[k].r_eq, h[k + 1].r_eq],
+    );
+    let (d1, d2) = ((y[1] - y[0]) / (t[1] - t[0]), (y[2] - y[1]) / (t[2] - t[1]));
+    let a = (d2 - d1) / (t[2] - t[0]);
+    let t_peak = 0.5 * (t[0] + t[1]) - d1 / (2.0 * a);
+    println!(
+        "start at t0 = {} ms: R = {r1:.5} m, R' = {v1:.3} m/s, p_g = {p1:.4e} Pa (scale R_max {:.4} m); \
+         R_max {:.5} m vs RP {rm:.5} m ({:+.3} %), t(R_max) {:.4} ms vs {:.4} ms ({:+.3} %) [RP period {:.3} ms]",
+        t0 * 1e3,
+        res.final_state.scaling.length,
+        res.r_max,
+        100.0 * (res.r_max / rm - 1.0),
+        t_peak * 1e3,
+        tm * 1e3,
+        100.0 * (t_peak / tm - 1.0),
+        period * 1e3
+    );
+    assert!((res.history[0].t - t0).abs() < 1e-12);
+    assert!((res.history[0].r_eq / r1 - 1.0).abs() < 1e-3);
+    assert!((res.r_max / rm - 1.0).abs() < 2e-3);
+    assert!((t_peak / tm - 1.0).abs() < 2e-3);
+}
+
 #[test]
 fn potential_from_uniform_normal_velocity_on_a_sphere() {
     // φ = −R U on a sphere whose wall moves outward at U (free field, closed form)
