@@ -286,3 +286,45 @@ fn seed_near_wall_bubble_in_si_jets_toward_the_plate() {
     assert!(w[0].pressure.is_finite());
     assert!(res.final_state.water_state(&[[0.0, -0.5]]).is_err());
 }
+
+#[test]
+fn resampling_keeps_the_sphere_and_bad_starts_are_refused() {
+    // 25 → 61 nodes along the splines: new nodes on the sphere, φ = a + b z reproduced
+    let s = BemStart::sphere(0.1, 1e5, 0.0, 25);
+    let phi: Vec<f64> = s.z.iter().map(|z| 1.0 + 3.0 * z).collect();
+    let (r, z, p) = resample_meridian(&s.r, &s.z, &phi, 61).unwrap();
+    let (mut e_geo, mut e_phi, mut e_gap) = (0.0f64, 0.0f64, 0.0f64);
+    let h = std::f64::consts::PI * 0.1 / 60.0;
+    for i in 0..61 {
+        e_geo = e_geo.max((r[i].hypot(z[i]) - 0.1).abs() / 0.1);
+        e_phi = e_phi.max((p[i] - 1.0 - 3.0 * z[i]).abs());
+        if i > 0 {
+            e_gap = e_gap.max(((r[i] - r[i - 1]).hypot(z[i] - z[i - 1]) - h).abs() / h);
+        }
+    }
+    println!("resampled sphere: radius err {e_geo:.2e}, phi err {e_phi:.2e}, spacing dev {e_gap:.2e}");
+    assert!(e_geo < 1e-4 && e_phi < 1e-3 && e_gap < 1e-2);
+    let cfg = BemStageConfig::new(ambient_no_gravity(), None, 33);
+    let bad = |f: &dyn Fn(&mut BemStart)| {
+        let mut s = BemStart::sphere(0.1, 1e6, 0.0, 25);
+        f(&mut s);
+        run_bem_stage(&cfg, &s, None).map(|_| ()).unwrap_err()
+    };
+    let errs = [
+        bad(&|s| s.r[0] = 0.01),      // not on the axis
+        bad(&|s| s.z.reverse()),      // bottom to top
+        bad(&|s| s.phi.truncate(20)), // length mismatch
+        bad(&|s| s.z[7] = f64::NAN),  // non-finite
+        bad(&|s| s.p_gas = -1.0),     // negative pressure
+        bad(&|s| s.r[5] = -0.02),     // negative radius
+    ];
+    for e in &errs {
+        println!("refused: {e}");
+    }
+    let wall = BemStageConfig::new(ambient_no_gravity(), Some(0.05), 33);
+    // a sphere of radius 0.1 around the origin reaches through a plate 0.05 below it
+    let e = run_bem_stage(&wall, &BemStart::sphere(0.1, 1e6, 0.0, 25), None)
+        .map(|_| ())
+        .unwrap_err();
+    println!("refused: {e}");
+}
