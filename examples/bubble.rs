@@ -26,18 +26,11 @@ fn run(case: &CaseConfig, n: usize) -> Result<BemStageResult, Box<dyn std::error
     let p_gas0 = gas.k * (w_charge / v_charge).powf(gas.gamma);
     let r_init = (3.0 * v_charge / (4.0 * std::f64::consts::PI)).cbrt();
     let refs = case.references;
-    let mut cfg = BemStageConfig::new(case.ambient, case.wall_standoff, n);
+    let mut cfg = BemStageConfig::for_case(case);
+    cfg.n_nodes = n;
     cfg.lambda = gas.gamma;
     cfg.t_max = 0.1;
     cfg.frames = 50;
-    cfg.references.radius = vec![
-        (refs.r_max_exp, format!("experiment R_max = {} m", refs.r_max_exp)),
-        (refs.r_max_seed, format!("seed BEM R_max = {} m", refs.r_max_seed)),
-    ];
-    cfg.references.times = vec![
-        (refs.t_jet_seed.0, format!("seed jet {:.2} ms", refs.t_jet_seed.0 * 1e3)),
-        (refs.t_jet_seed.1, format!("seed jet {:.2} ms", refs.t_jet_seed.1 * 1e3)),
-    ];
     let dir = CaseDir::create("output", &format!("bubble/{}", case.name))?;
     let log = dir.log()?;
     println!(

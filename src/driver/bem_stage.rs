@@ -38,7 +38,7 @@ use crate::bem::{
     solve_neumann, solve_workspace_len, step, workspace_len, BemParams, BemScaling, BubbleState, FieldEvaluator,
     SiBubbleParams, Wall,
 };
-use crate::driver::cases::Ambient;
+use crate::driver::cases::{Ambient, CaseConfig};
 use crate::driver::error::{InStage, RunError, RunResult};
 use crate::driver::output::vtk::to_xyz;
 use crate::driver::output::{
@@ -149,6 +149,25 @@ impl BemStageConfig {
             film_gap: 1e-4,
             references: BemReferences::default(),
         }
+    }
+
+    /// The configuration for one of the seed's cases: its ambient, plate, node count
+    /// (`resolution.bem_nodes`) and frame count, and as plot references the experimental and the
+    /// seed's R_max and the seed's jet window ([`CaseConfig::references`]); numerics as
+    /// [`BemStageConfig::new`].
+    pub fn for_case(case: &CaseConfig) -> Self {
+        let refs = case.references;
+        let mut cfg = Self::new(case.ambient, case.wall_standoff, case.resolution.bem_nodes);
+        cfg.frames = case.resolution.frames;
+        cfg.references.radius = vec![
+            (refs.r_max_exp, format!("experiment R_max = {} m", refs.r_max_exp)),
+            (refs.r_max_seed, format!("seed BEM R_max = {} m", refs.r_max_seed)),
+        ];
+        cfg.references.times = vec![
+            (refs.t_jet_seed.0, format!("seed jet {:.2} ms", refs.t_jet_seed.0 * 1e3)),
+            (refs.t_jet_seed.1, format!("seed jet {:.2} ms", refs.t_jet_seed.1 * 1e3)),
+        ];
+        cfg
     }
 }
 
