@@ -12,21 +12,22 @@
 //! Classical fourth-order Runge–Kutta with Δt = Δφ / (1 + ½ max|u|² + ε (V_ref/V)^λ)
 //! (physics.md §6); Longuet-Higgins & Cokelet (1976) five-point smoothing (−1, 4, 10, 4, −1)/16 with
 //! mirrored ghost nodes at the axis and redistribution of the nodes to equal arclength every few
-//! steps.
+//! steps. After every step the velocity of the new state is solved for (and reused as the first
+//! Runge–Kutta stage of the next step), so the [`BemDiagnostics`] always describe the current state.
 //!
 //! **Thin film on a wall.** A bubble that grows onto the wall (γ < 1) flattens on it with a water
-//! film of a few 10⁻³ R_max, much thinner than a panel, that ends in a rim of high curvature. The
+//! film of 10⁻²–10⁻³ R_max, much thinner than a panel, that ends in a rim of high curvature. The
 //! (−1, 4, 10, 4, −1) stencil and the cubic spline of z both undershoot next to such a rim: each
 //! smoothing or redistribution pushed the node beside it a little toward the wall until the film
-//! "closed", a purely numerical closure (at 54 ms for the seed's near-wall bubble with 65 nodes, 61 ms
-//! with 97; the node count changed it). With a wall both operations are therefore limited in the
-//! gap: a smoothed node keeps at least the smallest wall gap of itself and its two neighbours before
-//! smoothing, a redistributed node at least the smaller gap of the two old nodes around it (a
-//! positivity / no-new-minimum limiter, as for monotone interpolation), wherever those gaps are
-//! below 0.05 R_max (`FILM_BAND`); elsewhere the operations are the plain ones. The flow itself stays potential flow: no
-//! contact model is needed for the seed's γ ≈ 0.63–0.7, whose film stays ≥ 3·10⁻³ R_max through
-//! the jet. After every step the velocity of the new state is solved for (and reused as the first
-//! Runge–Kutta stage of the next step), so the [`BemDiagnostics`] always describe the current state.
+//! "closed", a purely numerical closure (at 54 ms for the seed's near-wall bubble with 65 nodes,
+//! 61 ms with 97; the node count changed it). With a wall both operations are therefore limited in
+//! the gap: a smoothed node keeps at least the smallest wall gap of itself and its two neighbours
+//! before smoothing, a redistributed node at least the smaller gap of the two old nodes around it
+//! (a positivity / no-new-minimum limiter, as for monotone interpolation), wherever those gaps are
+//! below 0.05 R_max (`FILM_BAND`); elsewhere the operations are the plain ones. The flow itself
+//! stays potential flow, with no contact model: for the seed's γ ≈ 0.63–0.7 the film stays
+//! ≥ 3·10⁻³ R_max through the jet. Below γ ≈ 0.55 the film becomes thinner than 10⁻³ R_max and
+//! still closes (γ = 0.5 at 65 nodes: at 60.7 ms of the seed's bubble).
 
 use super::solver::{assemble, dirichlet_with_factors, solve_workspace_len, Wall};
 use super::spline::{spline_eval, spline_node_derivative, spline_second_derivatives, spline_segment, End};
