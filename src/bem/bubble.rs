@@ -14,6 +14,20 @@
 //! mirrored ghost nodes at the axis and redistribution of the nodes to equal arclength every few
 //! steps. After every step the velocity of the new state is solved for (and reused as the first
 //! Runge–Kutta stage of the next step), so the [`BemDiagnostics`] always describe the current state.
+//!
+//! **Thin film on a wall.** A bubble that grows onto the wall (γ < 1) flattens on it with a water
+//! film of 10⁻²–10⁻³ R_max, much thinner than a panel, that ends in a rim of high curvature. The
+//! (−1, 4, 10, 4, −1) stencil and the cubic spline of z both undershoot next to such a rim: each
+//! smoothing or redistribution pushed the node beside it a little toward the wall until the film
+//! "closed", a purely numerical closure (at 54 ms for the seed's near-wall bubble with 65 nodes,
+//! 61 ms with 97; the node count changed it). With a wall both operations are therefore limited in
+//! the gap: a smoothed node keeps at least the smallest wall gap of itself and its two neighbours
+//! before smoothing, a redistributed node at least the smaller gap of the two old nodes around it
+//! (a positivity / no-new-minimum limiter, as for monotone interpolation), wherever those gaps are
+//! below 0.05 R_max (`FILM_BAND`); elsewhere the operations are the plain ones. The flow itself
+//! stays potential flow, with no contact model: for the seed's γ ≈ 0.63–0.7 the film stays
+//! ≥ 3·10⁻³ R_max through the jet. Below γ ≈ 0.55 the film becomes thinner than 10⁻³ R_max and
+//! still closes (γ = 0.5 at 65 nodes: at 60.7 ms of the seed's bubble).
 
 use super::solver::{assemble, dirichlet_with_factors, solve_workspace_len, Wall};
 use super::spline::{spline_eval, spline_node_derivative, spline_second_derivatives, spline_segment, End};
@@ -315,6 +329,10 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
     let (cache, rest) = rest.split_at_mut(super::panel::panel_cache_len(n));
     let (mphi, rest) = rest.split_at_mut(n);
     let (q, rest) = rest.split_at_mut(n);
+    debug_assert_eq!(
+        q.as_ptr() as usize - base,
+        (k1_offset(n) - 7 * n) * core::mem::size_of::<f64>()
+    );
     let (y0, rest) = rest.split_at_mut(3 * n);
     let (acc, rest) = rest.split_at_mut(3 * n);
     let (k1, rest) = rest.split_at_mut(3 * n);
@@ -352,12 +370,21 @@ struct Eval {
     gap: f64,
 }
 
+/// +1 when the bubble lies above the wall, −1 below.
+fn wall_side(p: &BemParams, z: &[f64]) -> f64 {
+    let n = z.len();
+    if 0.5 * (z[0] + z[n - 1]) >= p.wall_z {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
 fn wall_gap(p: &BemParams, z: &[f64]) -> f64 {
     if p.has_wall == 0 {
         return f64::INFINITY;
     }
-    let n = z.len();
-    let side = if 0.5 * (z[0] + z[n - 1]) >= p.wall_z { 1.0 } else { -1.0 };
+    let side = wall_side(p, z);
     let mut g = f64::INFINITY;
     for &zi in z.iter() {
         g = g.min((zi - p.wall_z) * side);
@@ -411,18 +438,7 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
     let mut max_u2: f64 = 0.0;
     let d2 = p.delta * p.delta;
     for i in 0..n {
-        let (tr, tz) = surf.node_tangent(i);
-        let (nr, nz) = (tz, -tr);
-        let ps = if i == 0 || i == n - 1 {
-            0.0
-        } else {
-            spline_node_derivative(w.s, phi, w.mphi, i)
-        };
-        let mut ur = ps * tr + w.q[i] * nr;
-        let uz = ps * tz + w.q[i] * nz;
-        if i == 0 || i == n - 1 {
-            ur = 0.0;
-        }
+        let (ur, uz) = fluid_velocity(&surf, phi, w.q, w.mphi, i);
         let u2 = ur * ur + uz * uz;
         max_u2 = max_u2.max(u2);
         kout[i] = ur;
@@ -436,6 +452,25 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
         p_gas,
         gap,
     })
+}
+
+/// Fluid velocity ∇φ = (∂φ/∂s) t + (∂φ/∂n) n at node `i` (tangential part from the spline of φ
+/// with second derivatives `mphi`, normal part `q`; u_r = 0 on the axis).
+fn fluid_velocity(surf: &Surface<'_>, phi: &[f64], q: &[f64], mphi: &[f64], i: usize) -> (f64, f64) {
+    let n = surf.len();
+    let (tr, tz) = surf.node_tangent(i);
+    let (nr, nz) = (tz, -tr);
+    let ps = if i == 0 || i == n - 1 {
+        0.0
+    } else {
+        spline_node_derivative(surf.s, phi, mphi, i)
+    };
+    let mut ur = ps * tr + q[i] * nr;
+    let uz = ps * tz + q[i] * nz;
+    if i == 0 || i == n - 1 {
+        ur = 0.0;
+    }
+    (ur, uz)
 }
 
 fn check_nodes(st: &BubbleState, r: &[f64], z: &[f64], phi: &[f64]) -> Result<usize> {
@@ -576,10 +611,28 @@ pub fn step(
     st.dt = dt;
     st.steps += 1;
     if p.smooth_every > 0 && st.steps % p.smooth_every as u64 == 0 {
+        let film = film_guard(p, z);
+        if film.is_some() {
+            w.acc[..n].copy_from_slice(z);
+        }
         smooth_lhc(r, z, phi, w.tmp);
+        if let Some((wall, side)) = film {
+            // the (−1, 4, 10, 4, −1) stencil undershoots next to the rim of a film: no smoothed
+            // gap below the smallest gap of the node and its neighbours before smoothing
+            for i in 0..n {
+                let lo = i.saturating_sub(1);
+                let hi = (i + 1).min(n - 1);
+                let gmin = (lo..=hi)
+                    .map(|k| (w.acc[k] - wall) * side)
+                    .fold(f64::INFINITY, f64::min);
+                if gmin < FILM_BAND && (z[i] - wall) * side < gmin {
+                    z[i] = wall + side * gmin;
+                }
+            }
+        }
     }
     if p.redistribute_every > 0 && st.steps % p.redistribute_every as u64 == 0 {
-        redistribute(r, z, phi, &mut w)?;
+        redistribute(r, z, phi, &mut w, film_guard(p, z))?;
     }
     let mut k1 = core::mem::take(&mut w.k1);
     let e = evaluate(p, r, z, phi, &mut w, k1);
@@ -678,8 +731,27 @@ pub fn smooth_lhc(r: &mut [f64], z: &mut [f64], phi: &mut [f64], tmp: &mut [f64]
     r[n - 1] = 0.0;
 }
 
-/// Moves the nodes to equal arclength along the current splines of r, z and φ.
-fn redistribute(r: &mut [f64], z: &mut [f64], phi: &mut [f64], w: &mut Work<'_>) -> Result<()> {
+/// The film limiter of the smoothing and the redistribution acts only where the wall gap of the
+/// nodes involved is below this [-] (in units of R_max; about a panel length at 65 nodes), i.e. in
+/// and next to a thin film, and leaves the rest of the surface to the plain operations.
+const FILM_BAND: f64 = 0.05;
+
+/// The wall (height, side of the bubble) for the film limiter of the smoothing and the
+/// redistribution, when there is a wall.
+fn film_guard(p: &BemParams, z: &[f64]) -> Option<(f64, f64)> {
+    (p.has_wall != 0).then(|| (p.wall_z, wall_side(p, z)))
+}
+
+/// Moves the nodes to equal arclength along the current splines of r, z and φ. With `film`
+/// (wall height, side), a new node's wall gap is kept at least the smaller gap of the two old nodes
+/// around it: the cubic spline of z undershoots next to the rim of a thin film.
+fn redistribute(
+    r: &mut [f64],
+    z: &mut [f64],
+    phi: &mut [f64],
+    w: &mut Work<'_>,
+    film: Option<(f64, f64)>,
+) -> Result<()> {
     let n = r.len();
     build_surface(r, z, w.s, w.mr, w.mz, w.scratch)?;
     spline_second_derivatives(w.s, phi, End::Clamped(0.0), End::Clamped(0.0), w.mphi, w.scratch)?;
@@ -698,6 +770,12 @@ fn redistribute(r: &mut [f64], z: &mut [f64], phi: &mut [f64], w: &mut Work<'_>)
         let u = x - w.s[j];
         nr[k] = spline_eval(w.s, r, w.mr, j, u).0;
         nz[k] = spline_eval(w.s, z, w.mz, j, u).0;
+        if let Some((wall, side)) = film {
+            let gmin = ((z[j] - wall) * side).min((z[j + 1] - wall) * side);
+            if gmin < FILM_BAND && (nz[k] - wall) * side < gmin {
+                nz[k] = wall + side * gmin;
+            }
+        }
         np[k] = spline_eval(w.s, phi, w.mphi, j, u).0;
     }
     r.copy_from_slice(nr);
@@ -735,6 +813,36 @@ pub fn node_velocities(st: &BubbleState, ws: &[f64], ur: &mut [f64], uz: &mut [f
     ur.copy_from_slice(&k1[..n]);
     uz.copy_from_slice(&k1[n..2 * n]);
     dphidt.copy_from_slice(&k1[2 * n..]);
+    Ok(())
+}
+
+/// Normal derivative ∂φ/∂n (normal into the bubble, so minus the outward normal velocity of the
+/// bubble wall) at the current nodes, as solved by the last [`step`] or [`refresh`] with this
+/// workspace (`st.velocity_valid` must be 1).
+pub fn node_normal_derivative(st: &BubbleState, ws: &[f64], q: &mut [f64]) -> Result<()> {
+    let n = st.n_nodes;
+    if st.velocity_valid == 0 {
+        return Err(Error::InvalidState {
+            what: "no velocity for the current nodes: call refresh first",
+        });
+    }
+    if q.len() != n {
+        return Err(Error::LengthMismatch {
+            what: "q",
+            expected: n,
+            got: q.len(),
+        });
+    }
+    let need = workspace_len(n);
+    if ws.len() < need {
+        return Err(Error::WorkspaceTooSmall {
+            needed: need,
+            got: ws.len(),
+        });
+    }
+    // q sits 7n before the first-stage buffer (q, y0 = 3n, acc = 3n, k1; see `split_work`)
+    let o = k1_offset(n) - 7 * n;
+    q.copy_from_slice(&ws[o..o + n]);
     Ok(())
 }
 
@@ -778,11 +886,20 @@ pub fn phi_t_boundary(
     let mut k = core::mem::take(&mut w.k);
     let e = evaluate(p, r, z, phi, &mut w, k);
     w.k = core::mem::take(&mut k);
-    e?;
+    let e = e?;
     q.copy_from_slice(w.q);
+    let surf = Surface {
+        r,
+        z,
+        s: w.s,
+        mr: w.mr,
+        mz: w.mz,
+    };
+    let d2 = p.delta * p.delta;
     for i in 0..n {
-        let (ur, uz, dphidt) = (w.k[i], w.k[n + i], w.k[2 * n + i]);
-        phit[i] = dphidt - (ur * ur + uz * uz);
+        // Bernoulli on the surface: φ_t = 1 − ½|∇φ|² − p_g − δ² (z − z_ref)
+        let (ur, uz) = fluid_velocity(&surf, phi, w.q, w.mphi, i);
+        phit[i] = 1.0 - 0.5 * (ur * ur + uz * uz) - e.p_gas - d2 * (z[i] - p.z_ref);
     }
     dirichlet_with_factors(w.g, w.h, w.piv, n, phit, qt)
 }

@@ -5,8 +5,11 @@
 //!   (`.vtu` particles, `.vtp` surfaces, `.pvd` collections), CSV time histories, PNG plots, the JSON
 //!   summary, per-stage progress bars and the run log. The file layout is described there.
 //! * [`cases`] — the seed's two cases and their resolutions.
+//! * [`bem_stage`] — stage 2, the BEM bubble pulsation, in SI units.
+//! * [`sph_stage`] — stage 1, the SPH detonation; [`handoff`] — the hand-offs between stages.
 //! * [`sph_par`] — the rayon executor and the `Vec`-owning [`sph_par::SphSystem`].
 
+pub mod bem_stage;
 pub mod cases;
 pub mod error;
 pub mod handoff;
