@@ -14,5 +14,6 @@ pub mod cases;
 pub mod error;
 pub mod handoff;
 pub mod output;
+pub mod pipeline;
 pub mod sph_par;
 pub mod sph_stage;
