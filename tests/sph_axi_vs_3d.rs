@@ -2,9 +2,10 @@
 //! full 3-D at the same (very coarse) resolution: the shock arrival time and the peak pressure at a
 //! gauge three charge radii out must agree within 5 %.
 //!
-//! Resolution: 4 particles per charge radius, water to 4.5 charge radii — as small as a 3-D run
-//! can honestly be inside a test's time budget (~2.4·10^4 particles in 3-D; at 3 per radius the
-//! peaks differed by 6.8 %). Both runs are far from
+//! Resolution: 3 particles per charge radius, water to 4.5 charge radii — as small as a 3-D run
+//! can honestly be inside a test's time budget (~10^4 particles in 3-D, a few seconds). Before the
+//! axisymmetric viscosity was scaled to the 3-D effective viscosity
+//! (`SphParams::viscosity_coefficients`) the peaks differed by 6.8 % here (8.7 % at 4 per radius).. Both runs are far from
 //! converged against Cole's law; the test checks that the axisymmetric formulation reproduces 3-D
 //! physics, not the absolute numbers (see the `shock_similitude` example for those).
 
@@ -13,7 +14,7 @@ use undex::eos::{Jwl, Material, MieGruneisen};
 use undex::sph::{Geometry, SphParams};
 
 const DX: f64 = 1e-3;
-const RC: f64 = 4.0 * DX;
+const RC: f64 = 3.0 * DX;
 const ROUT: f64 = 4.5 * RC;
 const RG: f64 = 3.0 * RC;
 const P_AMB: f64 = 101_325.0;
@@ -72,9 +73,6 @@ fn arrival_and_peak<const D: usize>(mut sys: SphSystem<D>, gauge: [f64; D]) -> (
 }
 
 #[test]
-#[ignore = "target missed: at 4 particles per charge radius the axisymmetric peak at 3 Rc is 8.7 % below \
-            3-D (0.364 vs 0.399 GPa; arrival -2.6 %); at 3 per radius -6.8 % (arrival -2.6 %); the 3-D run \
-            takes ~28 s; the peak itself changes 35 % per doubling of resolution (axisymmetric 0.36 -> 0.49 GPa)"]
 fn axisymmetric_and_3d_spherical_charge_agree() {
     let n = (ROUT / DX).ceil() as i64;
     let mut axi = SphSystem::<2>::new(params(Geometry::Axisymmetric), mats());

@@ -214,7 +214,8 @@ pub fn time_step<const D: usize>(params: &SphParams, packed: &[Packed<D>], rate:
             v2 += p.v[a] * p.v[a];
             a2 += rate[i].dv[a] * rate[i].dv[a];
         }
-        let sig = p.c + crate::math::sqrt(v2) + 1.2 * (params.alpha * p.c + params.beta * rate[i].mu_max);
+        let (alpha, beta) = params.viscosity_coefficients();
+        let sig = p.c + crate::math::sqrt(v2) + 1.2 * (alpha * p.c + beta * rate[i].mu_max);
         if sig > 0.0 {
             let d = params.cfl * p.h / sig;
             if d < dt {

@@ -218,9 +218,10 @@ pub fn pair_one_sided<K: Kernel, const D: usize>(
         vdx += (pi.v[a] - pj.v[a]) * dx[a];
         vvdx += (pi.vv[a] - pj.vv[a]) * dx[a];
     }
+    let (alpha, beta) = params.viscosity_coefficients();
     let (pi_ij, mu) = monaghan(
-        params.alpha,
-        params.beta,
+        alpha,
+        beta,
         params.eta,
         vvdx,
         r2,
@@ -274,9 +275,10 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
         vdx += (pi.v[a] - pj.v[a]) * dx[a];
         vvdx += (pi.vv[a] - pj.vv[a]) * dx[a];
     }
+    let (alpha, beta) = params.viscosity_coefficients();
     let (pi_ij, mu) = monaghan(
-        params.alpha,
-        params.beta,
+        alpha,
+        beta,
         params.eta,
         vvdx,
         r2,

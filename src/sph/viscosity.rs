@@ -6,7 +6,8 @@
 //! with bars for pair means and η = 0.1 (so the regulariser is (0.1 h̄)²). It enters the momentum
 //! equation as −Σ_j m_j Π_ij ∇_i W_ij and the energy equation as ½ Σ_j m_j Π_ij v_ij·∇_i W_ij (seed
 //! eqs. 2–3). In the axisymmetric mode ρ̄ is the mean planar density η̄ = mean of 2π r ρ, so that Π
-//! has the scaling of the planar pressure term Q/η² (Brookshaw 2003).
+//! has the scaling of the planar pressure term Q/η² (Brookshaw 2003), and α, β are scaled by 4/5
+//! to keep the 3-D effective viscosity ([`super::SphParams::viscosity_coefficients`]).
 
 /// Monaghan Π_ij [m⁵/(kg s²) in 3-D] and the signed μ_ij [m/s] for one pair.
 ///
