@@ -61,6 +61,8 @@ pub struct Packed<const D: usize> {
     pub p: f64,
     /// Kind ([`super::FLUID`] or [`WALL`]) as a float (0 or 1).
     pub wall: f64,
+    /// 1/ρ* (saves a division per pair).
+    pub rs_inv: f64,
 }
 
 impl<const D: usize> Default for Packed<D> {
@@ -79,6 +81,7 @@ impl<const D: usize> Default for Packed<D> {
             rho: 1.0,
             p: 0.0,
             wall: 0.0,
+            rs_inv: 1.0,
         }
     }
 }
@@ -106,6 +109,7 @@ impl<const D: usize> Packed<D> {
         self.p = p;
         self.c = c;
         self.rs = f * rho;
+        self.rs_inv = 1.0 / self.rs;
         if self.wall != 0.0 {
             self.vol = m_in / f;
             self.m = rho * m_in;
@@ -229,7 +233,7 @@ pub fn pair_one_sided<K: Kernel, const D: usize>(
         0.5 * (pi.c + pj.c),
         0.5 * (pi.rs + pj.rs),
     );
-    let pres = (pi.q * pj.vol + pj.qv) / pi.rs;
+    let pres = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
     let visc = pj.m * pi_ij;
     let s = (pres + visc) * f;
     for a in 0..D {
@@ -287,11 +291,11 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
         0.5 * (pi.rs + pj.rs),
     );
     // i side.
-    let pres_i = (pi.q * pj.vol + pj.qv) / pi.rs;
+    let pres_i = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
     let visc_i = pj.m * pi_ij;
     let s_i = (pres_i + visc_i) * f;
     // j side: x_ji = −x_ij, v_ji·x_ji = v_ij·x_ij, ∇_jW_ji = −∇_iW_ij = f · x_ji.
-    let pres_j = (pj.q * pi.vol + pi.qv) / pj.rs;
+    let pres_j = (pj.q * pi.vol + pi.qv) * pj.rs_inv;
     let visc_j = pi.m * pi_ij;
     let s_j = (pres_j + visc_j) * f;
     for a in 0..D {
