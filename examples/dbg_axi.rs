@@ -4,26 +4,51 @@ use undex::sph::{Geometry, SphParams};
 fn main() {
     let c: f64 = std::env::args().nth(1).map(|s| s.parse().unwrap()).unwrap_or(4.0);
     let beta: f64 = std::env::args().nth(2).map(|s| s.parse().unwrap()).unwrap_or(10.0);
-    let dx = 1e-3 * 4.0 / c; let rc = 4e-3; let rout = 4.5*rc; let rg = 3.0*rc;
-    let l = rout + 10.0*dx;
+    let dx = 1e-3 * 4.0 / c;
+    let rc = 4e-3;
+    let rout = 4.5 * rc;
+    let rg = 3.0 * rc;
+    let l = rout + 10.0 * dx;
     let mut p = SphParams::new(Geometry::Axisymmetric, [0.0, -l, 0.0], [l; 3]);
-    p.alpha = std::env::var("ALPHA").map(|s| s.parse().unwrap()).unwrap_or(1.0); p.beta = beta; p.h_factor = 1.2; p.burn_width = 2.0*dx;
-    let mut sys = SphSystem::<2>::new(p, vec![Material::Jwl(Jwl::tnt()), Material::MieGruneisen(MieGruneisen::water())]);
-    let n = (rout/dx).ceil() as i64;
-    for i in 0..n { for j in -n..n {
-        let x = [(i as f64 + 0.5)*dx, (j as f64 + 0.5)*dx];
-        let r = (x[0]*x[0]+x[1]*x[1]).sqrt();
-        if r < rout {
-            let (rho, e, mat) = if r < rc { (1630.0, 4.29e6, 0) } else { (1000.0, 202.65, 1) };
-            let m = sys.lattice_mass(&x, rho, dx);
-            sys.add_fluid(x, [0.0;2], rho, e, m, 1.2*dx, mat);
+    p.alpha = std::env::var("ALPHA").map(|s| s.parse().unwrap()).unwrap_or(1.0);
+    p.beta = beta;
+    p.h_factor = 1.2;
+    p.burn_width = 2.0 * dx;
+    let mut sys = SphSystem::<2>::new(
+        p,
+        vec![Material::Jwl(Jwl::tnt()), Material::MieGruneisen(MieGruneisen::water())],
+    );
+    let n = (rout / dx).ceil() as i64;
+    for i in 0..n {
+        for j in -n..n {
+            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
+            let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
+            if r < rout {
+                let (rho, e, mat) = if r < rc {
+                    (1630.0, 4.29e6, 0)
+                } else {
+                    (1000.0, 202.65, 1)
+                };
+                let m = sys.lattice_mass(&x, rho, dx);
+                sys.add_fluid(x, [0.0; 2], rho, e, m, 1.2 * dx, mat);
+            }
         }
-    }}
-    sys.ignite(&[[0.0,0.0]], &[0.0]).unwrap();
+    }
+    sys.ignite(&[[0.0, 0.0]], &[0.0]).unwrap();
     let s = std::f64::consts::FRAC_1_SQRT_2;
-    sys.gauges = vec![[rg, 0.0], [0.0, rg], [rg*s, rg*s]];
+    sys.gauges = vec![[rg, 0.0], [0.0, rg], [rg * s, rg * s]];
     let e0 = sys.totals();
-    sys.run_until(1.25*rg/2000.0, f64::INFINITY).unwrap();
+    sys.run_until(1.25 * rg / 2000.0, f64::INFINITY).unwrap();
     let e1 = sys.totals();
-    println!("c={c} beta={beta}: peaks {:?}; energy {:.5e} -> {:.5e} ({:+.3} %), Pz {:.3e}", sys.gauge_peaks().iter().map(|x| (x.0/1e9, x.1*1e6)).collect::<Vec<_>>(), e0.energy, e1.energy, 100.0*(e1.energy/e0.energy-1.0), e1.momentum[1]);
+    println!(
+        "c={c} beta={beta}: peaks {:?}; energy {:.5e} -> {:.5e} ({:+.3} %), Pz {:.3e}",
+        sys.gauge_peaks()
+            .iter()
+            .map(|x| (x.0 / 1e9, x.1 * 1e6))
+            .collect::<Vec<_>>(),
+        e0.energy,
+        e1.energy,
+        100.0 * (e1.energy / e0.energy - 1.0),
+        e1.momentum[1]
+    );
 }

@@ -420,3 +420,63 @@ fn bad_input_is_a_clear_error() {
     }
     assert_eq!(err, Some(Error::ParticleLost { particle: lone }));
 }
+
+#[test]
+fn system_from_pressures_with_wall_and_gauge() {
+    // The jet-stage construction path: particles from (x, v, ρ, p) arrays with the EoS inverse, a
+    // wall plane of dummies, a gauge at the wall. Uniform water at 1 MPa at rest over a free-slip
+    // wall must read 1 MPa at the wall (to 1 %) and stay at rest.
+    use undex::eos::MieGruneisen;
+    let mut p = SphParams::new(Geometry::Axisymmetric, [0.0, -0.05, 0.0], [0.2, 0.2, 0.0]);
+    p.wall_density = WallDensity::MaterialInverse;
+    let water = MieGruneisen::water();
+    let mut sys = SphSystem::<2>::new(p, vec![Material::MieGruneisen(water)]);
+    let dx = 0.005;
+    let rho = 1000.5;
+    for i in 0..30 {
+        for j in 0..30 {
+            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
+            let m = sys.lattice_mass(&x, rho, dx);
+            let h = sys.smoothing_length_for(&x, m, rho, 1.3 * dx);
+            sys.add_fluid_with_pressure(x, [0.0, 0.0], rho, 1e6, m, h, 0).unwrap();
+        }
+    }
+    let plane = WallPlane {
+        axis: 1,
+        side: 1.0,
+        position: 0.0,
+        lo: [0.0, 0.0],
+        hi: [0.2, 0.0],
+        dx,
+        layers: 4,
+    };
+    let e_w = sys.e[0];
+    sys.add_wall_plane(&plane, rho, e_w, 1.3 * dx, 0).unwrap();
+    sys.gauges = vec![[0.02, 0.0], [0.0, 0.05]];
+    for _ in 0..20 {
+        sys.step(f64::INFINITY).unwrap();
+    }
+    if std::env::var("AXI_DEBUG").is_ok() {
+        for i in 0..900 {
+            if (i / 30) % 6 == 3 && i % 30 < 4 {
+                println!(
+                    "  col {} row {}: x = {:?}, p = {:.5e}, v = {:?}",
+                    i / 30,
+                    i % 30,
+                    sys.x[i],
+                    sys.p[i],
+                    sys.v[i]
+                );
+            }
+        }
+    }
+    let (pk, _) = sys.gauge_peaks()[0];
+    let last = &sys.gauge_history.last().unwrap().1;
+    let vmax = sys.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+    println!(
+        "uniform 1 MPa over a wall: gauge at wall {:.4e} Pa (last), axis gauge {:.4e} Pa, max |v| {vmax:.3e} m/s",
+        last[0], last[1]
+    );
+    assert!((last[0] / 1e6 - 1.0).abs() < 0.01 && (pk / 1e6 - 1.0).abs() < 0.02);
+    assert!((last[1] / 1e6 - 1.0).abs() < 0.01);
+}

@@ -207,6 +207,79 @@ impl<const D: usize> SphSystem<D> {
         self.push(x, v, rho, e, m, h, mat, FLUID, [0.0; D])
     }
 
+    /// Adds a fluid particle given its pressure `p` [Pa] instead of its energy: e is found from the
+    /// material's EoS inverse at density `rho` (for the hand-off from a BEM state, where pressure
+    /// and density are known). Returns its index.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_fluid_with_pressure(
+        &mut self,
+        x: [f64; D],
+        v: [f64; D],
+        rho: f64,
+        p: f64,
+        m: f64,
+        h: f64,
+        mat: u32,
+    ) -> Result<usize> {
+        let material = self.materials.get(mat as usize).ok_or(Error::OutOfRange {
+            what: "material id",
+            value: mat as f64,
+            min: 0.0,
+            max: self.materials.len() as f64 - 1.0,
+        })?;
+        let e = material.energy_from_density_pressure(rho, p)?;
+        Ok(self.add_fluid(x, v, rho, e, m, h, mat))
+    }
+
+    /// Adds many fluid particles from arrays of equal length (positions, velocities, densities,
+    /// specific energies, masses, material ids); smoothing lengths from the density,
+    /// h = κ V^{1/D} with κ = `params.h_factor` (or `h_fixed` [m] when κ = 0). Returns the range.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_fluid_arrays(
+        &mut self,
+        x: &[[f64; D]],
+        v: &[[f64; D]],
+        rho: &[f64],
+        e: &[f64],
+        m: &[f64],
+        mat: &[u32],
+        h_fixed: f64,
+    ) -> Result<core::ops::Range<usize>> {
+        let n = x.len();
+        for (what, l) in [
+            ("v", v.len()),
+            ("rho", rho.len()),
+            ("e", e.len()),
+            ("m", m.len()),
+            ("mat", mat.len()),
+        ] {
+            if l != n {
+                return Err(Error::LengthMismatch {
+                    what,
+                    expected: n,
+                    got: l,
+                });
+            }
+        }
+        let start = self.len();
+        for i in 0..n {
+            let h = self.smoothing_length_for(&x[i], m[i], rho[i], h_fixed);
+            self.add_fluid(x[i], v[i], rho[i], e[i], m[i], h, mat[i]);
+        }
+        Ok(start..self.len())
+    }
+
+    /// h = κ V^{1/D} for a particle of mass `m` [kg] and density `rho` [kg/m³] at `x` (meridian
+    /// area in the axisymmetric mode), or `h_fixed` [m] when `params.h_factor` is 0.
+    pub fn smoothing_length_for(&self, x: &[f64; D], m: f64, rho: f64, h_fixed: f64) -> f64 {
+        if self.params.h_factor > 0.0 {
+            let ring = crate::sph::geometry::ring(self.params.geometry, x[0], h_fixed.max(0.0));
+            crate::sph::geometry::smoothing_length::<D>(self.params.h_factor, m, rho, ring)
+        } else {
+            h_fixed
+        }
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,

@@ -12,7 +12,11 @@
 //!   "pressure" Q = 2π r p where Cartesian SPH uses p, so that Σ_j m_j (Q_i + Q_j)/(η_i η_j) ∇W ≈
 //!   ∇p/ρ + p/(ρ r) ê_r;
 //! * the hoop terms restore the cylindrical divergence and the pressure balance:
-//!   dρ/dt gets −ρ v_r/r and dv_r/dt gets +p/(ρ r) = 2π p/η; the energy follows
+//!   dρ/dt gets −ρ v_r/r and dv_r/dt gets +p/(ρ r) = 2π p/η, both multiplied by the discrete
+//!   derivative D[r] = Σ_j V_j (r_j − r_i) ∂_rW_ij (≈ 1), so that a uniform pressure is in exact
+//!   discrete balance in the interior and the hoop work matches the hoop force's power (our addition: with the
+//!   analytic factor 1 the ~1 % kernel-moment error of D[r] drives a spurious inflow ∝ p/(ρ r) at
+//!   the axis, and a spherical charge's peak on the axis came out 7 % below the equator's); the energy follows
 //!   de/dt = (p/ρ²) dρ/dt + viscous heating (which contains the hoop work −p v_r/(ρ r)). Mass is
 //!   exact; axial momentum and energy are conserved to truncation error (the axis images, below,
 //!   and the energy form break exact pairwise balance);

@@ -137,6 +137,9 @@ pub struct Rate<const D: usize> {
     pub mu_max: f64,
     /// Viscous heating ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij [J/(kg s)] (included in `de`).
     pub heat: f64,
+    /// Discrete radial derivative of the radius, D[r] = Σ_j V_j (x_j,0 − x_i,0) ∂W_ij/∂x_i,0 [-]
+    /// (≈ 1; normalises the axisymmetric hoop terms, see [`particle_rate`]).
+    pub dr: f64,
 }
 
 impl<const D: usize> Default for Rate<D> {
@@ -147,6 +150,7 @@ impl<const D: usize> Default for Rate<D> {
             de: 0.0,
             mu_max: 0.0,
             heat: 0.0,
+            dr: 0.0,
         }
     }
 }
@@ -242,6 +246,7 @@ pub fn pair_one_sided<K: Kernel, const D: usize>(
     acc.drho += pj.vol * vdx * f;
     acc.de += 0.5 * f * (pres * vdx + visc * vvdx);
     acc.heat += 0.5 * f * visc * vvdx;
+    acc.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dx[0];
     let amu = -mu;
     if amu > acc.mu_max {
         acc.mu_max = amu;
@@ -308,6 +313,8 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
     acc_j.de += 0.5 * f * (pres_j * vdx + visc_j * vvdx);
     acc_i.heat += 0.5 * f * visc_i * vvdx;
     acc_j.heat += 0.5 * f * visc_j * vvdx;
+    acc_i.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dx[0];
+    acc_j.dr += pi.vol * (pi.x[0] - pj.x[0]) * f * -dx[0];
     let amu = -mu;
     if amu > acc_i.mu_max {
         acc_i.mu_max = amu;
@@ -351,8 +358,15 @@ pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     if axi {
         let re = r_eff(pi.x[0], pi.h);
         let vr = pi.v[0];
-        acc.drho -= pi.rho * vr / re;
-        let hoop = pi.p / (pi.rho * re); // 2π p/η
+        // Continuity hoop term −ρ v_r/r with the same discrete factor D[r] as the hoop force below,
+        // so that the hoop work in the energy equation matches the hoop force's power.
+        acc.drho -= pi.rho * vr / re * acc.dr;
+        // Hoop force 2π p/η = p/(ρ r), times the discrete derivative D[r] = Σ_j V_j (r_j − r_i) ∂_rW
+        // (≈ 1 + O(kernel-moment error)): for a uniform pressure the pair term is
+        // −(2π p/η)(D[r] + 2 r_i Σ_j V_j ∂_rW), and Σ_j V_j ∂_rW vanishes in the interior, so the
+        // interior is in exact balance (with the analytic factor 1 the ~1 % moment error of D[r]
+        // leaves a spurious radial force ∝ p/(ρ r) near the axis).
+        let hoop = pi.p / (pi.rho * re) * acc.dr;
         acc.dv[0] += hoop;
         // Energy in the thermodynamically consistent form de/dt = (p/ρ²) dρ/dt + viscous heating:
         // the pair form of seed eq. (3) weights neighbours by r_j/r_i near the axis, which drives
