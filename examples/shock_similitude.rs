@@ -3,8 +3,8 @@
 //! law P_m = 52.4 MPa (W^{1/3}/R)^{1.13} (physics.md §3; W in kg, R in m) and writes
 //! `output/shock_similitude/summary.json`.
 //!
-//! Run: `cargo run --release --example shock_similitude [-- --fine]` (default 6 particles per
-//! charge radius, `--fine` 12).
+//! Run: `cargo run --release --example shock_similitude [-- --fine | --per-rc N]` (default 6
+//! particles per charge radius, `--fine` 12).
 //!
 //! Set-up: W = 1 kg TNT (JWL, ρ0 = 1630 kg/m³, e0 = E0/ρ0), programmed burn from the centre at
 //! D = 6930 m/s; water (Steinberg Mie–Grüneisen) at ambient pressure 101325 Pa through the energy
@@ -18,8 +18,13 @@ use undex::eos::{Eos, Jwl, Material, MieGruneisen};
 use undex::sph::{Geometry, SphParams};
 
 fn main() {
-    let fine = std::env::args().any(|a| a == "--fine");
-    let per_rc = if fine { 12.0 } else { 6.0 };
+    let args: Vec<String> = std::env::args().collect();
+    let fine = args.iter().any(|a| a == "--fine");
+    let per_rc: f64 = match args.iter().position(|a| a == "--per-rc") {
+        Some(k) => args.get(k + 1).and_then(|s| s.parse().ok()).expect("--per-rc N"),
+        None if fine => 12.0,
+        None => 6.0,
+    };
     let w_kg: f64 = 1.0;
     let rho_e = 1630.0;
     let rc = (3.0 * w_kg / (4.0 * std::f64::consts::PI * rho_e)).cbrt();
