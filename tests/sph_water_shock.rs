@@ -68,3 +68,79 @@ fn symmetric_water_impact_reaches_the_hugoniot_pressure() {
         assert!((rm / rho_h - 1.0).abs() < 0.01, "density");
     }
 }
+
+#[test]
+fn moving_dummy_wall_drives_a_hugoniot_shock() {
+    // A piston of four dummy layers moving at u_p = 200 m/s into water at rest (1-D): the shocked
+    // water between piston and shock moves with the piston at the Hugoniot pressure ρ0 Us u_p.
+    use undex::sph::walls::WallPlane;
+    use undex::sph::{WallDensity, WallSlip};
+    let water = MieGruneisen::water();
+    let wp = *water.params();
+    let up = 200.0;
+    let g = |eta: f64| wp.c0 * eta - up * (1.0 - eta * (wp.s1 + eta * (wp.s2 + eta * wp.s3)));
+    let (mut lo, mut hi) = (0.0, 0.9);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let us = up / (0.5 * (lo + hi));
+    let p_h = wp.rho0 * us * up;
+    let n = 400;
+    let dx = 0.1 / n as f64;
+    let mut p = SphParams::new(Geometry::Cartesian, [-0.05, 0.0, 0.0], [0.2, 0.0, 0.0]);
+    p.alpha = 1.0;
+    p.beta = 10.0;
+    p.wall_density = WallDensity::MaterialInverse;
+    p.wall_slip = WallSlip::NoSlip;
+    let mut sys = SphSystem::<1>::new(p, vec![Material::MieGruneisen(water)]);
+    for i in 0..n {
+        sys.add_fluid([(i as f64 + 0.5) * dx], [0.0], 1000.0, 0.0, 1000.0 * dx, 1.3 * dx, 0);
+    }
+    let plane = WallPlane {
+        axis: 0,
+        side: 1.0,
+        position: 0.0,
+        lo: [0.0],
+        hi: [0.0],
+        dx,
+        layers: 4,
+    };
+    let walls = sys.add_wall_plane(&plane, 1000.0, 0.0, 1.3 * dx, 0).unwrap();
+    for w in walls {
+        sys.v[w] = [up];
+    }
+    let t_end = 0.05 / us;
+    sys.run_until(t_end, f64::INFINITY).unwrap();
+    sys.rebuild().unwrap();
+    sys.evaluate().unwrap();
+    // Sample the shocked layer between the piston (u_p t) and the shock (Us t), away from both.
+    let (xp, xs) = (up * t_end, us * t_end);
+    let (mut ps, mut vs, mut k) = (0.0, 0.0, 0);
+    for i in 0..sys.len() {
+        let x = sys.x[i][0];
+        if sys.kind[i] == 0 && x > xp + 8.0 * dx && x < xs - 8.0 * dx {
+            ps += sys.p[i];
+            vs += sys.v[i][0];
+            k += 1;
+        }
+    }
+    let (pm, vm) = (ps / k as f64, vs / k as f64);
+    let fw = sys.wall_force()[0];
+    println!(
+        "piston u_p = {up} m/s: shocked p = {:.4} GPa (Hugoniot {:.4}, {:+.2} %), u = {vm:.1} m/s, {k} particles; \
+         wall load {:.3e} N/m² (= -p_H: {:.3e})",
+        pm / 1e9,
+        p_h / 1e9,
+        100.0 * (pm / p_h - 1.0),
+        fw,
+        -p_h
+    );
+    assert!((pm / p_h - 1.0).abs() < 0.02);
+    assert!((vm / up - 1.0).abs() < 0.02);
+    assert!((fw / -p_h - 1.0).abs() < 0.05, "wall load {fw}");
+}
