@@ -530,7 +530,9 @@ impl<const D: usize> SphSystem<D> {
     pub fn bytes_per_particle(&self) -> f64 {
         let n = self.len().max(1) as f64;
         let f = core::mem::size_of::<f64>() as f64;
-        let state = (4 * D + 9) as f64 * f; // x v normal x0.. counted below
+        // State: x, v, normal (3 D doubles); rho, e, h, p, c, m, t_light (7 doubles); mat, kind (2 u32).
+        let state = (3 * D + 7) as f64 * f + 8.0;
+        // Workspace: packed, rate, wall aux; x0, v0, rho0, e0; sorted index and neighbour count.
         let ws = (core::mem::size_of::<Packed<D>>()
             + core::mem::size_of::<Rate<D>>()
             + core::mem::size_of::<WallAux<D>>()) as f64
