@@ -630,6 +630,10 @@ typedef struct UndexSphConfig {
      */
     double wall_p_default;
     /**
+     * Background pressure subtracted in the momentum equation [Pa] (0: the seed's form).
+     */
+    double p_background;
+    /**
      * Programmed-burn ramp length [m].
      */
     double burn_width;

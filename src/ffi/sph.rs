@@ -131,6 +131,8 @@ pub struct SphConfig {
     pub wall_tait: [f64; 3],
     /// Pressure of a dummy without fluid neighbours [Pa].
     pub wall_p_default: f64,
+    /// Background pressure subtracted in the momentum equation [Pa] (0: the seed's form).
+    pub p_background: f64,
     /// Programmed-burn ramp length [m].
     pub burn_width: f64,
     /// Domain lower corner [m].
@@ -166,6 +168,7 @@ impl SphConfig {
             wall_density: p.wall_density as u32,
             wall_tait: p.wall_tait,
             wall_p_default: p.wall_p_default,
+            p_background: p.p_background,
             burn_width: p.burn_width,
             lo: p.lo,
             hi: p.hi,
@@ -201,6 +204,7 @@ impl SphConfig {
             wall_density,
             wall_tait: self.wall_tait,
             wall_p_default: self.wall_p_default,
+            p_background: self.p_background,
             burn_width: self.burn_width,
             lo: self.lo,
             hi: self.hi,

@@ -111,6 +111,11 @@ pub struct SphParams {
     pub wall_tait: [f64; 3],
     /// Pressure given to a wall particle without fluid neighbours [Pa].
     pub wall_p_default: f64,
+    /// Background pressure p_b [Pa] subtracted from every pressure in the momentum equation (and its
+    /// axisymmetric hoop term), not in the energy equation: Σ (p_i + p_j − 2 p_b)… leaves ∇p unchanged
+    /// inside the fluid, while a free surface of the particle set then stands at p_b instead of 0 —
+    /// an open boundary at the far-field pressure (the jet stage uses p∞). 0 in the seed's form.
+    pub p_background: f64,
     /// Length of the programmed-burn ramp behind the lighting front [m] (a few h).
     pub burn_width: f64,
     /// Lower corner of the domain [m]; a particle leaving the box is an error.
@@ -140,6 +145,7 @@ impl SphParams {
             wall_density: WallDensity::Tait,
             wall_tait: [1000.0, 1000.0 * 1480.0 * 1480.0 / 7.0, 7.0],
             wall_p_default: 0.0,
+            p_background: 0.0,
             burn_width: 0.0,
             lo,
             hi,
@@ -202,6 +208,9 @@ impl SphParams {
             return Err(Error::InvalidParameter {
                 what: "wall_tait must be positive",
             });
+        }
+        if !self.p_background.is_finite() {
+            return Err(Error::NonFinite { what: "p_background" });
         }
         if !self.wall_p_default.is_finite() {
             return Err(Error::NonFinite { what: "wall_p_default" });

@@ -117,7 +117,7 @@ impl<const D: usize> Packed<D> {
             self.m = m_in;
             self.vol = m_in / self.rs;
         }
-        self.q = f * p;
+        self.q = f * (p - params.p_background);
         self.qv = self.q * self.vol;
     }
 }
@@ -366,7 +366,7 @@ pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         // −(2π p/η)(D[r] + 2 r_i Σ_j V_j ∂_rW), and Σ_j V_j ∂_rW vanishes in the interior, so the
         // interior is in exact balance (with the analytic factor 1 the ~1 % moment error of D[r]
         // leaves a spurious radial force ∝ p/(ρ r) near the axis).
-        let hoop = pi.p / (pi.rho * re) * acc.dr;
+        let hoop = (pi.p - params.p_background) / (pi.rho * re) * acc.dr;
         acc.dv[0] += hoop;
         // Energy in the thermodynamically consistent form de/dt = (p/ρ²) dρ/dt + viscous heating:
         // the pair form of seed eq. (3) weights neighbours by r_j/r_i near the axis, which drives
