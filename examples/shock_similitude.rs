@@ -3,8 +3,8 @@
 //! law P_m = 52.4 MPa (W^{1/3}/R)^{1.13} (physics.md §3; W in kg, R in m) and writes
 //! `output/shock_similitude/summary.json`.
 //!
-//! Run: `cargo run --release --example shock_similitude [-- --fine | --per-rc N]` (default 6
-//! particles per charge radius, `--fine` 12).
+//! Run: `cargo run --release --example shock_similitude [-- --fine | --per-rc N] [--alpha A]
+//! [--beta B]` (default 6 particles per charge radius, `--fine` 12; α = 1, β = 10).
 //!
 //! Set-up: W = 1 kg TNT (JWL, ρ0 = 1630 kg/m³, e0 = E0/ρ0), programmed burn from the centre at
 //! D = 6930 m/s; water (Steinberg Mie–Grüneisen) at ambient pressure 101325 Pa through the energy
@@ -36,8 +36,14 @@ fn main() {
     let e_water = p_amb / (water.params().gamma0 * water.params().rho0);
     let l = r_out + 10.0 * dx;
     let mut p = SphParams::new(Geometry::Axisymmetric, [0.0, -l, 0.0], [l, l, 0.0]);
-    p.alpha = 1.0;
-    p.beta = 10.0;
+    let flag = |name: &str, default: f64| -> f64 {
+        match args.iter().position(|a| a == name) {
+            Some(k) => args.get(k + 1).and_then(|s| s.parse().ok()).expect("flag value"),
+            None => default,
+        }
+    };
+    p.alpha = flag("--alpha", 1.0);
+    p.beta = flag("--beta", 10.0);
     p.h_factor = 1.2;
     p.cfl = 0.3;
     p.burn_width = 2.0 * dx;
@@ -75,6 +81,7 @@ fn main() {
     let ks = [10.0, 15.0, 20.0, 30.0];
     sys.gauges = ks.iter().map(|k| [k * rc, 0.0]).collect();
     sys.ignite(&[[0.0, 0.0]], &[0.0]).unwrap();
+    let e_start = sys.totals().energy;
     let t_end = 31.0 * rc / 1480.0;
     let start = Instant::now();
     let mut steps = 0;
@@ -118,7 +125,13 @@ fn main() {
         p_sph.push(mpa);
         p_cole.push(cole);
     }
-    println!("{steps} steps, wall time {wall:.1} s");
+    let e_end = sys.totals().energy;
+    println!(
+        "{steps} steps, wall time {wall:.1} s; total energy {:.4e} J -> {:.4e} J ({:+.2} %)",
+        e_start,
+        e_end,
+        100.0 * (e_end / e_start - 1.0)
+    );
     let arr = |v: &[f64]| v.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>().join(", ");
     let js = format!(
         "{{\n  \"r_over_rc\": [{}],\n  \"p_peak_mpa\": [{}],\n  \"p_cole_mpa\": [{}],\n  \"wall_time_s\": {wall:.3},\n  \"particles_per_rc\": {per_rc},\n  \"charge_kg\": {w_charge:.6},\n  \"particles\": {},\n  \"steps\": {steps}\n}}\n",
