@@ -11,6 +11,14 @@
 //! offset E = p_amb/γ0 (physics.md §2); Monaghan viscosity α = 1, β = 10; gauges on the equator
 //! z = 0 (away from the axis). The water ball extends to 34 charge radii with a free outer surface;
 //! the run stops before the wave reflected there returns to the last gauge.
+//!
+//! **Measured (target ±15 % not met).** SPH/Cole − 1 at 10, 15, 20, 30 R_c: 6 per R_c (default,
+//! ~2 min on 2 shared cores) −30, −38, −42, −48 %; 12 per R_c (`--fine`, ~15 min) −16, −25, −31,
+//! −38 %; 4 per R_c −39, −46, −50, −55 %. The level converges roughly at first order, but the decay
+//! exponent between 10 and 30 R_c is ≈ 1.41 at every resolution (Cole: 1.13). A 3-D run at 3 per R_c
+//! decays almost as steeply (3 → 9 R_c: 3-D ratio 5.55, axisymmetric 5.83), so most of the excess
+//! attenuation is common to both SPH geometries at these resolutions; the level depends strongly on
+//! the viscosity (4 per R_c with α = 0.3, β = 2: −9 % at 10 R_c, −33 % at 30 R_c).
 
 use std::time::Instant;
 use undex::driver::sph_par::SphSystem;
