@@ -188,6 +188,7 @@ static void test_bad_step_inputs(void) {
     double *dw = calloc(wl.doubles, sizeof(double));
     uint32_t *iw = calloc(wl.indices, sizeof(uint32_t));
     UndexSphParticles pv = view(&a);
+    pv.t_light = NULL; /* allowed: no explosive lit */
     UndexSphStepInfo info;
     CHECK_OK(undex_sph_step(&cfg, &gas, 1, 1, &pv, 0.0, 1e-3, cap, cells, dw, wl.doubles, iw, wl.indices, &info));
     CHECK(info.dt > 0.0 && info.dt <= 1e-3);

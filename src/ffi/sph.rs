@@ -299,7 +299,7 @@ unsafe fn particles<'a, const D: usize>(p: &SphParticles) -> Result<Particles<'a
             mat: slice_ref(p.mat, n, "mat")?,
             kind: slice_ref(p.kind, n, "kind")?,
             t_light: if p.t_light.is_null() {
-                &INF[..0]
+                &[]
             } else {
                 slice_ref(p.t_light, n, "t_light")?
             },
@@ -311,8 +311,6 @@ unsafe fn particles<'a, const D: usize>(p: &SphParticles) -> Result<Particles<'a
         })
     }
 }
-
-static INF: [f64; 0] = [];
 
 /// Default solver parameters for a geometry (0 Cartesian, 1 axisymmetric) and domain box
 /// `lo`, `hi` (3 doubles each; only the first `dim` are used) [m].
@@ -614,7 +612,6 @@ pub unsafe extern "C" fn undex_sph_step(
         params.validate::<D>()?;
         // SAFETY: caller contract.
         let mut parts = unsafe { particles::<D>(p)? };
-        check_t_light(&parts)?;
         parts.validate(m, params)?;
         let mut b = workspace::<D>(p.n, cap, cells, dw, iw)?;
         let s = step(&Serial, params, m, &mut parts, &mut b.ws, t, dt_max, &[], &mut [])?;
@@ -649,15 +646,6 @@ pub unsafe extern "C" fn undex_sph_step(
         };
         Ok(())
     })
-}
-
-fn check_t_light<const D: usize>(parts: &Particles<'_, D>) -> Result<()> {
-    if parts.t_light.len() != parts.m.len() {
-        return Err(Error::NullPointer {
-            what: "t_light (needed: pass an array of INFINITY without explosives)",
-        });
-    }
-    Ok(())
 }
 
 /// Evaluates at time `t` [s]: neighbour lists, EoS (writes `p`, `c`), wall dummies (writes their
@@ -702,7 +690,6 @@ pub unsafe extern "C" fn undex_sph_evaluate(
         let n = p.n;
         // SAFETY: caller contract.
         let mut parts = unsafe { particles::<D>(p)? };
-        check_t_light(&parts)?;
         parts.validate(m, params)?;
         let (drho, dv, de) = unsafe {
             (

@@ -266,7 +266,8 @@ pub struct Particles<'a, const D: usize> {
     pub mat: &'a [u32],
     /// Kind: [`FLUID`] or [`WALL`].
     pub kind: &'a [u32],
-    /// Lighting time of explosive particles [s] ([`burn::lighting_times`]).
+    /// Lighting time of explosive particles [s] ([`burn::lighting_times`]); may be empty, meaning
+    /// that no explosive is lit (unlit explosive carries no pressure until compressed).
     pub t_light: &'a [f64],
     /// Unit normal of wall particles pointing into the fluid [-] (empty allowed without free slip).
     pub normal: &'a [[f64; D]],
@@ -286,7 +287,7 @@ impl<const D: usize> Particles<'_, D> {
     /// Checks lengths, kinds, material ids, masses and smoothing lengths.
     pub fn validate(&self, materials: &[Material], params: &SphParams) -> Result<()> {
         let n = self.m.len();
-        let lens: [(&'static str, usize); 10] = [
+        let lens: [(&'static str, usize); 9] = [
             ("x", self.x.len()),
             ("v", self.v.len()),
             ("rho", self.rho.len()),
@@ -296,12 +297,18 @@ impl<const D: usize> Particles<'_, D> {
             ("c", self.c.len()),
             ("mat", self.mat.len()),
             ("kind", self.kind.len()),
-            ("t_light", self.t_light.len()),
         ];
         for (what, got) in lens {
             if got != n {
                 return Err(Error::LengthMismatch { what, expected: n, got });
             }
+        }
+        if !self.t_light.is_empty() && self.t_light.len() != n {
+            return Err(Error::LengthMismatch {
+                what: "t_light",
+                expected: n,
+                got: self.t_light.len(),
+            });
         }
         let need_normals = params.wall_slip == WallSlip::FreeSlip && self.kind.contains(&WALL);
         if need_normals && self.normal.len() != n {

@@ -187,7 +187,8 @@ pub fn pack_one<const D: usize>(
     } else {
         let (p, c) = mat.pressure_sound_speed(rho, e)?;
         if let Material::Jwl(j) = mat {
-            (p * burn_fraction_jwl(j, t, parts.t_light[i], rho, params.burn_width), c)
+            let tl = parts.t_light.get(i).copied().unwrap_or(f64::INFINITY);
+            (p * burn_fraction_jwl(j, t, tl, rho, params.burn_width), c)
         } else {
             (p, c)
         }
