@@ -313,6 +313,40 @@ impl BemFinal {
             .collect()
     }
 
+    /// Like [`water_state`](Self::water_state), but a point that the representation formula finds
+    /// inside the bubble (solid angle of the bubble seen from it ≈ 4π: the spline surface, not the
+    /// polygon of the nodes, decides) gives `None` instead of an error. The BEM → SPH lattice uses
+    /// it to classify the points next to the surface consistently with the BEM.
+    pub fn water_state_or_inside(&self, points: &[[f64; 2]]) -> RunResult<Vec<Option<WaterSample>>> {
+        let nd = &self.nd;
+        let n = nd.r.len();
+        let mut ws = vec![0.0; field_workspace_len(n)];
+        let fe = FieldEvaluator::new(&nd.r, &nd.z, self.params.wall(), &mut ws).in_stage(STAGE)?;
+        let sc = self.scaling;
+        let p = self.params;
+        points
+            .par_iter()
+            .map(|pt| {
+                let (r0, z0) = (pt[0] / sc.length, pt[1] / sc.length);
+                match fe.evaluate(&nd.phi, &nd.q, &nd.phit, &nd.qt, r0, z0) {
+                    Ok(v) => {
+                        let pn = pressure_nd(&p, v.phi_t, v.u_r * v.u_r + v.u_z * v.u_z, z0);
+                        Ok(Some(WaterSample {
+                            phi: v.phi * sc.potential(),
+                            phi_t: v.phi_t * sc.velocity * sc.velocity,
+                            velocity: [v.u_r * sc.velocity, v.u_z * sc.velocity],
+                            pressure: sc.pressure_si(pn),
+                        }))
+                    }
+                    Err(Error::OutOfRange { what, .. }) if what.starts_with("field point inside the bubble") => {
+                        Ok(None)
+                    }
+                    Err(e) => Err(e).in_stage(STAGE),
+                }
+            })
+            .collect()
+    }
+
     /// Surface nodes (r, z) [m].
     pub fn nodes(&self) -> Vec<[f64; 2]> {
         self.r.iter().zip(&self.z).map(|(&r, &z)| [r, z]).collect()

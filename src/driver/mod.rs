@@ -13,6 +13,7 @@ pub mod bem_stage;
 pub mod cases;
 pub mod error;
 pub mod handoff;
+pub mod jet_stage;
 pub mod output;
 pub mod pipeline;
 pub mod sph_par;

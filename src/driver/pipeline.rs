@@ -23,6 +23,7 @@ use crate::driver::bem_stage::{
 use crate::driver::cases::CaseConfig;
 use crate::driver::error::RunResult;
 use crate::driver::handoff::{sph_to_bem, SphToBem};
+use crate::driver::jet_stage::{run_jet_stage, JetResult};
 use crate::driver::output::json::{Handoff, JsonObject, PipelineSummary};
 use crate::driver::output::CaseDir;
 use crate::driver::sph_stage::{run_detonation, DetonationResult, PRODUCTS};
@@ -39,6 +40,8 @@ pub struct PipelineReport {
     pub p0_bem: f64,
     /// Stage 2.
     pub bem: BemStageResult,
+    /// Stage 3 (with the BEM → SPH hand-off).
+    pub jet: JetResult,
 }
 
 /// Polytropic exponent of the explosion gas in the BEM stage (seed eq. 15, γ = 1.25).
@@ -124,6 +127,9 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
         ),
     )?;
 
+    // Stage 3, from the BEM state at the jet (or wherever stage 2 ended, as its log says).
+    let jet = run_jet_stage(case, &bem.final_state, Some((&dir, &log)))?;
+
     let refs = case.references;
     let mut summary = PipelineSummary::new(case.name);
     summary.r_max_m = bem.r_max;
@@ -136,6 +142,15 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
         volume_m3: h1.state.v0,
         pressure_pa: p0,
     };
+    let h2 = &jet.handoff;
+    summary.handoff_bem_to_sph = Handoff {
+        t_ms: h2.t * 1e3,
+        volume_m3: h2.vg,
+        pressure_pa: h2.pg,
+    };
+    if case.wall_standoff.is_some() {
+        summary.peak_wall_pressure_mpa = jet.gauges[0].peak / 1e6;
+    }
     summary.wall_time_s = wall.elapsed().as_secs_f64();
     let within = |x: f64, target: f64, tol: f64| (x / target - 1.0).abs() <= tol;
     let mut cmp = JsonObject::new()
@@ -164,7 +179,45 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
             .with("products_internal_energy_j", h1.products_internal_energy)
             .with("mean_outward_speed_mps", h1.state.mean_normal_speed),
     );
+    if refs.wall_pressure_exp.is_finite() && summary.peak_wall_pressure_mpa.is_finite() {
+        summary.extra.insert(
+            "wall_pressure_within_25pct_of_experiment",
+            within(summary.peak_wall_pressure_mpa * 1e6, refs.wall_pressure_exp, 0.25),
+        );
+    }
     summary.extra.insert("bem_end", bem.end_reason.as_str());
+    summary.extra.insert(
+        "handoff_bem_to_sph_detail",
+        JsonObject::new()
+            .with("gas_particle_volume_m3", h2.vg_particles)
+            .with("rho_g_kg_m3", h2.rho_g)
+            .with("gas_mass_kg", h2.gas_mass)
+            .with("n_gas", h2.n_gas as f64)
+            .with("n_water", h2.n_water as f64)
+            .with("water_volume_particles_m3", h2.water_volume_particles)
+            .with("water_volume_exact_m3", h2.water_volume_exact)
+            .with("water_momentum_particles_kg_m_s", h2.water_momentum_particles)
+            .with("water_momentum_potential_kg_m_s", h2.water_momentum_potential),
+    );
+    summary.extra.insert(
+        "stage3",
+        JsonObject::new()
+            .with("max_axis_speed_mps", jet.max_axis_speed)
+            .with("steps", jet.steps as f64)
+            .with(
+                "gauges",
+                jet.gauges
+                    .iter()
+                    .map(|g| {
+                        JsonObject::new()
+                            .with("name", g.name.as_str())
+                            .with("peak_mpa", g.peak / 1e6)
+                            .with("t_ms", g.t_peak * 1e3)
+                    })
+                    .collect::<Vec<_>>(),
+            ),
+    );
+    summary.wall_time_s = wall.elapsed().as_secs_f64();
     summary.write(dir.file("summary.json"))?;
     Ok(PipelineReport {
         summary,
@@ -172,6 +225,7 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
         sph_to_bem: h1,
         p0_bem: p0,
         bem,
+        jet,
     })
 }
 

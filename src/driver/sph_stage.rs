@@ -159,18 +159,20 @@ pub fn particle_frame(sys: &SphSystem<2>) -> VtuWriter<'static> {
         .time(sys.t)
 }
 
-/// Runs a prepared particle set to `t_end` [s], writing `frames` VTK frames into `series` and a
-/// progress bar; returns the number of steps.
+/// Runs a prepared particle set to `t_end` [s], writing `frames` VTK frames into `series`, showing a
+/// progress bar and calling `after_step` after every step; returns the number of steps.
 pub(crate) fn run_with_frames(
     sys: &mut SphSystem<2>,
     t_end: f64,
     frames: usize,
     series: Option<&mut FrameSeries>,
     stage: &'static str,
+    after_step: &mut dyn FnMut(&SphSystem<2>),
 ) -> RunResult<usize> {
     sys.validate().in_stage(stage)?;
-    let mut bar = StageProgress::new(stage, t_end);
-    let frame_dt = t_end / frames.max(1) as f64;
+    let mut bar = StageProgress::new(stage, t_end - sys.t);
+    let t_start = sys.t;
+    let frame_dt = (t_end - sys.t) / frames.max(1) as f64;
     let mut next_frame = sys.t;
     let mut series = series;
     let mut steps = 0;
@@ -181,10 +183,35 @@ pub(crate) fn run_with_frames(
             }
             next_frame += frame_dt;
         }
-        let info = sys.step(t_end - sys.t).in_stage(stage)?;
+        let info = match sys.step(t_end - sys.t) {
+            Ok(info) => info,
+            Err(e) => {
+                if let crate::Error::ParticleLost { particle } = e {
+                    if particle < sys.len() {
+                        bar.update(
+                            sys.t - t_start,
+                            std::format_args!(
+                                "particle {particle} lost at t = {:.4e} s: x = {:?} m, v = {:?} m/s, rho = {:.4e}, p = {:.4e}, \
+                                 material {}, kind {}, h = {:.3e}",
+                                sys.t, sys.x[particle], sys.v[particle], sys.rho[particle], sys.p[particle],
+                                sys.mat[particle], sys.kind[particle], sys.h[particle]
+                            ),
+                        );
+                        std::eprintln!(
+                            "{stage}: particle {particle} lost at t = {:.6e} s: x = {:?} m, v = {:?} m/s, rho = {:.4e} kg/m³, \
+                             p = {:.4e} Pa, e = {:.4e} J/kg, material {}, kind {}, h = {:.3e} m",
+                            sys.t, sys.x[particle], sys.v[particle], sys.rho[particle], sys.p[particle], sys.e[particle],
+                            sys.mat[particle], sys.kind[particle], sys.h[particle]
+                        );
+                    }
+                }
+                return Err(e).in_stage(stage);
+            }
+        };
         steps += 1;
+        after_step(sys);
         bar.update(
-            sys.t,
+            sys.t - t_start,
             std::format_args!("dt {:.2e} s, h_max {:.2} mm", info.dt, info.h_max * 1e3),
         );
     }
@@ -241,7 +268,7 @@ pub fn run_detonation(case: &CaseConfig, out: Option<(&CaseDir, &RunLog)>) -> Ru
         Some((dir, _)) => Some(dir.series("1_sph_detonation")?),
         None => None,
     };
-    let steps = run_with_frames(&mut sys, res.t_handoff, res.frames, series.as_mut(), STAGE)?;
+    let steps = run_with_frames(&mut sys, res.t_handoff, res.frames, series.as_mut(), STAGE, &mut |_| {})?;
     let peaks = sys.gauge_peaks();
     let gauges: Vec<Gauge> = names
         .iter()

@@ -1,0 +1,109 @@
+//! Coarse end-to-end runs of both seed cases (issue 5): every stage and both hand-offs, checking what
+//! the hand-offs must conserve and the jet direction, against references independent of the code
+//! that does the hand-off:
+//!
+//! * products mass: the charge mass 4 g (the case parameter);
+//! * SPH → BEM: the BEM's start volume (after resampling to its node count) against the volume
+//!   inside the extracted interface, and the BEM's gas energy p V/(λ − 1) at its start against the
+//!   SPH products' internal energy Σ m e;
+//! * BEM → SPH: gas mass on the lattice against W, gas-particle volume against the BEM volume,
+//!   water-particle volume against the exact volume of the box minus the bubble, and the water
+//!   particles' axial momentum Σ m u_z against ρ ∮ φ n_z dS over the water's boundary (divergence
+//!   theorem, from the BEM potential);
+//! * jet direction: toward the plate near the wall (γδ ≈ 0.1 < 0.442, Blake et al. 1986), upward in
+//!   free field (buoyancy).
+
+use undex::driver::cases::{CaseConfig, Resolution};
+use undex::driver::pipeline::{run_case, LAMBDA};
+
+fn check_case(case: CaseConfig, expect_jet_down: bool) {
+    let base = std::env::temp_dir().join(format!("undex_pipeline_{}_{}", case.name, std::process::id()));
+    let rep = run_case(&case, base.to_str().unwrap()).expect("pipeline runs");
+    let h1 = &rep.sph_to_bem;
+    let det = &rep.detonation;
+    let bem = &rep.bem;
+    let h2 = &rep.jet.handoff;
+    println!(
+        "[{}] products mass {:.6} g at hand-off, charge {:.6} g",
+        case.name,
+        h1.state.gas_mass * 1e3,
+        case.charge.mass * 1e3
+    );
+    assert!(
+        (det.products_mass / case.charge.mass - 1.0).abs() < 1e-9,
+        "lattice charge mass"
+    );
+    assert!(
+        (h1.state.gas_mass / case.charge.mass - 1.0).abs() < 1e-12,
+        "products mass conserved in stage 1"
+    );
+
+    let start = &bem.history[0];
+    let e_gas_bem = start.p_gas * start.volume / (LAMBDA - 1.0);
+    println!(
+        "[{}] SPH->BEM: V0 interface {:.4e} m³, BEM start {:.4e} m³; gas energy SPH {:.1} J, BEM {:.1} J",
+        case.name, h1.state.v0, start.volume, h1.products_internal_energy, e_gas_bem
+    );
+    assert!(
+        (start.volume / h1.state.v0 - 1.0).abs() < 0.01,
+        "volume across SPH -> BEM"
+    );
+    assert!(
+        (e_gas_bem / h1.products_internal_energy - 1.0).abs() < 0.01,
+        "gas energy across SPH -> BEM"
+    );
+
+    println!(
+        "[{}] BEM->SPH at {:.3} ms: gas mass {:.4} g (W {:.4} g), gas volume {:.4e} + film {:.4e} (BEM {:.4e}), water volume {:.4e} (exact {:.4e}), \
+         water momentum {:.4e} (potential {:.4e}) kg m/s",
+        case.name,
+        h2.t * 1e3,
+        h2.gas_mass * 1e3,
+        case.charge.mass * 1e3,
+        h2.vg_particles,
+        h2.film_volume,
+        h2.vg,
+        h2.water_volume_particles,
+        h2.water_volume_exact,
+        h2.water_momentum_particles,
+        h2.water_momentum_potential
+    );
+    // Lattice quadrature of the bubble at a coarse spacing: a few per cent.
+    assert!(
+        ((h2.gas_mass + h2.rho_g * h2.film_volume) / case.charge.mass - 1.0).abs() < 0.1,
+        "gas mass across BEM -> SPH"
+    );
+    // The unresolved film next to the plate (within 1.5 dx) goes to the water: gas + film = V_g.
+    assert!(
+        ((h2.vg_particles + h2.film_volume) / h2.vg - 1.0).abs() < 0.1,
+        "gas volume across BEM -> SPH"
+    );
+    assert!(
+        (h2.water_volume_particles / (h2.water_volume_exact + h2.film_volume) - 1.0).abs() < 0.01,
+        "water volume across BEM -> SPH"
+    );
+    let scale = h2.water_momentum_potential.abs().max(1e-3);
+    assert!(
+        (h2.water_momentum_particles - h2.water_momentum_potential).abs() < 0.15 * scale,
+        "water momentum across BEM -> SPH"
+    );
+
+    println!(
+        "[{}] BEM: {} (jet direction {})",
+        case.name, bem.end_reason, bem.jet_direction
+    );
+    assert!(bem.t_jet.is_some(), "the jet forms: {}", bem.end_reason);
+    assert_eq!(bem.jet_direction < 0, expect_jet_down, "jet direction");
+    assert!(rep.jet.steps > 0);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn near_wall_end_to_end_coarse() {
+    check_case(CaseConfig::near_wall(Resolution::coarse_test()), true);
+}
+
+#[test]
+fn free_field_end_to_end_coarse() {
+    check_case(CaseConfig::free_field(Resolution::coarse_test()), false);
+}
