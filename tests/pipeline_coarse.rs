@@ -95,7 +95,66 @@ fn check_case(case: CaseConfig, expect_jet_down: bool) {
     assert!(bem.t_jet.is_some(), "the jet forms: {}", bem.end_reason);
     assert_eq!(bem.jet_direction < 0, expect_jet_down, "jet direction");
     assert!(rep.jet.steps > 0);
+    read_back_vtk(
+        &base.join(case.name),
+        rep.detonation.sys.len(),
+        rep.jet.sys.len(),
+        case.resolution.bem_nodes,
+    );
     let _ = std::fs::remove_dir_all(&base);
+}
+
+/// The stages' VTK collections open in VTK's own reader (`/usr/bin/python3` with python3-vtk9):
+/// every frame listed in each `.pvd` exists and reads without a VTK error, with the particle counts
+/// of the stages, the arrays ParaView users need, and 3-component velocities.
+fn read_back_vtk(dir: &std::path::Path, n_stage1: usize, n_stage3: usize, n_nodes: usize) {
+    let script = format!(
+        r#"
+import sys, os
+import xml.etree.ElementTree as ET
+import vtk
+ow = vtk.vtkStringOutputWindow(); vtk.vtkOutputWindow.SetInstance(ow)
+d = {dir:?}
+def frames(pvd):
+    root = ET.parse(os.path.join(d, pvd)).getroot()
+    return [os.path.join(d, ds.get('file')) for ds in root.iter('DataSet')]
+def read(path):
+    r = vtk.vtkXMLUnstructuredGridReader() if path.endswith('.vtu') else vtk.vtkXMLPolyDataReader()
+    r.SetFileName(path); r.Update()
+    if ow.GetOutput().strip(): sys.exit('VTK error reading ' + path + ': ' + ow.GetOutput())
+    return r.GetOutput()
+def check(pvd, n_points, arrays):
+    fs = frames(pvd)
+    if len(fs) < 2: sys.exit(pvd + ': fewer than 2 frames')
+    for f in fs:
+        g = read(f)
+        if n_points is not None and g.GetNumberOfPoints() != n_points:
+            sys.exit(f + ': %d points, expected %d' % (g.GetNumberOfPoints(), n_points))
+        pd = g.GetPointData()
+        for name, comps in arrays:
+            a = pd.GetArray(name)
+            if a is None: sys.exit(f + ': no array ' + name)
+            if a.GetNumberOfComponents() != comps: sys.exit(f + ': ' + name + ' has %d components' % a.GetNumberOfComponents())
+    print(pvd, len(fs), 'frames ok')
+particles = [('pressure', 1), ('density', 1), ('energy', 1), ('velocity', 3), ('material', 1), ('kind', 1)]
+check('1_sph_detonation.pvd', {n_stage1}, particles)
+check('2_bem_pulsation_meridian.pvd', {n_nodes}, [('phi', 1), ('normal_velocity', 1), ('velocity', 3)])
+check('2_bem_pulsation_surface.pvd', None, [('phi', 1)])
+check('3_sph_jet.pvd', {n_stage3}, particles)
+print('READBACK OK')
+"#
+    );
+    let out = std::process::Command::new("/usr/bin/python3")
+        .args(["-c", &script])
+        .output()
+        .expect("run /usr/bin/python3 (install python3 and python3-vtk9)");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stdout}{stderr}");
+    assert!(
+        out.status.success() && stdout.contains("READBACK OK"),
+        "VTK read-back of the pipeline output failed (python3-vtk9 installed?):\n{stdout}\n{stderr}"
+    );
 }
 
 #[test]

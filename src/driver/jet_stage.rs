@@ -31,7 +31,7 @@ use crate::driver::cases::CaseConfig;
 use crate::driver::error::{InStage, RunError, RunResult};
 use crate::driver::output::{CaseDir, RunLog};
 use crate::driver::sph_par::SphSystem;
-use crate::driver::sph_stage::{run_with_frames, write_gauge_csv, Gauge, PRODUCTS, WATER};
+use crate::driver::sph_stage::{plot_gauges, run_with_frames, write_gauge_csv, Gauge, PRODUCTS, WATER};
 use crate::eos::{AdiabaticGas, Eos, IdealGas, IdealGasParams, Material, Tait};
 use crate::math::PI;
 use crate::sph::walls::WallPlane;
@@ -88,6 +88,8 @@ pub struct JetResult {
     pub max_axis_speed: f64,
     /// Steps taken.
     pub steps: usize,
+    /// How the stage ended ("reached t = …" or "stopped at t = …: reason").
+    pub end_reason: String,
     /// Wall-clock time [s].
     pub wall_time: f64,
 }
@@ -361,14 +363,25 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
             }
         }
     };
-    let steps = run_with_frames(
+    let mut steps = 0usize;
+    let mut count = |sys: &SphSystem<2>| {
+        steps += 1;
+        track(sys);
+    };
+    // A failure inside the run (a particle lost, a non-finite state) ends the stage early: the
+    // gauges keep what they recorded and the reason goes to the log and the summary.
+    let end_reason = match run_with_frames(
         &mut sys,
         t_end,
         case.resolution.frames,
         series.as_mut(),
         STAGE,
-        &mut track,
-    )?;
+        &mut count,
+    ) {
+        Ok(_) => format!("reached t = {:.3} ms", t_end * 1e3),
+        Err(RunError::Physics { source, .. }) => format!("stopped at t = {:.4} ms: {source}", sys.t * 1e3),
+        Err(e) => return Err(e),
+    };
     let peaks = sys.gauge_peaks();
     let gauges: Vec<Gauge> = names
         .iter()
@@ -383,6 +396,24 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
         .collect();
     if let Some((dir, log)) = out {
         write_gauge_csv(&sys, &names, &dir.file("sph3_gauges.csv"))?;
+        let refs: Vec<(f64, String)> = if case.references.wall_pressure_exp.is_finite() {
+            vec![
+                (
+                    case.references.wall_pressure_exp / 1e6,
+                    "experiment 13 MPa (43.55 ms)".to_string(),
+                ),
+                (case.references.wall_pressure_seed / 1e6, "seed SPH 14 MPa".to_string()),
+            ]
+        } else {
+            Vec::new()
+        };
+        plot_gauges(
+            &sys,
+            &names,
+            "Stage 3: jet impact pressure",
+            &refs,
+            &dir.file("sph3_gauges.png"),
+        )?;
         for g in &gauges {
             log.log(
                 "stage 3",
@@ -398,7 +429,7 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
         }
         log.log(
             "stage 3",
-            format_args!("largest axial water speed on the axis: {max_axis:.1} m/s; {steps} steps"),
+            format_args!("{end_reason}; largest axial water speed on the axis: {max_axis:.1} m/s; {steps} steps"),
         )?;
     }
     Ok(JetResult {
@@ -407,6 +438,7 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
         gauges,
         max_axis_speed: max_axis,
         steps,
+        end_reason,
         wall_time: start.elapsed().as_secs_f64(),
     })
 }

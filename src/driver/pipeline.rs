@@ -202,6 +202,7 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     summary.extra.insert(
         "stage3",
         JsonObject::new()
+            .with("end", jet.end_reason.as_str())
             .with("max_axis_speed_mps", jet.max_axis_speed)
             .with("steps", jet.steps as f64)
             .with(

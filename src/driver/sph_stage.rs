@@ -236,6 +236,30 @@ pub(crate) fn write_gauge_csv(sys: &SphSystem<2>, names: &[String], path: &std::
     Ok(())
 }
 
+/// Plots a stage's gauge pressures [MPa] against time [ms] as a PNG, with optional horizontal
+/// reference lines (value [MPa], label).
+pub(crate) fn plot_gauges(
+    sys: &SphSystem<2>,
+    names: &[String],
+    title: &str,
+    refs: &[(f64, String)],
+    path: &std::path::Path,
+) -> RunResult<()> {
+    let t: Vec<f64> = sys.gauge_history.iter().map(|(t, _)| t * 1e3).collect();
+    let mut plot = crate::driver::output::LinePlot::new(title)
+        .x_label("t [ms]")
+        .y_label("pressure [MPa]");
+    for (k, n) in names.iter().enumerate() {
+        let p: Vec<f64> = sys.gauge_history.iter().map(|(_, ps)| ps[k] / 1e6).collect();
+        plot = plot.line(n.trim_end_matches("_pa"), t.clone(), p);
+    }
+    for (y, label) in refs {
+        plot = plot.hline(*y, label);
+    }
+    plot.write(path)?;
+    Ok(())
+}
+
 /// Runs stage 1 to the hand-off time; with `out`, writes the particle frames (`1_sph_detonation`),
 /// the gauge history (`sph1_gauges.csv`) and log lines.
 pub fn run_detonation(case: &CaseConfig, out: Option<(&CaseDir, &RunLog)>) -> RunResult<DetonationResult> {
@@ -283,6 +307,13 @@ pub fn run_detonation(case: &CaseConfig, out: Option<(&CaseDir, &RunLog)>) -> Ru
         .collect();
     if let Some((dir, log)) = out {
         write_gauge_csv(&sys, &names, &dir.file("sph1_gauges.csv"))?;
+        plot_gauges(
+            &sys,
+            &names,
+            "Stage 1: shock pressure at the gauges",
+            &[],
+            &dir.file("sph1_gauges.png"),
+        )?;
         for g in &gauges {
             log.log(
                 "stage 1",
