@@ -15,6 +15,17 @@
 //!   liquid;
 //! * the plate as four layers of dummy particles (seed eqs. 7–9).
 //!
+//! **Gas model.** The seed fills the bubble with gas particles. At the jet time of the near-wall
+//! bubble the gas is ~1000 times lighter than the water (ρ_g ≈ 0.9 kg/m³) and its pressure from
+//! eq. 15 is within a few per cent of p∞; in our SPH such light particles next to the water are
+//! unstable (they are accelerated to km/s within 0.05 ms and heat up by orders of magnitude, which
+//! then drives spurious pressures of ~100 MPa into the water — measured, see the issue notes). So when
+//! |P_g − p∞| ≤ 0.1 p∞ the bubble is left empty of particles and its surface is a free surface at the
+//! background pressure p∞ (the open-boundary mechanism below), an error |P_g − p∞| in the pressure
+//! on the bubble surface (logged), small against the jet's MPa pressures; the gas state of eqs.
+//! 14–15 is still computed and reported. Otherwise (a small, high-pressure bubble, as in free field
+//! near its minimum volume) the gas particles are used.
+//!
 //! The outer edge of the particle set is an open boundary at the far-field pressure: the momentum
 //! equation subtracts the background pressure p∞ ([`crate::sph::SphParams::p_background`]), so the
 //! free surface there stands at p∞ instead of 0 and the water can flow in towards the collapsing
@@ -55,6 +66,8 @@ pub struct BemToSph {
     pub pg: f64,
     /// Gas mass on the lattice [kg] (≈ W).
     pub gas_mass: f64,
+    /// Whether the gas is carried by particles (false: the bubble is a free surface at p∞).
+    pub gas_particles: bool,
     /// Number of gas and water particles.
     pub n_gas: usize,
     /// Number of water particles.
@@ -186,6 +199,9 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
     let gas = IdealGas::new(IdealGasParams { gamma }).in_stage(HANDOFF2)?;
     let e_g = gas.energy_from_density_pressure(rho_g, pg).in_stage(HANDOFF2)?;
     let tait = Tait::water();
+    // Gas model: the seed's gas particles, or — when the gas pressure is within 10 % of p∞ — a
+    // free surface at p∞ (see the module docs).
+    let gas_particles = (pg - amb.p_inf()).abs() > 0.1 * amb.p_inf();
     // Water state at the water points, from the potential flow.
     let water_pts: Vec<[f64; 2]> = pos.iter().zip(&is_gas).filter(|(_, &g)| !g).map(|(x, _)| *x).collect();
     let ws = bem.water_state_or_inside(&water_pts)?;
@@ -255,7 +271,9 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
                 let m = rho_g * ring_volume(x[0], dx);
                 vg_p += ring_volume(x[0], dx);
                 m_g += m;
-                sys.add_fluid(*x, v, rho_g, e_g, m, h, PRODUCTS);
+                if gas_particles {
+                    sys.add_fluid(*x, v, rho_g, e_g, m, h, PRODUCTS);
+                }
             }
             Some(s) => {
                 let rho = tait.density_from_pressure(s.pressure).in_stage(HANDOFF2)?;
@@ -299,6 +317,7 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
         rho_g,
         pg,
         gas_mass: m_g,
+        gas_particles,
         n_gas,
         n_water,
         n_film: film,
@@ -325,7 +344,7 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
             format_args!(
                 "t = {:.3} ms: box r <= {:.3} m, {:.3} <= z <= {:.3} m, dx = {:.1} mm; {} gas + {} water particles; \
                  V_g = {:.4e} m³ (gas particles {:.4e}, unresolved film near the plate {:.4e} in {} water particles), rho_g = {:.4} kg/m³, P_g = {:.4e} Pa (eq. 15), gas mass {:.4} g \
-                 (charge {:.4} g); water volume {:.4e} m³ (exact {:.4e}); water axial momentum {:.4e} kg m/s \
+                 (charge {:.4} g), gas carried by {}; water volume {:.4e} m³ (exact {:.4e}); water axial momentum {:.4e} kg m/s \
                  (potential flow, surface integral {:.4e})",
                 h.t * 1e3,
                 b.r_max,
@@ -342,6 +361,11 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
                 h.pg,
                 h.gas_mass * 1e3,
                 case.charge.mass * 1e3,
+                if h.gas_particles {
+                    "particles".to_string()
+                } else {
+                    format!("a free surface at p_inf (|P_g - p_inf| = {:.0} Pa)", (h.pg - case.ambient.p_inf()).abs())
+                },
                 h.water_volume_particles,
                 h.water_volume_exact,
                 h.water_momentum_particles,
