@@ -11,8 +11,10 @@
 //!   velocity ([`crate::coupling::gas`]);
 //! * water outside: velocity ∇φ and pressure p = p∞ − ρ(φ_t + ½|∇φ|² + g z) from the BEM's two
 //!   boundary problems (physics.md §7, the auxiliary-function method of the seed's ref. 51), density
-//!   from the Tait inverse (seed eq. 9); Tait water (c0 = 1480 m/s, δ = 7) as the weakly compressible
-//!   liquid;
+//!   from the Tait inverse (seed eq. 9); the water is Mie–Grüneisen (as in stage 1, with its
+//!   cavitation floor: the jet's impact sends tension waves that a Tait liquid, which has no floor,
+//!   turns into a tensile blow-up), its energy set so that it has the Bernoulli pressure at that
+//!   density;
 //! * the plate as four layers of dummy particles (seed eqs. 7–9).
 //!
 //! **Gas model.** The seed fills the bubble with gas particles. At the jet time of the near-wall
@@ -20,11 +22,12 @@
 //! eq. 15 is within a few per cent of p∞; in our SPH such light particles next to the water are
 //! unstable (they are accelerated to km/s within 0.05 ms and heat up by orders of magnitude, which
 //! then drives spurious pressures of ~100 MPa into the water — measured, see the issue notes). So when
-//! |P_g − p∞| ≤ 0.1 p∞ the bubble is left empty of particles and its surface is a free surface at the
+//! the gas is more than [`GAS_DENSITY_RATIO_LIMIT`] times lighter than the water, its inertia is
+//! negligible and the bubble is left empty of particles: its surface is a free surface at the
 //! background pressure p∞ (the open-boundary mechanism below), an error |P_g − p∞| in the pressure
-//! on the bubble surface (logged), small against the jet's MPa pressures; the gas state of eqs.
-//! 14–15 is still computed and reported. Otherwise (a small, high-pressure bubble, as in free field
-//! near its minimum volume) the gas particles are used.
+//! on the bubble surface (logged; ≈ 5 kPa for the seed's near-wall bubble, small against the jet's
+//! MPa pressures); the gas state of eqs. 14–15 is still computed and reported. Otherwise (a small,
+//! dense, high-pressure bubble, as in free field near its minimum volume) gas particles are used.
 //!
 //! The outer edge of the particle set is an open boundary at the far-field pressure: the momentum
 //! equation subtracts the background pressure p∞ ([`crate::sph::SphParams::p_background`]), so the
@@ -43,12 +46,16 @@ use crate::driver::error::{InStage, RunError, RunResult};
 use crate::driver::output::{CaseDir, RunLog};
 use crate::driver::sph_par::SphSystem;
 use crate::driver::sph_stage::{plot_gauges, run_with_frames, write_gauge_csv, Gauge, PRODUCTS, WATER};
-use crate::eos::{AdiabaticGas, Eos, IdealGas, IdealGasParams, Material, Tait};
+use crate::eos::{AdiabaticGas, Eos, IdealGas, IdealGasParams, Material, MieGruneisen, Tait};
 use crate::math::PI;
 use crate::sph::walls::WallPlane;
 use crate::sph::{Geometry, SphParams, WallDensity, FLUID};
 
 const STAGE: &str = "stage 3 (SPH jet)";
+
+/// Largest water/gas density ratio for which stage 3 carries the gas by particles (see the module
+/// docs: lighter gas particles next to the water were measured to blow up within tens of steps).
+pub const GAS_DENSITY_RATIO_LIMIT: f64 = 100.0;
 const HANDOFF2: &str = "hand-off BEM -> SPH";
 
 /// What was handed from the BEM to the SPH, and the checks of the hand-off.
@@ -199,9 +206,9 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
     let gas = IdealGas::new(IdealGasParams { gamma }).in_stage(HANDOFF2)?;
     let e_g = gas.energy_from_density_pressure(rho_g, pg).in_stage(HANDOFF2)?;
     let tait = Tait::water();
-    // Gas model: the seed's gas particles, or — when the gas pressure is within 10 % of p∞ — a
-    // free surface at p∞ (see the module docs).
-    let gas_particles = (pg - amb.p_inf()).abs() > 0.1 * amb.p_inf();
+    // Gas model: the seed's gas particles, or — when the gas is more than 100 times lighter than
+    // the water — a free surface at p∞ (see the module docs).
+    let gas_particles = rho_g * GAS_DENSITY_RATIO_LIMIT >= tait.params().rho0;
     // Water state at the water points, from the potential flow.
     let water_pts: Vec<[f64; 2]> = pos.iter().zip(&is_gas).filter(|(_, &g)| !g).map(|(x, _)| *x).collect();
     let ws = bem.water_state_or_inside(&water_pts)?;
@@ -220,7 +227,8 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
     params.wall_density = WallDensity::Tait;
     params.wall_p_default = amb.p_inf();
     // Materials: index PRODUCTS = gas, WATER = Tait water (the ids of stage 1).
-    let mut sys = SphSystem::<2>::new(params, vec![Material::IdealGas(gas), Material::Tait(tait)]);
+    let water = MieGruneisen::water();
+    let mut sys = SphSystem::<2>::new(params, vec![Material::IdealGas(gas), Material::MieGruneisen(water)]);
     let h = 1.3 * dx;
     let (mut vg_p, mut m_g, mut vw_p, mut pz) = (0.0, 0.0, 0.0, 0.0);
     let vel_nodes = &bem.velocity;
@@ -277,10 +285,15 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
             }
             Some(s) => {
                 let rho = tait.density_from_pressure(s.pressure).in_stage(HANDOFF2)?;
+                // Energy such that the Mie–Grüneisen water has the Bernoulli pressure at this density
+                // (where the potential flow is in tension, the cavitation floor applies).
+                let e = water
+                    .energy_from_density_pressure(rho, s.pressure.max(water.params().p_min))
+                    .in_stage(HANDOFF2)?;
                 let m = rho * ring_volume(x[0], dx);
                 vw_p += m / rho;
                 pz += m * s.velocity[1];
-                sys.add_fluid(*x, s.velocity, rho, 0.0, m, h, WATER);
+                sys.add_fluid(*x, s.velocity, rho, e, m, h, WATER);
             }
         }
     }
