@@ -410,6 +410,73 @@ typedef struct UndexBubbleState {
 } UndexBubbleState;
 
 /**
+ * The state handed from SPH to the BEM, and what was measured to check it (plain scalars, shared
+ * with the C ABI).
+ */
+typedef struct UndexSphToBemState {
+    /**
+     * Bubble volume from the extracted meridian [m³].
+     */
+    double v0;
+    /**
+     * Volume of the products particles, Σ 2π r A [m³] (should match `v0`).
+     */
+    double v_particles;
+    /**
+     * Mass-weighted mean pressure of the products [Pa].
+     */
+    double p0;
+    /**
+     * Total mass of the products [kg].
+     */
+    double gas_mass;
+    /**
+     * Axial position of the centroid used for the rays [m].
+     */
+    double z_centre;
+    /**
+     * Surface-area-weighted mean outward normal speed of the interface [m/s].
+     */
+    double mean_normal_speed;
+} UndexSphToBemState;
+
+/**
+ * A rectangle of the meridian plane, r ∈ [0, r_max], z ∈ [z_min, z_max] [m].
+ */
+typedef struct UndexMeridianBox {
+    /**
+     * Outer radius [m].
+     */
+    double r_max;
+    /**
+     * Lower edge [m] (e.g. the wall).
+     */
+    double z_min;
+    /**
+     * Upper edge [m].
+     */
+    double z_max;
+} UndexMeridianBox;
+
+/**
+ * Parameters of the adiabatic (isentropic) gas law P = K ρ^γ.
+ */
+typedef struct UndexAdiabaticGasParams {
+    /**
+     * Adiabatic constant K [Pa·(m³/kg)^γ].
+     */
+    double k;
+    /**
+     * Exponent γ [-].
+     */
+    double gamma;
+} UndexAdiabaticGasParams;
+/**
+ * The seed's bubble gas, eq. (15): K = 1.39e5, γ = 1.25 (ρ in kg/m³, P in Pa).
+ */
+#define UndexAdiabaticGasParams_SEED_BUBBLE (UndexAdiabaticGasParams){ .k = 1.39e5, .gamma = 1.25 }
+
+/**
  * JWL parameters (plain scalars, `#[repr(C)]` for the C ABI).
  */
 typedef struct UndexJwlParams {
@@ -544,24 +611,6 @@ typedef struct UndexIdealGasParams {
      */
     double gamma;
 } UndexIdealGasParams;
-
-/**
- * Parameters of the adiabatic (isentropic) gas law P = K ρ^γ.
- */
-typedef struct UndexAdiabaticGasParams {
-    /**
-     * Adiabatic constant K [Pa·(m³/kg)^γ].
-     */
-    double k;
-    /**
-     * Exponent γ [-].
-     */
-    double gamma;
-} UndexAdiabaticGasParams;
-/**
- * The seed's bubble gas, eq. (15): K = 1.39e5, γ = 1.25 (ρ in kg/m³, P in Pa).
- */
-#define UndexAdiabaticGasParams_SEED_BUBBLE (UndexAdiabaticGasParams){ .k = 1.39e5, .gamma = 1.25 }
 
 /**
  * Solver parameters for the C ABI: the fields of `undex::sph::SphParams`, with the enums as codes
@@ -933,6 +982,132 @@ UndexStatus undex_bem_solve_neumann(size_t n_nodes,
                                     double *phi,
                                     double *ws,
                                     size_t ws_len);
+
+/**
+ * Volume [m³] enclosed by the surface of revolution of the meridian (r, z) of `n` nodes, top pole
+ * first (see [`meridian::volume`]); the meridian is validated (ends on the axis, r ≥ 0, finite).
+ *
+ * # Safety
+ * `r` and `z` must point to `n` readable doubles, `volume_out` to a writable double.
+ */
+UndexStatus undex_meridian_volume(const double *r, const double *z, size_t n, double *volume_out);
+
+/**
+ * Whether the meridian-plane point (pr, pz) lies inside the bubble bounded by the meridian (r, z):
+ * writes 1 or 0 to `inside_out`.
+ *
+ * # Safety
+ * `r` and `z` must point to `n` readable doubles, `inside_out` to a writable `uint32_t`.
+ */
+UndexStatus undex_meridian_contains(const double *r,
+                                    const double *z,
+                                    size_t n,
+                                    double pr,
+                                    double pz,
+                                    uint32_t *inside_out);
+
+/**
+ * SPH → BEM hand-off: extracts the gas–water interface of an axisymmetric particle set of
+ * `n_particles` (positions and velocities interleaved (r, z), meridian areas, smoothing lengths,
+ * masses, pressures, material ids; the products are `gas_material`) as `n_nodes` meridian nodes
+ * (`r_out`, `z_out`, top pole first) with the water velocity at each (`u_out`, interleaved), and
+ * writes the hand-off state (V0, P0, …) to `state_out`. `kernel` is a `UndexKernelKind` code.
+ *
+ * # Safety
+ * Every input array must hold `n_particles` elements (2n for the interleaved ones); `r_out`,
+ * `z_out` `n_nodes` writable doubles, `u_out` 2·`n_nodes`; `state_out` writable.
+ */
+UndexStatus undex_coupling_extract_interface(uint32_t kernel,
+                                             size_t n_particles,
+                                             const double *pos,
+                                             const double *vel,
+                                             const double *area,
+                                             const double *h,
+                                             const double *mass,
+                                             const double *pressure,
+                                             const uint32_t *material,
+                                             uint32_t gas_material,
+                                             size_t n_nodes,
+                                             double *r_out,
+                                             double *z_out,
+                                             double *u_out,
+                                             struct UndexSphToBemState *state_out);
+
+/**
+ * Number of lattice points (`ni` in r, `nj` in z) of spacing `dx` [m] in the meridian box.
+ *
+ * # Safety
+ * `b` readable, `ni_out` and `nj_out` writable.
+ */
+UndexStatus undex_coupling_lattice_dims(const struct UndexMeridianBox *b,
+                                        double dx,
+                                        size_t *ni_out,
+                                        size_t *nj_out);
+
+/**
+ * BEM → SPH hand-off: fills the `n_points` = ni·nj lattice of the box (positions interleaved
+ * (r, z), row-major in z) and flags each point inside the bubble meridian (`is_gas_out`: 1 gas, 0
+ * water); writes the counts.
+ *
+ * # Safety
+ * `r`, `z`: `n_nodes` readable doubles; `pos_out`: 2·`n_points` writable doubles; `is_gas_out`:
+ * `n_points` writable `uint32_t`; `n_gas_out`, `n_water_out` writable.
+ */
+UndexStatus undex_coupling_fill_lattice(const struct UndexMeridianBox *b,
+                                        double dx,
+                                        const double *r,
+                                        const double *z,
+                                        size_t n_nodes,
+                                        size_t n_points,
+                                        double *pos_out,
+                                        uint32_t *is_gas_out,
+                                        size_t *n_gas_out,
+                                        size_t *n_water_out);
+
+/**
+ * Bubble gas of charge mass `w` [kg] in volume `vg` [m³]: ρ_g = W/V_g (seed eq. 14) and
+ * P_g = K ρ_g^γ (seed eq. 15, `gas` = `undex_adiabatic_gas_params_seed_bubble`).
+ *
+ * # Safety
+ * `gas` readable, `rho_out` and `p_out` writable.
+ */
+UndexStatus undex_coupling_bubble_gas_state(const struct UndexAdiabaticGasParams *gas,
+                                            double w,
+                                            double vg,
+                                            double *rho_out,
+                                            double *p_out);
+
+/**
+ * Gas velocity [m/s] at (pr, pz) inside the bubble, interpolated linearly in z between the surface
+ * crossings of the line r = pr from the surface velocities `u_surf` (interleaved) at the `n_nodes`
+ * meridian nodes (the seed's linear interpolation, see [`crate::coupling::gas`]).
+ *
+ * # Safety
+ * `r`, `z`: `n_nodes` readable doubles; `u_surf`: 2·`n_nodes`; `ur_out`, `uz_out` writable.
+ */
+UndexStatus undex_coupling_gas_velocity(const double *r,
+                                        const double *z,
+                                        const double *u_surf,
+                                        size_t n_nodes,
+                                        double pr,
+                                        double pz,
+                                        double *ur_out,
+                                        double *uz_out);
+
+/**
+ * Liquid pressure [Pa] p = p∞ − ρ(φ_t + ½|∇φ|² + g z) (physics.md §7, z up).
+ *
+ * # Safety
+ * `p_out` writable.
+ */
+UndexStatus undex_coupling_bernoulli_pressure(double p_inf,
+                                              double rho,
+                                              double phi_t,
+                                              double ur,
+                                              double uz,
+                                              double g,
+                                              double z,
+                                              double *p_out);
 
 /**
  * Validates a JWL parameter set (seed eq. 4): every field finite; ρ0, A, B, R1, R2, ω, D, P_CJ > 0;

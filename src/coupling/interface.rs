@@ -100,7 +100,9 @@ impl MeridianParticles<'_> {
     }
 }
 
-/// The state handed from SPH to the BEM, and what was measured to check it.
+/// The state handed from SPH to the BEM, and what was measured to check it (plain scalars, shared
+/// with the C ABI).
+#[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SphToBemState {
     /// Bubble volume from the extracted meridian [m³].

@@ -45,15 +45,16 @@ pub fn lattice_dims(b: &MeridianBox, dx: f64) -> Result<(usize, usize)> {
 }
 
 /// Fills `pos` with the lattice of `b` (row-major in z then r) and `is_gas` with whether each point is
-/// inside the bubble meridian (r, z). Returns (n_gas, n_water). `pos` and `is_gas` must have exactly
-/// `ni·nj` entries (see [`lattice_dims`]).
+/// inside the bubble meridian (r, z) (1 gas, 0 water; `u32` so that C hosts share the buffer).
+/// Returns (n_gas, n_water). `pos` and `is_gas` must have exactly `ni·nj` entries (see
+/// [`lattice_dims`]).
 pub fn fill_lattice(
     b: &MeridianBox,
     dx: f64,
     bubble_r: &[f64],
     bubble_z: &[f64],
     pos: &mut [[f64; 2]],
-    is_gas: &mut [bool],
+    is_gas: &mut [u32],
 ) -> Result<(usize, usize)> {
     let (ni, nj) = lattice_dims(b, dx)?;
     meridian::check_meridian(bubble_r, bubble_z, 1e-9 * dx)?;
@@ -71,7 +72,7 @@ pub fn fill_lattice(
             let k = j * ni + i;
             let x = [(i as f64 + 0.5) * dx, b.z_min + (j as f64 + 0.5) * dx];
             pos[k] = x;
-            is_gas[k] = meridian::contains(bubble_r, bubble_z, x[0], x[1]);
+            is_gas[k] = meridian::contains(bubble_r, bubble_z, x[0], x[1]) as u32;
             n_gas += is_gas[k] as usize;
         }
     }
@@ -117,12 +118,12 @@ mod tests {
         let dx = 0.0025;
         let (ni, nj) = lattice_dims(&b, dx).unwrap();
         let mut pos = vec![[0.0; 2]; ni * nj];
-        let mut gas = vec![false; ni * nj];
+        let mut gas = vec![0u32; ni * nj];
         let (ng, nw) = fill_lattice(&b, dx, &r, &z, &mut pos, &mut gas).unwrap();
         let vg: f64 = pos
             .iter()
             .zip(&gas)
-            .filter(|(_, &g)| g)
+            .filter(|(_, &g)| g == 1)
             .map(|(p, _)| ring_volume(p[0], dx))
             .sum();
         let vt: f64 = pos.iter().map(|p| ring_volume(p[0], dx)).sum();

@@ -189,8 +189,9 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
         z_max: z_min + nj as f64 * dx,
     };
     let mut pos = vec![[0.0; 2]; ni * nj];
-    let mut is_gas = vec![false; ni * nj];
-    let (n_gas, _) = fill_lattice(&b0, dx, &bem.r, &bem.z, &mut pos, &mut is_gas).in_stage(HANDOFF2)?;
+    let mut flags = vec![0u32; ni * nj];
+    let (n_gas, _) = fill_lattice(&b0, dx, &bem.r, &bem.z, &mut pos, &mut flags).in_stage(HANDOFF2)?;
+    let is_gas: Vec<bool> = flags.iter().map(|&f| f == 1).collect();
     if n_gas == 0 {
         return Err(RunError::Physics {
             stage: HANDOFF2,
