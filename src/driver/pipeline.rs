@@ -150,6 +150,12 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     };
     if case.wall_standoff.is_some() {
         summary.peak_wall_pressure_mpa = jet.gauges[0].peak / 1e6;
+        // The SPH gauge is noisy (particle-scale pressure oscillations): also report the peak of its
+        // 0.05 ms running mean, the time resolution of a typical piezo-electric pressure gauge.
+        summary.extra.insert(
+            "peak_wall_pressure_mean_0p05ms_mpa",
+            running_mean_peak(&jet.sys.gauge_history, 0, 0.05e-3) / 1e6,
+        );
     }
     summary.wall_time_s = wall.elapsed().as_secs_f64();
     let within = |x: f64, target: f64, tol: f64| (x / target - 1.0).abs() <= tol;
@@ -228,6 +234,30 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
         bem,
         jet,
     })
+}
+
+/// Peak of the running mean over `window` [s] of gauge `k` in a gauge history (t, pressures) [Pa].
+pub fn running_mean_peak(history: &[(f64, Vec<f64>)], k: usize, window: f64) -> f64 {
+    let mut peak = f64::NEG_INFINITY;
+    let mut lo = 0;
+    let mut sum = 0.0;
+    let mut w = 0.0;
+    // Time-weighted mean over [t − window, t] with the samples' step lengths as weights.
+    for hi in 1..history.len() {
+        let dt = history[hi].0 - history[hi - 1].0;
+        sum += history[hi].1[k] * dt;
+        w += dt;
+        while lo + 1 < hi && history[hi].0 - history[lo + 1].0 > window {
+            let dtl = history[lo + 1].0 - history[lo].0;
+            sum -= history[lo + 1].1[k] * dtl;
+            w -= dtl;
+            lo += 1;
+        }
+        if w > 0.0 && history[hi].0 - history[0].0 >= window {
+            peak = peak.max(sum / w);
+        }
+    }
+    peak
 }
 
 /// The examples' entry point: parses `--fine` / `--coarse` from the command line, runs the case
@@ -311,4 +341,25 @@ pub fn print_comparison(case: &CaseConfig, rep: &PipelineReport) {
         s.wall_time_s,
         case.name
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::running_mean_peak;
+    use std::prelude::rust_2021::*;
+    use std::vec;
+
+    #[test]
+    fn running_mean_of_a_square_pulse() {
+        // A 0.1 ms pulse of 10 MPa sampled every 1 µs: a 0.05 ms mean peaks at 10 MPa; a 0.2 ms mean
+        // at 5 MPa (half the window covered).
+        let hist: Vec<(f64, Vec<f64>)> = (0..1000)
+            .map(|i| {
+                let t = i as f64 * 1e-6;
+                (t, vec![if (0.3e-3..0.4e-3).contains(&t) { 10e6 } else { 0.0 }])
+            })
+            .collect();
+        assert!((running_mean_peak(&hist, 0, 0.05e-3) / 10e6 - 1.0).abs() < 0.03);
+        assert!((running_mean_peak(&hist, 0, 0.2e-3) / 5e6 - 1.0).abs() < 0.03);
+    }
 }

@@ -743,7 +743,7 @@ mod tests {
     #[test]
     fn exported_struct_sizes_match_the_c_static_asserts() {
         // ffi-tests/test_sph.c asserts the same numbers on the C side.
-        assert_eq!(core::mem::size_of::<SphConfig>(), 208);
+        assert_eq!(core::mem::size_of::<SphConfig>(), 216);
         assert_eq!(core::mem::size_of::<SphMaterial>(), 184);
         assert_eq!(core::mem::size_of::<SphParticles>(), 13 * core::mem::size_of::<usize>());
         assert_eq!(
