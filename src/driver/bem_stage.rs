@@ -291,23 +291,17 @@ impl BemFinal {
     /// or beyond the plate. Parallel over the points (rayon), deterministic: each point's value does
     /// not depend on the others or on the thread count.
     pub fn water_state(&self, points: &[[f64; 2]]) -> RunResult<Vec<WaterSample>> {
-        let nd = &self.nd;
-        let n = nd.r.len();
-        let mut ws = vec![0.0; field_workspace_len(n)];
-        let fe = FieldEvaluator::new(&nd.r, &nd.z, self.params.wall(), &mut ws).in_stage(STAGE)?;
-        let sc = self.scaling;
-        let p = self.params;
-        points
-            .par_iter()
-            .map(|pt| {
-                let (r0, z0) = (pt[0] / sc.length, pt[1] / sc.length);
-                let v = fe.evaluate(&nd.phi, &nd.q, &nd.phit, &nd.qt, r0, z0).in_stage(STAGE)?;
-                let pn = pressure_nd(&p, v.phi_t, v.u_r * v.u_r + v.u_z * v.u_z, z0);
-                Ok(WaterSample {
-                    phi: v.phi * sc.potential(),
-                    phi_t: v.phi_t * sc.velocity * sc.velocity,
-                    velocity: [v.u_r * sc.velocity, v.u_z * sc.velocity],
-                    pressure: sc.pressure_si(pn),
+        self.water_state_or_inside(points)?
+            .into_iter()
+            .map(|s| {
+                s.ok_or(RunError::Physics {
+                    stage: STAGE,
+                    source: Error::OutOfRange {
+                        what: "field point inside the bubble (solid angle / 4 pi)",
+                        value: 1.0,
+                        min: 0.0,
+                        max: 0.5,
+                    },
                 })
             })
             .collect()

@@ -45,7 +45,9 @@ use crate::driver::cases::CaseConfig;
 use crate::driver::error::{InStage, RunError, RunResult};
 use crate::driver::output::{CaseDir, RunLog};
 use crate::driver::sph_par::SphSystem;
-use crate::driver::sph_stage::{plot_gauges, run_with_frames, write_gauge_csv, Gauge, PRODUCTS, WATER};
+use crate::driver::sph_stage::{
+    gauge_peaks, log_gauges, plot_gauges, run_with_frames, write_gauge_csv, Gauge, PRODUCTS, WATER,
+};
 use crate::eos::{AdiabaticGas, Eos, IdealGas, IdealGasParams, Material, MieGruneisen, Tait};
 use crate::math::PI;
 use crate::sph::walls::WallPlane;
@@ -420,18 +422,7 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
         Err(RunError::Physics { source, .. }) => format!("stopped at t = {:.4} ms: {source}", sys.t * 1e3),
         Err(e) => return Err(e),
     };
-    let peaks = sys.gauge_peaks();
-    let gauges: Vec<Gauge> = names
-        .iter()
-        .zip(&sys.gauges)
-        .zip(&peaks)
-        .map(|((n, &pos), &(peak, t_peak))| Gauge {
-            name: n.clone(),
-            pos,
-            peak,
-            t_peak,
-        })
-        .collect();
+    let gauges = gauge_peaks(&sys, &names);
     if let Some((dir, log)) = out {
         write_gauge_csv(&sys, &names, &dir.file("sph3_gauges.csv"))?;
         let refs: Vec<(f64, String)> = if case.references.wall_pressure_exp.is_finite() {
@@ -452,19 +443,7 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
             &refs,
             &dir.file("sph3_gauges.png"),
         )?;
-        for g in &gauges {
-            log.log(
-                "stage 3",
-                format_args!(
-                    "gauge {} at (r, z) = ({:.3}, {:.3}) m: peak {:.2} MPa at {:.3} ms",
-                    g.name,
-                    g.pos[0],
-                    g.pos[1],
-                    g.peak / 1e6,
-                    g.t_peak * 1e3
-                ),
-            )?;
-        }
+        log_gauges(log, "stage 3", &gauges)?;
         log.log(
             "stage 3",
             format_args!("{end_reason}; largest axial water speed on the axis: {max_axis:.1} m/s; {steps} steps"),

@@ -222,6 +222,39 @@ pub(crate) fn run_with_frames(
     Ok(steps)
 }
 
+/// The gauges of a stage with their names, peaks and peak times.
+pub(crate) fn gauge_peaks(sys: &SphSystem<2>, names: &[String]) -> Vec<Gauge> {
+    names
+        .iter()
+        .zip(&sys.gauges)
+        .zip(&sys.gauge_peaks())
+        .map(|((n, &pos), &(peak, t_peak))| Gauge {
+            name: n.clone(),
+            pos,
+            peak,
+            t_peak,
+        })
+        .collect()
+}
+
+/// Logs each gauge's peak.
+pub(crate) fn log_gauges(log: &RunLog, stage: &str, gauges: &[Gauge]) -> RunResult<()> {
+    for g in gauges {
+        log.log(
+            stage,
+            std::format_args!(
+                "gauge {} at (r, z) = ({:.3}, {:.3}) m: peak {:.2} MPa at {:.4} ms",
+                g.name,
+                g.pos[0],
+                g.pos[1],
+                g.peak / 1e6,
+                g.t_peak * 1e3
+            ),
+        )?;
+    }
+    Ok(())
+}
+
 /// Writes a stage's gauge history as CSV (t_ms, then one column per gauge in Pa).
 pub(crate) fn write_gauge_csv(sys: &SphSystem<2>, names: &[String], path: &std::path::Path) -> RunResult<()> {
     let mut cols: Vec<&str> = std::vec!["t_ms"];
@@ -293,18 +326,7 @@ pub fn run_detonation(case: &CaseConfig, out: Option<(&CaseDir, &RunLog)>) -> Ru
         None => None,
     };
     let steps = run_with_frames(&mut sys, res.t_handoff, res.frames, series.as_mut(), STAGE, &mut |_| {})?;
-    let peaks = sys.gauge_peaks();
-    let gauges: Vec<Gauge> = names
-        .iter()
-        .zip(&sys.gauges)
-        .zip(&peaks)
-        .map(|((n, &pos), &(peak, t_peak))| Gauge {
-            name: n.clone(),
-            pos,
-            peak,
-            t_peak,
-        })
-        .collect();
+    let gauges = gauge_peaks(&sys, &names);
     if let Some((dir, log)) = out {
         write_gauge_csv(&sys, &names, &dir.file("sph1_gauges.csv"))?;
         plot_gauges(
@@ -314,19 +336,7 @@ pub fn run_detonation(case: &CaseConfig, out: Option<(&CaseDir, &RunLog)>) -> Ru
             &[],
             &dir.file("sph1_gauges.png"),
         )?;
-        for g in &gauges {
-            log.log(
-                "stage 1",
-                std::format_args!(
-                    "gauge {} at (r, z) = ({:.3}, {:.3}) m: peak {:.2} MPa at {:.4} ms",
-                    g.name,
-                    g.pos[0],
-                    g.pos[1],
-                    g.peak / 1e6,
-                    g.t_peak * 1e3
-                ),
-            )?;
-        }
+        log_gauges(log, "stage 1", &gauges)?;
     }
     Ok(DetonationResult {
         sys,
