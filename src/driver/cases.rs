@@ -192,6 +192,9 @@ pub struct References {
     pub wall_pressure_seed: f64,
     /// The seed's peak bubble-wall speed early in the expansion [m/s] (NaN: not reported).
     pub peak_pole_speed_seed: f64,
+    /// The seed's peak pressure in the water as the jet penetrates the bubble [Pa] (NaN: not
+    /// reported).
+    pub jet_pressure_seed: f64,
 }
 
 /// One of the seed's cases.
@@ -227,6 +230,7 @@ impl CaseConfig {
                 wall_pressure_exp: f64::NAN,
                 wall_pressure_seed: f64::NAN,
                 peak_pole_speed_seed: f64::NAN,
+                jet_pressure_seed: 23.0e6,
             },
         }
     }
@@ -243,6 +247,7 @@ impl CaseConfig {
                 wall_pressure_exp: 13.0e6,
                 wall_pressure_seed: 14.0e6,
                 peak_pole_speed_seed: 114.7,
+                jet_pressure_seed: f64::NAN,
             },
             ..Self::free_field(resolution)
         }

@@ -218,8 +218,9 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
 
     let mut params = SphParams::new(
         Geometry::Axisymmetric,
-        [0.0, b.z_min - 8.0 * dx - 0.5 * margin, 0.0],
-        [b.r_max + margin, b.z_max + margin, 0.0],
+        // The solver's domain box (leaving it is an error) leaves room for the free edges to move.
+        [0.0, b.z_min - 8.0 * dx - 2.0 * margin, 0.0],
+        [b.r_max + 3.0 * margin, b.z_max + 3.0 * margin, 0.0],
     );
     params.alpha = 0.1;
     params.beta = 1.0;

@@ -191,6 +191,8 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
             within(summary.peak_wall_pressure_mpa * 1e6, refs.wall_pressure_exp, 0.25),
         );
     }
+    let jet_peak = jet.gauges.iter().map(|g| g.peak).fold(f64::NEG_INFINITY, f64::max);
+    summary.extra.insert("peak_stage3_gauge_pressure_mpa", jet_peak / 1e6);
     summary.extra.insert("bem_end", bem.end_reason.as_str());
     summary.extra.insert(
         "handoff_bem_to_sph_detail",
@@ -332,6 +334,14 @@ pub fn print_comparison(case: &CaseConfig, rep: &PipelineReport) {
         r.wall_pressure_exp / 1e6,
         r.wall_pressure_seed / 1e6,
         pct(s.peak_wall_pressure_mpa, r.wall_pressure_exp / 1e6)
+    );
+    let jet_peak = rep.jet.gauges.iter().map(|g| g.peak).fold(f64::NEG_INFINITY, f64::max) / 1e6;
+    println!(
+        "{:<34} {:>12.2} {:>12} {:>12.1}",
+        "peak stage-3 gauge pressure [MPa]",
+        jet_peak,
+        "-",
+        r.jet_pressure_seed / 1e6
     );
     println!(
         "hand-off SPH->BEM at {:.3} ms: V0 = {:.3e} m³, P0 = {:.3e} Pa; wall time {:.1} s; output in output/{}/",
