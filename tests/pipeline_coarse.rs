@@ -104,6 +104,38 @@ fn check_case(case: CaseConfig, expect_jet_down: bool) {
     let _ = std::fs::remove_dir_all(&base);
 }
 
+/// `summary.json` parses (Python's json) and has the keys issue 5 names, with numbers where the
+/// stages reached them.
+fn check_summary_json(path: &std::path::Path, case: &str) {
+    let script = format!(
+        r#"
+import json, sys
+s = json.load(open({path:?}))
+keys = ['case', 'r_max_m', 't_r_max_ms', 't_jet_ms', 'peak_wall_pressure_mpa', 'peak_pole_speed_mps',
+        'jet_speed_mps', 'handoff_sph_to_bem', 'handoff_bem_to_sph', 'wall_time_s']
+missing = [k for k in keys if k not in s]
+if missing: sys.exit('missing keys %s' % missing)
+if s['case'] != {case:?}: sys.exit('case ' + s['case'])
+for k, sub in [('handoff_sph_to_bem', ['t_ms', 'v0_m3', 'p0_pa']), ('handoff_bem_to_sph', ['t_ms', 'vg_m3', 'pg_pa'])]:
+    for q in sub:
+        if not isinstance(s[k].get(q), float): sys.exit(k + '.' + q + ' not a number')
+for k in ['r_max_m', 't_r_max_ms', 't_jet_ms', 'peak_pole_speed_mps', 'jet_speed_mps', 'wall_time_s']:
+    if not isinstance(s[k], float): sys.exit(k + ' not a number')
+print('SUMMARY OK')
+"#
+    );
+    let out = std::process::Command::new("/usr/bin/python3")
+        .args(["-c", &script])
+        .output()
+        .expect("run /usr/bin/python3");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() && stdout.contains("SUMMARY OK"),
+        "summary.json check failed:\n{stdout}\n{stderr}"
+    );
+}
+
 /// The stages' VTK collections open in VTK's own reader (`/usr/bin/python3` with python3-vtk9):
 /// every frame listed in each `.pvd` exists and reads without a VTK error, with the particle counts
 /// of the stages, the arrays ParaView users need, and 3-component velocities.
