@@ -101,6 +101,7 @@ fn check_case(case: CaseConfig, expect_jet_down: bool) {
         rep.jet.sys.len(),
         case.resolution.bem_nodes,
     );
+    check_summary_json(&base.join(case.name).join("summary.json"), case.name);
     let _ = std::fs::remove_dir_all(&base);
 }
 
