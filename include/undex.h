@@ -132,6 +132,114 @@ typedef uint32_t UndexKernelKind;
 #endif // __cplusplus
 
 /**
+ * Coordinate system of the particle set.
+ */
+enum UndexGeometry
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Cartesian coordinates in `D` = 1, 2 or 3 dimensions.
+     */
+    UNDEX_GEOMETRY_CARTESIAN = 0,
+    /**
+     * Axisymmetric (r, z) meridian plane, `D` = 2, coordinate 0 is r ≥ 0, coordinate 1 is z.
+     */
+    UNDEX_GEOMETRY_AXISYMMETRIC = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum UndexGeometry UndexGeometry;
+#else
+typedef uint32_t UndexGeometry;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * Treatment of the tangential velocity at dummy-particle walls (Adami et al. 2012 §2.3).
+ */
+enum UndexWallSlip
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Free slip: the dummy velocity mirrors only the normal relative velocity (needs wall normals).
+     */
+    UNDEX_WALL_SLIP_FREE_SLIP = 0,
+    /**
+     * No slip: dummy velocity ṽ_w = 2 u_w − û_w (Adami et al. 2012 eq. 23).
+     */
+    UNDEX_WALL_SLIP_NO_SLIP = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum UndexWallSlip UndexWallSlip;
+#else
+typedef uint32_t UndexWallSlip;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * How the density of a wall dummy particle follows from its extrapolated pressure.
+ */
+enum UndexWallDensity
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Seed eq. (9): ρ_w = ρ_r (p_w/B0 + 1)^{1/δ} with [`SphParams::wall_tait`].
+     */
+    UNDEX_WALL_DENSITY_TAIT = 0,
+    /**
+     * Invert the wall particle's own material EoS at its (fixed) specific energy by Newton's method.
+     */
+    UNDEX_WALL_DENSITY_MATERIAL_INVERSE = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum UndexWallDensity UndexWallDensity;
+#else
+typedef uint32_t UndexWallDensity;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * Material tag of [`SphMaterial`].
+ */
+enum UndexSphMaterialKind
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * JWL detonation products (`jwl`).
+     */
+    UNDEX_SPH_MATERIAL_KIND_JWL = 0,
+    /**
+     * Mie–Grüneisen water (`mie_gruneisen`).
+     */
+    UNDEX_SPH_MATERIAL_KIND_MIE_GRUNEISEN = 1,
+    /**
+     * Tait water (`tait`).
+     */
+    UNDEX_SPH_MATERIAL_KIND_TAIT = 2,
+    /**
+     * Ideal gas (`ideal_gas`).
+     */
+    UNDEX_SPH_MATERIAL_KIND_IDEAL_GAS = 3,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum UndexSphMaterialKind UndexSphMaterialKind;
+#else
+typedef uint32_t UndexSphMaterialKind;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * Nondimensional parameters of a bubble run (physics.md §4) and the numerical controls.
  */
 typedef struct UndexBemParams {
