@@ -1,10 +1,9 @@
 //! Neighbour search: a cell-linked list built by counting sort into caller buffers, and
 //! fixed-capacity neighbour lists (a flat index buffer + counts, or `heapless::Vec`s).
 //!
-//! **Pair criterion.** The pair kernel is the average of the two particles' kernels,
-//! W̄_ij = ½[W(r, h_i) + W(r, h_j)] (Hernquist & Katz 1989, ApJS 70:419, eq. 2.22; see
-//! [`super::rates`]), whose support is `SUPPORT · max(h_i, h_j)`, so `j` is a neighbour of `i` when
-//! |x_i − x_j| < (1 + skin) · SUPPORT · max(h_i, h_j). The relation is symmetric, so each particle holds the
+//! **Pair criterion.** With the symmetric smoothing length h̄_ij = (h_i + h_j)/2 and the kernel
+//! support `SUPPORT · h̄` (= h_i + h_j for support 2h), `j` is a neighbour of `i` when
+//! |x_i − x_j| < (1 + skin) · SUPPORT · h̄_ij. The relation is symmetric, so each particle holds the
 //! full list of its neighbours (gather form: every particle's sums are formed by itself, in the fixed
 //! order of its list, which makes parallel runs bit-identical to serial ones). A particle is never its
 //! own neighbour; wall particles list only fluid particles.
@@ -221,20 +220,9 @@ impl<const D: usize> CellsRef<'_, D> {
     /// cells in a fixed lexicographic order and each cell in increasing index order. `f` does the
     /// exact distance test.
     #[inline]
-    pub fn for_candidates<F: FnMut(usize)>(&self, xq: &[f64; D], hq: f64, factor: f64, f: F) {
-        self.candidates_by(xq, factor * (hq + self.h_all), |hc| factor * (hq + hc), f);
-    }
-
-    /// Calls `f(j)` for every particle `j` that may lie within `factor · 2 max(hq, h_j)` of `xq`
-    /// (the pair criterion of the module docs), in the order of [`Self::for_candidates`].
-    #[inline]
-    pub fn for_candidates_max<F: FnMut(usize)>(&self, xq: &[f64; D], hq: f64, factor: f64, f: F) {
-        self.candidates_by(xq, pair_reach(factor, hq, self.h_all), |hc| pair_reach(factor, hq, hc), f);
-    }
-
-    #[inline(always)]
-    fn candidates_by<R: Fn(f64) -> f64, F: FnMut(usize)>(&self, xq: &[f64; D], reach: f64, cell_r: R, mut f: F) {
+    pub fn for_candidates<F: FnMut(usize)>(&self, xq: &[f64; D], hq: f64, factor: f64, mut f: F) {
         let g = self.grid;
+        let reach = factor * (hq + self.h_all);
         let mut lo = [0usize; D];
         let mut hi = [0usize; D];
         for k in 0..D {
@@ -255,7 +243,7 @@ impl<const D: usize> CellsRef<'_, D> {
             let l = g.linear(&c);
             let (s, e) = (self.start[l] as usize, self.start[l + 1] as usize);
             if e > s {
-                let r = cell_r(self.hmax[l]);
+                let r = factor * (hq + self.hmax[l]);
                 if g.dist2_to_cell(xq, &c) < r * r {
                     for &j in &self.sorted[s..e] {
                         f(j as usize);
@@ -278,18 +266,10 @@ impl<const D: usize> CellsRef<'_, D> {
     }
 }
 
-/// The search radius factor (1 + skin) · SUPPORT / 2 applied to h_i + h_j (or to 2 max(h_i, h_j)
-/// in [`pair_reach`]).
+/// The search radius factor (1 + skin) · SUPPORT / 2 applied to h_i + h_j.
 #[inline(always)]
 pub fn reach_factor(skin: f64) -> f64 {
     (1.0 + skin) * 0.5 * SUPPORT
-}
-
-/// The neighbour search radius of a pair, `fac · 2 max(h_i, h_j)` [m] with `fac` from
-/// [`reach_factor`] (module docs).
-#[inline(always)]
-pub fn pair_reach(fac: f64, hi: f64, hj: f64) -> f64 {
-    2.0 * fac * if hi > hj { hi } else { hj }
 }
 
 /// Visits the neighbours of particle `i` (see the module docs for the criterion and order), calling
@@ -311,7 +291,7 @@ pub fn visit_neighbours<const D: usize, F: FnMut(u32)>(
     let hi = h[i];
     let wall_i = kind[i] == WALL;
     let mut count = 0;
-    cells.for_candidates_max(&xi, hi, fac, |j| {
+    cells.for_candidates(&xi, hi, fac, |j| {
         if j == i || (wall_i && kind[j] == WALL) {
             return;
         }
@@ -320,16 +300,16 @@ pub fn visit_neighbours<const D: usize, F: FnMut(u32)>(
             let d = xi[k] - x[j][k];
             r2 += d * d;
         }
-        let rr = pair_reach(fac, hi, h[j]);
+        let rr = fac * (hi + h[j]);
         if r2 < rr * rr {
             push(j as u32);
             count += 1;
         }
     });
-    if axi && xi[0] < pair_reach(fac, hi, cells.h_all) {
+    if axi && xi[0] < fac * (hi + cells.h_all) {
         let mut xm = xi;
         xm[0] = -xi[0];
-        cells.for_candidates_max(&xm, hi, fac, |j| {
+        cells.for_candidates(&xm, hi, fac, |j| {
             if wall_i && kind[j] == WALL {
                 return;
             }
@@ -338,7 +318,7 @@ pub fn visit_neighbours<const D: usize, F: FnMut(u32)>(
                 let d = xm[k] - x[j][k];
                 r2 += d * d;
             }
-            let rr = pair_reach(fac, hi, h[j]);
+            let rr = fac * (hi + h[j]);
             if r2 < rr * rr {
                 push(j as u32 | GHOST);
                 count += 1;
@@ -583,7 +563,7 @@ pub fn brute_force<const D: usize>(
                 let t = xi[d] - x[j][d];
                 r2 += t * t;
             }
-            let rr = pair_reach(fac, h[i], h[j]);
+            let rr = fac * (h[i] + h[j]);
             if r2 < rr * rr {
                 put(if pass == 0 { j as u32 } else { j as u32 | GHOST }, &mut k);
             }

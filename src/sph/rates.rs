@@ -11,8 +11,7 @@
 //!   heating ½ Σ_j m_j Π_ij ṽ_ij·∇_iW_ij; in the axisymmetric mode instead de_i/dt =
 //!   (p_i/ρ_i²) dρ_i/dt plus the same viscous heating (the hoop work is inside dρ/dt),
 //!
-//! where W is the kernel average W̄_ij = ½[W(h_i) + W(h_j)] ([`pair_gradient`]; the viscosity uses
-//! h̄_ij = (h_i + h_j)/2), the bracketed terms are the axisymmetric hoop
+//! where W is evaluated with h̄_ij = (h_i + h_j)/2, the bracketed terms are the axisymmetric hoop
 //! terms, and ṽ is the velocity used for viscosity (the dummy velocity for walls, Adami et al. 2012
 //! eq. 23). Since m_i (q_i + q_j)V_j/ρ*_i = m_i m_j (q_i + q_j)/(ρ*_i ρ*_j), the pair forces are
 //! antisymmetric: momentum and total energy are conserved to round-off in Cartesian runs (in the
@@ -198,32 +197,6 @@ pub fn pack_one<const D: usize>(
     Ok(pk)
 }
 
-/// The pair kernel gradient factor f (∇_iW̄_ij = f · x_ij) of the kernel average
-/// W̄_ij = ½[W(r, h_i) + W(r, h_j)] (Hernquist & Katz 1989, ApJS 70:419, eq. 2.22) and the mean
-/// h̄_ij = (h_i + h_j)/2 [m] for the viscosity; `None` outside the support `SUPPORT · max(h_i, h_j)`
-/// or at r = 0.
-///
-/// W̄ is symmetric in (i, j), so the pair forces stay antisymmetric (conservative). Unlike W(r, h̄)
-/// it keeps the volume-weighted kernel sums Σ_j V_j W̄_ij near 1 where h jumps across a material
-/// interface: with W(h̄), a water particle (h ≈ 2 mm) next to expanded detonation products
-/// (h ≈ 9 mm, volume ~25× larger) weights each products particle by V_j/h̄² ≈ 2.6 × its partition
-/// share, which over-estimates the velocity divergence there and expands the water spuriously.
-#[inline(always)]
-pub fn pair_gradient<K: Kernel, const D: usize>(k: &K, r2: f64, hi: f64, hj: f64) -> Option<(f64, f64)> {
-    let hm = if hi > hj { hi } else { hj };
-    let rmax = SUPPORT * hm;
-    if r2 >= rmax * rmax || r2 == 0.0 {
-        return None;
-    }
-    let r = crate::math::sqrt(r2);
-    let dw = if hi == hj {
-        k.w_dw::<D>(r, hi).1
-    } else {
-        0.5 * (k.w_dw::<D>(r, hi).1 + k.w_dw::<D>(r, hj).1)
-    };
-    Some((dw / r, 0.5 * (hi + hj)))
-}
-
 /// Contribution of neighbour `pj` to the rates of particle `pi` (one-sided), accumulated into
 /// `acc`. Returns without effect for pairs outside the kernel support.
 #[inline(always)]
@@ -240,9 +213,14 @@ pub fn pair_one_sided<K: Kernel, const D: usize>(
         dx[a] = pi.x[a] - pj.x[a];
         r2 += dx[a] * dx[a];
     }
-    let Some((f, hbar)) = pair_gradient::<K, D>(k, r2, pi.h, pj.h) else {
+    let hbar = 0.5 * (pi.h + pj.h);
+    let rmax = SUPPORT * hbar;
+    if r2 >= rmax * rmax || r2 == 0.0 {
         return; // skin entries and coincident points: no contribution
-    }; // ∇_i W̄ = f · dx
+    }
+    let r = crate::math::sqrt(r2);
+    let (_, dw) = k.w_dw::<D>(r, hbar);
+    let f = dw / r; // ∇_i W = f · dx
     let mut vdx = 0.0; // v_ij · x_ij
     let mut vvdx = 0.0; // ṽ_ij · x_ij
     for a in 0..D {
@@ -293,9 +271,14 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
         dx[a] = pi.x[a] - pj.x[a];
         r2 += dx[a] * dx[a];
     }
-    let Some((f, hbar)) = pair_gradient::<K, D>(k, r2, pi.h, pj.h) else {
+    let hbar = 0.5 * (pi.h + pj.h);
+    let rmax = SUPPORT * hbar;
+    if r2 >= rmax * rmax || r2 == 0.0 {
         return;
-    };
+    }
+    let r = crate::math::sqrt(r2);
+    let (_, dw) = k.w_dw::<D>(r, hbar);
+    let f = dw / r;
     let mut vdx = 0.0;
     let mut vvdx = 0.0;
     for a in 0..D {
