@@ -135,7 +135,7 @@ fn gas_sphere_in_water_conserves_energy() {
 
 /// Known defect (see the module docs): fails at present; run with `--ignored`.
 #[test]
-#[ignore]
+#[ignore = "known defect: ~48 % of the water next to a 130 MPa gas sphere cavitates at p = 0 (interface contact treatment missing; issue 3 note)"]
 fn gas_volume_matches_interface_and_water_stays_compressed() {
     let r = run(12e-6);
     report(&r);
