@@ -63,7 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         det.products_mass * 1e3
     );
     println!(
-        "energies: products internal {:.0} J, products kinetic {:.0} J, water kinetic {:.0} J, gas pV/(λ−1) {:.0} J; \
+        "energies: products internal {:.0} J, products kinetic {:.0} J, water kinetic {:.0} J, P0(mass-weighted) V0/(λ−1) {:.0} J; \
          {} steps in {:.1} s",
         h.products_internal_energy,
         h.products_kinetic_energy,
