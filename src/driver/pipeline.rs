@@ -280,6 +280,15 @@ pub fn main_for(make: fn(crate::driver::cases::Resolution) -> CaseConfig) -> Res
     Ok(())
 }
 
+/// A number for the comparison table, or "-" where there is none.
+fn cell(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "-".to_string()
+    }
+}
+
 /// Prints the case's results beside the experiment and the seed.
 pub fn print_comparison(case: &CaseConfig, rep: &PipelineReport) {
     let s = &rep.summary;
@@ -291,6 +300,16 @@ pub fn print_comparison(case: &CaseConfig, rep: &PipelineReport) {
             "-".into()
         }
     };
+    let row = |q: &str, x: f64, exp: f64, seed: String, vs: String, d: usize| {
+        println!(
+            "{:<34} {:>12} {:>12} {:>12} {:>10}",
+            q,
+            cell(x, d),
+            cell(exp, d),
+            seed,
+            vs
+        );
+    };
     println!(
         "\n{} — {} ({} resolution)",
         case.name, case.charge.name, case.resolution.name
@@ -299,55 +318,59 @@ pub fn print_comparison(case: &CaseConfig, rep: &PipelineReport) {
         "{:<34} {:>12} {:>12} {:>12} {:>10}",
         "quantity", "undex", "experiment", "seed", "vs exp"
     );
-    println!(
-        "{:<34} {:>12.4} {:>12.4} {:>12.4} {:>10}",
+    row(
         "R_max [m]",
         s.r_max_m,
         r.r_max_exp,
-        r.r_max_seed,
-        pct(s.r_max_m, r.r_max_exp)
+        cell(r.r_max_seed, 4),
+        pct(s.r_max_m, r.r_max_exp),
+        4,
     );
-    println!(
-        "{:<34} {:>12.2} {:>12} {:>12}",
-        "t(R_max) [ms]",
-        s.t_r_max_ms,
-        "-",
-        if case.wall_standoff.is_none() { "22.25" } else { "-" }
+    let seed_t = if case.wall_standoff.is_none() {
+        "22.25".to_string()
+    } else {
+        "-".to_string()
+    };
+    row("t(R_max) [ms]", s.t_r_max_ms, f64::NAN, seed_t, "-".into(), 2);
+    let jet_seed = format!("{:.2}-{:.2}", r.t_jet_seed.0 * 1e3, r.t_jet_seed.1 * 1e3);
+    let vs_seed = pct(s.t_jet_ms, 0.5e3 * (r.t_jet_seed.0 + r.t_jet_seed.1)) + " (seed)";
+    row("jet time [ms]", s.t_jet_ms, f64::NAN, jet_seed, vs_seed, 2);
+    row(
+        "peak pole speed [m/s]",
+        s.peak_pole_speed_mps,
+        f64::NAN,
+        cell(r.peak_pole_speed_seed, 1),
+        "-".into(),
+        1,
     );
-    println!(
-        "{:<34} {:>12.2} {:>12} {:>12} {:>10}",
-        "jet time [ms]",
-        s.t_jet_ms,
-        "-",
-        format!("{:.2}-{:.2}", r.t_jet_seed.0 * 1e3, r.t_jet_seed.1 * 1e3),
-        pct(s.t_jet_ms, 0.5e3 * (r.t_jet_seed.0 + r.t_jet_seed.1))
-    );
-    println!(
-        "{:<34} {:>12.1} {:>12} {:>12.1}",
-        "peak pole speed [m/s]", s.peak_pole_speed_mps, "-", r.peak_pole_speed_seed
-    );
-    println!("{:<34} {:>12.1}", "jet speed [m/s]", s.jet_speed_mps);
-    println!(
-        "{:<34} {:>12.2} {:>12.1} {:>12.1} {:>10}",
+    row("jet speed [m/s]", s.jet_speed_mps, f64::NAN, "-".into(), "-".into(), 1);
+    row(
         "peak wall-centre pressure [MPa]",
         s.peak_wall_pressure_mpa,
         r.wall_pressure_exp / 1e6,
-        r.wall_pressure_seed / 1e6,
-        pct(s.peak_wall_pressure_mpa, r.wall_pressure_exp / 1e6)
+        cell(r.wall_pressure_seed / 1e6, 1),
+        pct(s.peak_wall_pressure_mpa, r.wall_pressure_exp / 1e6),
+        2,
     );
     let jet_peak = rep.jet.gauges.iter().map(|g| g.peak).fold(f64::NEG_INFINITY, f64::max) / 1e6;
-    println!(
-        "{:<34} {:>12.2} {:>12} {:>12.1}",
+    row(
         "peak stage-3 gauge pressure [MPa]",
         jet_peak,
-        "-",
-        r.jet_pressure_seed / 1e6
+        f64::NAN,
+        cell(r.jet_pressure_seed / 1e6, 1),
+        "-".into(),
+        2,
     );
     println!(
-        "hand-off SPH->BEM at {:.3} ms: V0 = {:.3e} m³, P0 = {:.3e} Pa; wall time {:.1} s; output in output/{}/",
+        "hand-off SPH->BEM at {:.3} ms: V0 = {:.3e} m³, P0 = {:.3e} Pa; BEM->SPH at {:.3} ms: V_g = {:.3e} m³, \
+         P_g = {:.3e} Pa; stage 3: {}; wall time {:.1} s; output in output/{}/",
         s.handoff_sph_to_bem.t_ms,
         s.handoff_sph_to_bem.volume_m3,
         s.handoff_sph_to_bem.pressure_pa,
+        s.handoff_bem_to_sph.t_ms,
+        s.handoff_bem_to_sph.volume_m3,
+        s.handoff_bem_to_sph.pressure_pa,
+        rep.jet.end_reason,
         s.wall_time_s,
         case.name
     );
