@@ -20,6 +20,11 @@
 //! the first water row is at p = 0 from ~1.5 µs on and the products' Σ m/ρ ends at 9 % of the
 //! interface volume at 0.267 ms. Neither the Hernquist–Katz kernel average nor the standard
 //! (ρ_i⁻² + ρ_j⁻²) momentum form removes it (the latter breaks energy conservation).
+//!
+//! The acoustic-Riemann contact treatment (`SphParams::contact_riemann`, Parshikov & Medin 2002;
+//! p* and u* instead of p_i + p_j and Π_ij for gas–water pairs, also in their continuity term)
+//! removes it: at 12 µs energy drift −0.72 %, gas Σ m/ρ / interface volume 1.04, median water
+//! density within 2 dx 1013 kg/m³, 0 % of it cavitated; those tests run with the flag on.
 
 use undex::driver::handoff::sph_to_bem;
 use undex::driver::sph_par::SphSystem;
@@ -44,9 +49,10 @@ struct Run {
     water_cavitated: f64,
     gas_p_med: f64,
     t: f64,
+    contact: bool,
 }
 
-fn run(t_end: f64) -> Run {
+fn run(t_end: f64, contact_riemann: bool) -> Run {
     let gas = IdealGas::new(IdealGasParams { gamma: GAMMA }).unwrap();
     let water = MieGruneisen::water();
     let e_w = water.energy_from_density_pressure(1000.0, P_AMB).unwrap();
@@ -55,6 +61,7 @@ fn run(t_end: f64) -> Run {
     p.alpha = 1.0;
     p.beta = 10.0;
     p.h_factor = 1.3;
+    p.contact_riemann = contact_riemann;
     let mut sys = SphSystem::<2>::new(p, vec![Material::IdealGas(gas), Material::MieGruneisen(water)]);
     let n = (ROUT / DX).ceil() as i64;
     for i in 0..n {
@@ -106,13 +113,15 @@ fn run(t_end: f64) -> Run {
         water_cavitated: near.iter().filter(|&&i| sys.p[i] <= 1.0).count() as f64 / near.len().max(1) as f64,
         gas_p_med: gp[gp.len() / 2],
         t: sys.t,
+        contact: contact_riemann,
     }
 }
 
 fn report(r: &Run) {
     println!(
-        "t = {:.1} us: energy {:.6e} -> {:.6e} J ({:+.3} %); gas sum m/rho {:.4e} m3 vs interface {:.4e} m3 \
+        "contact_riemann {}: t = {:.1} us: energy {:.6e} -> {:.6e} J ({:+.3} %); gas sum m/rho {:.4e} m3 vs interface {:.4e} m3 \
          (ratio {:.3}); water within 2 dx: median rho {:.1} kg/m3, cavitated fraction {:.2}; gas median p {:.1} MPa",
+        r.contact,
         r.t * 1e6,
         r.e0,
         r.e1,
@@ -128,7 +137,7 @@ fn report(r: &Run) {
 
 #[test]
 fn gas_sphere_in_water_conserves_energy() {
-    let r = run(12e-6);
+    let r = run(12e-6, false);
     report(&r);
     assert!((r.e1 / r.e0 - 1.0).abs() < 0.01, "energy drift over 1 %");
 }
@@ -137,7 +146,29 @@ fn gas_sphere_in_water_conserves_energy() {
 #[test]
 #[ignore = "known defect: ~48 % of the water next to a 130 MPa gas sphere cavitates at p = 0 (interface contact treatment missing; issue 3 note)"]
 fn gas_volume_matches_interface_and_water_stays_compressed() {
-    let r = run(12e-6);
+    let r = run(12e-6, false);
+    report(&r);
+    assert!(
+        (r.v_part / r.v_iface - 1.0).abs() < 0.15,
+        "gas particle volume vs interface volume"
+    );
+    assert!(r.water_rho_med > 1000.0, "water at the interface expanded");
+    assert!(r.water_cavitated < 0.05, "water at the interface cavitated");
+}
+
+/// The same gas sphere with the acoustic-Riemann contact treatment
+/// (`SphParams::contact_riemann`, Parshikov & Medin 2002): total energy is still conserved.
+#[test]
+fn gas_sphere_in_water_conserves_energy_with_contact_riemann() {
+    let r = run(12e-6, true);
+    report(&r);
+    assert!((r.e1 / r.e0 - 1.0).abs() < 0.01, "energy drift over 1 %");
+}
+
+/// Oracles (2) and (3) with the acoustic-Riemann contact treatment, which removes the defect.
+#[test]
+fn gas_volume_matches_interface_and_water_stays_compressed_with_contact_riemann() {
+    let r = run(12e-6, true);
     report(&r);
     assert!(
         (r.v_part / r.v_iface - 1.0).abs() < 0.15,

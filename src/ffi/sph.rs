@@ -208,6 +208,8 @@ impl SphConfig {
             burn_width: self.burn_width,
             lo: self.lo,
             hi: self.hi,
+            // Not exposed through the C ABI (yet): the seed's form.
+            contact_riemann: false,
         })
     }
 }

@@ -122,6 +122,13 @@ pub struct SphParams {
     pub lo: [f64; 3],
     /// Upper corner of the domain [m].
     pub hi: [f64; 3],
+    /// Contact treatment for pairs of different fluid materials (Parshikov & Medin 2002, JCP
+    /// 180:358; Inutsuka 2002, JCP 179:238): the pair pressure p_i + p_j and the Monaghan Π_ij of
+    /// such pairs are replaced by 2 p*, with p* the linearised (acoustic) Riemann solution along the
+    /// line of centres, and their work and continuity terms use the contact velocity u* (see
+    /// [`rates::contact_pair`]).
+    /// Same-material and wall pairs are unchanged. false in the seed's form.
+    pub contact_riemann: bool,
 }
 
 impl SphParams {
@@ -149,6 +156,7 @@ impl SphParams {
             burn_width: 0.0,
             lo,
             hi,
+            contact_riemann: false,
         }
     }
 

@@ -17,6 +17,10 @@
 //! antisymmetric: momentum and total energy are conserved to round-off in Cartesian runs (in the
 //! axisymmetric mode to truncation error, see [`super::geometry`]).
 //!
+//! With [`SphParams::contact_riemann`], pairs of different fluid materials use the acoustic
+//! Riemann pressure p* instead of p_i + p_j and Π_ij, and the contact velocity u* in their work and
+//! continuity terms ([`contact_pair`]; Parshikov & Medin 2002).
+//!
 //! Pressure comes from each particle's own equation of state (`materials[mat[i]]`), scaled by the
 //! burn fraction for explosives ([`super::burn`]). EoS errors propagate; a non-finite state is
 //! [`Error::ParticleLost`].
@@ -63,6 +67,10 @@ pub struct Packed<const D: usize> {
     pub wall: f64,
     /// 1/ρ* (saves a division per pair).
     pub rs_inv: f64,
+    /// Material index as a float (contact pairs are pairs of different materials).
+    pub mat: f64,
+    /// Ring factor ρ*/ρ: 1 (Cartesian) or 2π r_eff (axisymmetric; negated for mirror ghosts, like q) [m].
+    pub ring: f64,
 }
 
 impl<const D: usize> Default for Packed<D> {
@@ -82,6 +90,8 @@ impl<const D: usize> Default for Packed<D> {
             p: 0.0,
             wall: 0.0,
             rs_inv: 1.0,
+            mat: 0.0,
+            ring: 1.0,
         }
     }
 }
@@ -96,6 +106,7 @@ impl<const D: usize> Packed<D> {
         g.vv[0] = -g.vv[0];
         g.q = -g.q;
         g.qv = -g.qv;
+        g.ring = -g.ring;
         g
     }
 
@@ -110,6 +121,7 @@ impl<const D: usize> Packed<D> {
         self.c = c;
         self.rs = f * rho;
         self.rs_inv = 1.0 / self.rs;
+        self.ring = f;
         if self.wall != 0.0 {
             self.vol = m_in / f;
             self.m = rho * m_in;
@@ -140,6 +152,12 @@ pub struct Rate<const D: usize> {
     /// Discrete radial derivative of the radius, D[r] = Σ_j V_j (x_j,0 − x_i,0) ∂W_ij/∂x_i,0 [-]
     /// (≈ 1; normalises the axisymmetric hoop terms, see [`particle_rate`]).
     pub dr: f64,
+    /// Σ over contact pairs of 2 V_j (∂W/∂r / r) r_ij (u_i − u*) [1/s] (their part of dρ_i/dt before
+    /// the factor ρ_i; the axisymmetric energy equation takes it out of (p_i/ρ_i²) dρ_i/dt, see
+    /// [`contact_pair`]).
+    pub drho_contact: f64,
+    /// Σ over contact pairs of their work rate [J/(kg s)] (included in `de`).
+    pub de_contact: f64,
 }
 
 impl<const D: usize> Default for Rate<D> {
@@ -151,6 +169,8 @@ impl<const D: usize> Default for Rate<D> {
             mu_max: 0.0,
             heat: 0.0,
             dr: 0.0,
+            drho_contact: 0.0,
+            de_contact: 0.0,
         }
     }
 }
@@ -177,6 +197,7 @@ pub fn pack_one<const D: usize>(
         vv: v,
         h: parts.h[i],
         m: parts.m[i],
+        mat: parts.mat[i] as f64,
         ..Packed::default()
     };
     let mat = &materials[parts.mat[i] as usize];
@@ -195,6 +216,60 @@ pub fn pack_one<const D: usize>(
     };
     pk.set_thermo(params, rho, p, c, parts.m[i]);
     Ok(pk)
+}
+
+/// Whether the pair (a, b) gets the contact treatment: [`SphParams::contact_riemann`] is set and
+/// a, b are fluid particles of different materials.
+#[inline(always)]
+pub fn is_contact<const D: usize>(params: &SphParams, a: &Packed<D>, b: &Packed<D>) -> bool {
+    params.contact_riemann && a.mat != b.mat && a.wall == 0.0 && b.wall == 0.0
+}
+
+/// Linearised (acoustic) Riemann problem of a contact pair along the line of centres, seen from
+/// `a` (Parshikov & Medin 2002, JCP 180:358, eqs. 20–21; Inutsuka 2002, JCP 179:238): with
+/// `dx` = x_a − x_b, r = |dx|, ê = dx/r, u = v·ê, acoustic impedances Z = ρ c, b on the left
+/// and a on the right of the contact,
+///
+/// p* = (Z_b p_a + Z_a p_b − Z_a Z_b (u_a − u_b))/(Z_a + Z_b),
+/// u* = (Z_a u_a + Z_b u_b + p_b − p_a)/(Z_a + Z_b)
+///
+/// (an approaching pair, u_a − u_b < 0, raises p*). p* is floored at 0, the vacuum limit of the
+/// Riemann problem (the linearisation would otherwise put the pair in tension).
+///
+/// Returns (q_F, q_E, w): q_F = (f_a + f_b)(p* − p_b) replaces the pair pressure q_a + q_b in the
+/// momentum equation (f the ring factor, 1 in Cartesian runs; p_b the background pressure), q_E =
+/// (f_a + f_b) p* its value in the work term, and w = r (u_a − u*). With the pair force on a
+/// F_a = −m_a m_b q_F/(ρ*_a ρ*_b) ∇_aW_ab, a receives the work m_a de_a/dt = −F_a·(v_a − u* ê)
+/// (with q_E), i.e. de_a/dt = q_E V_b/ρ*_a (∂W/∂r / r) w; the two sides add up to the power of
+/// the pair force (−(F_a·v_a + F_b·v_b)), so total energy is conserved pairwise, and each side
+/// gets p* times its own compression relative to the contact. The continuity equation of a contact
+/// pair uses the same relative velocity, dρ_a/dt ∋ 2 ρ_a V_b (∂W/∂r / r) w (Parshikov & Medin 2002
+/// eq. 25), so that de = (p*/ρ²) dρ holds pair by pair: with v_ab instead (the brief's first
+/// version) the work at the contact velocity heats the first water row without compressing it, and
+/// it cavitates worse (76 % vs 48 % in `tests/sph_interface.rs`). Seen from b (dx → −dx) p* and
+/// the q are the same, u* → −u*, bit for bit.
+#[inline(always)]
+pub fn contact_pair<const D: usize>(
+    params: &SphParams,
+    a: &Packed<D>,
+    b: &Packed<D>,
+    dx: &[f64; D],
+    r: f64,
+) -> (f64, f64, f64) {
+    let mut va = 0.0;
+    let mut vb = 0.0;
+    for k in 0..D {
+        va += a.v[k] * dx[k];
+        vb += b.v[k] * dx[k];
+    }
+    let (ua, ub) = (va / r, vb / r);
+    let (za, zb) = (a.rho * a.c, b.rho * b.c);
+    let zs_inv = 1.0 / (za + zb);
+    let ps = ((zb * a.p + za * b.p) - za * zb * (ua - ub)) * zs_inv;
+    let ps = if ps > 0.0 { ps } else { 0.0 };
+    let us = ((za * ua + zb * ub) + (b.p - a.p)) * zs_inv;
+    let fs = a.ring + b.ring;
+    (fs * (ps - params.p_background), fs * ps, va - us * r)
 }
 
 /// Contribution of neighbour `pj` to the rates of particle `pi` (one-sided), accumulated into
@@ -238,15 +313,30 @@ pub fn pair_one_sided<K: Kernel, const D: usize>(
         0.5 * (pi.c + pj.c),
         0.5 * (pi.rs + pj.rs),
     );
-    let pres = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
-    let visc = pj.m * pi_ij;
-    let s = (pres + visc) * f;
-    for a in 0..D {
-        acc.dv[a] -= s * dx[a];
+    if is_contact(params, pi, pj) {
+        let (qf, qe, w) = contact_pair(params, pi, pj, &dx, r);
+        let sv = pj.vol * pi.rs_inv;
+        let s = qf * sv * f;
+        for a in 0..D {
+            acc.dv[a] -= s * dx[a];
+        }
+        let de = qe * sv * f * w;
+        acc.de += de;
+        acc.de_contact += de;
+        let dd = 2.0 * pj.vol * w * f;
+        acc.drho += dd;
+        acc.drho_contact += dd;
+    } else {
+        let pres = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
+        let visc = pj.m * pi_ij;
+        let s = (pres + visc) * f;
+        for a in 0..D {
+            acc.dv[a] -= s * dx[a];
+        }
+        acc.de += 0.5 * f * (pres * vdx + visc * vvdx);
+        acc.heat += 0.5 * f * visc * vvdx;
+        acc.drho += pj.vol * vdx * f;
     }
-    acc.drho += pj.vol * vdx * f;
-    acc.de += 0.5 * f * (pres * vdx + visc * vvdx);
-    acc.heat += 0.5 * f * visc * vvdx;
     acc.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dx[0];
     let amu = -mu;
     if amu > acc.mu_max {
@@ -296,24 +386,54 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
         0.5 * (pi.c + pj.c),
         0.5 * (pi.rs + pj.rs),
     );
-    // i side.
-    let pres_i = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
-    let visc_i = pj.m * pi_ij;
-    let s_i = (pres_i + visc_i) * f;
-    // j side: x_ji = −x_ij, v_ji·x_ji = v_ij·x_ij, ∇_jW_ji = −∇_iW_ij = f · x_ji.
-    let pres_j = (pj.q * pi.vol + pi.qv) * pj.rs_inv;
-    let visc_j = pi.m * pi_ij;
-    let s_j = (pres_j + visc_j) * f;
-    for a in 0..D {
-        acc_i.dv[a] -= s_i * dx[a];
-        acc_j.dv[a] -= s_j * -dx[a];
+    if is_contact(params, pi, pj) {
+        // Both sides from the same p*: seen from j, dx → −dx and u* → −u* (bit for bit).
+        let (qf, qe, w_i) = contact_pair(params, pi, pj, &dx, r);
+        let mut ndx = [0.0; D];
+        for a in 0..D {
+            ndx[a] = -dx[a];
+        }
+        let (_, _, w_j) = contact_pair(params, pj, pi, &ndx, r);
+        let sv_i = pj.vol * pi.rs_inv;
+        let sv_j = pi.vol * pj.rs_inv;
+        let s_i = qf * sv_i * f;
+        let s_j = qf * sv_j * f;
+        for a in 0..D {
+            acc_i.dv[a] -= s_i * dx[a];
+            acc_j.dv[a] -= s_j * -dx[a];
+        }
+        let de_i = qe * sv_i * f * w_i;
+        let de_j = qe * sv_j * f * w_j;
+        acc_i.de += de_i;
+        acc_j.de += de_j;
+        acc_i.de_contact += de_i;
+        acc_j.de_contact += de_j;
+        let dd_i = 2.0 * pj.vol * w_i * f;
+        let dd_j = 2.0 * pi.vol * w_j * f;
+        acc_i.drho += dd_i;
+        acc_j.drho += dd_j;
+        acc_i.drho_contact += dd_i;
+        acc_j.drho_contact += dd_j;
+    } else {
+        // i side.
+        let pres_i = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
+        let visc_i = pj.m * pi_ij;
+        let s_i = (pres_i + visc_i) * f;
+        // j side: x_ji = −x_ij, v_ji·x_ji = v_ij·x_ij, ∇_jW_ji = −∇_iW_ij = f · x_ji.
+        let pres_j = (pj.q * pi.vol + pi.qv) * pj.rs_inv;
+        let visc_j = pi.m * pi_ij;
+        let s_j = (pres_j + visc_j) * f;
+        for a in 0..D {
+            acc_i.dv[a] -= s_i * dx[a];
+            acc_j.dv[a] -= s_j * -dx[a];
+        }
+        acc_i.de += 0.5 * f * (pres_i * vdx + visc_i * vvdx);
+        acc_j.de += 0.5 * f * (pres_j * vdx + visc_j * vvdx);
+        acc_i.heat += 0.5 * f * visc_i * vvdx;
+        acc_j.heat += 0.5 * f * visc_j * vvdx;
+        acc_i.drho += pj.vol * vdx * f;
+        acc_j.drho += pi.vol * vdx * f;
     }
-    acc_i.drho += pj.vol * vdx * f;
-    acc_j.drho += pi.vol * vdx * f;
-    acc_i.de += 0.5 * f * (pres_i * vdx + visc_i * vvdx);
-    acc_j.de += 0.5 * f * (pres_j * vdx + visc_j * vvdx);
-    acc_i.heat += 0.5 * f * visc_i * vvdx;
-    acc_j.heat += 0.5 * f * visc_j * vvdx;
     acc_i.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dx[0];
     acc_j.dr += pi.vol * (pi.x[0] - pj.x[0]) * f * -dx[0];
     let amu = -mu;
@@ -372,7 +492,12 @@ pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         // Energy in the thermodynamically consistent form de/dt = (p/ρ²) dρ/dt + viscous heating:
         // the pair form of seed eq. (3) weights neighbours by r_j/r_i near the axis, which drives
         // the internal energy of axis particles negative in strong shocks.
-        acc.de = pi.p / (pi.rho * pi.rho) * acc.drho + acc.heat;
+        // Contact pairs ([`contact_pair`]) carry their own work instead of (p_i/ρ_i) V_j v_ij·∇W.
+        if acc.drho_contact != 0.0 || acc.de_contact != 0.0 {
+            acc.de = pi.p / (pi.rho * pi.rho) * (acc.drho - pi.rho * acc.drho_contact) + acc.de_contact + acc.heat;
+        } else {
+            acc.de = pi.p / (pi.rho * pi.rho) * acc.drho + acc.heat;
+        }
     }
     acc
 }
