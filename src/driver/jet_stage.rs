@@ -17,17 +17,12 @@
 //!   density;
 //! * the plate as four layers of dummy particles (seed eqs. 7–9).
 //!
-//! **Gas model.** The seed fills the bubble with gas particles. At the jet time of the near-wall
-//! bubble the gas is ~1000 times lighter than the water (ρ_g ≈ 0.9 kg/m³) and its pressure from
-//! eq. 15 is within a few per cent of p∞; in our SPH such light particles next to the water are
-//! unstable (they are accelerated to km/s within 0.05 ms and heat up by orders of magnitude, which
-//! then drives spurious pressures of ~100 MPa into the water — measured, see the issue notes). So when
-//! the gas is more than [`GAS_DENSITY_RATIO_LIMIT`] times lighter than the water, its inertia is
-//! negligible and the bubble is left empty of particles: its surface is a free surface at the
-//! background pressure p∞ (the open-boundary mechanism below), an error |P_g − p∞| in the pressure
-//! on the bubble surface (logged; ≈ 5 kPa for the seed's near-wall bubble, small against the jet's
-//! MPa pressures); the gas state of eqs. 14–15 is still computed and reported. Otherwise (a small,
-//! dense, high-pressure bubble, as in free field near its minimum volume) gas particles are used.
+//! **Gas–water contact.** At the jet time of the near-wall bubble the gas is ~1000 times lighter
+//! than the water (ρ_g ≈ 1.4 kg/m³). With the seed's pair terms such light particles next to the
+//! water were measured to blow up (gas at km/s, its energy ×160, spurious 100–200 MPa in the water
+//! within 0.05 ms); gas–water pairs therefore interact through the acoustic Riemann problem at their
+//! contact ([`crate::sph::SphParams::contact_riemann`], Parshikov & Medin 2002), as in stage 1, with
+//! which the gas particles stay well behaved.
 //!
 //! The outer edge of the particle set is an open boundary at the far-field pressure: the momentum
 //! equation subtracts the background pressure p∞ ([`crate::sph::SphParams::p_background`]), so the
@@ -55,9 +50,6 @@ use crate::sph::{Geometry, SphParams, WallDensity, FLUID};
 
 const STAGE: &str = "stage 3 (SPH jet)";
 
-/// Largest water/gas density ratio for which stage 3 carries the gas by particles (see the module
-/// docs: lighter gas particles next to the water were measured to blow up within tens of steps).
-pub const GAS_DENSITY_RATIO_LIMIT: f64 = 100.0;
 const HANDOFF2: &str = "hand-off BEM -> SPH";
 
 /// What was handed from the BEM to the SPH, and the checks of the hand-off.
@@ -75,8 +67,6 @@ pub struct BemToSph {
     pub pg: f64,
     /// Gas mass on the lattice [kg] (≈ W).
     pub gas_mass: f64,
-    /// Whether the gas is carried by particles (false: the bubble is a free surface at p∞).
-    pub gas_particles: bool,
     /// Number of gas and water particles.
     pub n_gas: usize,
     /// Number of water particles.
@@ -209,9 +199,6 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
     let gas = IdealGas::new(IdealGasParams { gamma }).in_stage(HANDOFF2)?;
     let e_g = gas.energy_from_density_pressure(rho_g, pg).in_stage(HANDOFF2)?;
     let tait = Tait::water();
-    // Gas model: the seed's gas particles, or — when the gas is more than 100 times lighter than
-    // the water — a free surface at p∞ (see the module docs).
-    let gas_particles = rho_g * GAS_DENSITY_RATIO_LIMIT >= tait.params().rho0;
     // Water state at the water points, from the potential flow.
     let water_pts: Vec<[f64; 2]> = pos.iter().zip(&is_gas).filter(|(_, &g)| !g).map(|(x, _)| *x).collect();
     let ws = bem.water_state_or_inside(&water_pts)?;
@@ -230,6 +217,7 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
     params.p_background = amb.p_inf();
     params.wall_density = WallDensity::Tait;
     params.wall_p_default = amb.p_inf();
+    params.contact_riemann = true;
     // Materials: index PRODUCTS = gas, WATER = Tait water (the ids of stage 1).
     let water = MieGruneisen::water();
     let mut sys = SphSystem::<2>::new(params, vec![Material::IdealGas(gas), Material::MieGruneisen(water)]);
@@ -283,9 +271,7 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
                 let m = rho_g * ring_volume(x[0], dx);
                 vg_p += ring_volume(x[0], dx);
                 m_g += m;
-                if gas_particles {
-                    sys.add_fluid(*x, v, rho_g, e_g, m, h, PRODUCTS);
-                }
+                sys.add_fluid(*x, v, rho_g, e_g, m, h, PRODUCTS);
             }
             Some(s) => {
                 let rho = tait.density_from_pressure(s.pressure).in_stage(HANDOFF2)?;
@@ -334,7 +320,6 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
         rho_g,
         pg,
         gas_mass: m_g,
-        gas_particles,
         n_gas,
         n_water,
         n_film: film,
@@ -361,7 +346,7 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
             format_args!(
                 "t = {:.3} ms: box r <= {:.3} m, {:.3} <= z <= {:.3} m, dx = {:.1} mm; {} gas + {} water particles; \
                  V_g = {:.4e} m³ (gas particles {:.4e}, unresolved film near the plate {:.4e} in {} water particles), rho_g = {:.4} kg/m³, P_g = {:.4e} Pa (eq. 15), gas mass {:.4} g \
-                 (charge {:.4} g), gas carried by {}; water volume {:.4e} m³ (exact {:.4e}); water axial momentum {:.4e} kg m/s \
+                 (charge {:.4} g); water volume {:.4e} m³ (exact {:.4e}); water axial momentum {:.4e} kg m/s \
                  (potential flow, surface integral {:.4e})",
                 h.t * 1e3,
                 b.r_max,
@@ -378,11 +363,6 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
                 h.pg,
                 h.gas_mass * 1e3,
                 case.charge.mass * 1e3,
-                if h.gas_particles {
-                    "particles".to_string()
-                } else {
-                    format!("a free surface at p_inf (|P_g - p_inf| = {:.0} Pa)", (h.pg - case.ambient.p_inf()).abs())
-                },
                 h.water_volume_particles,
                 h.water_volume_exact,
                 h.water_momentum_particles,
