@@ -11,7 +11,7 @@
 #include "check.h"
 
 /* Layout of the exported structs (also asserted on the Rust side in src/ffi/sph.rs). */
-_Static_assert(sizeof(UndexSphConfig) == 216, "UndexSphConfig layout");
+_Static_assert(sizeof(UndexSphConfig) == 224, "UndexSphConfig layout");
 _Static_assert(sizeof(UndexSphMaterial) == 184, "UndexSphMaterial layout");
 _Static_assert(sizeof(UndexSphParticles) == 13 * sizeof(void *), "UndexSphParticles layout");
 _Static_assert(sizeof(UndexSphWorkspaceLen) == 2 * sizeof(size_t), "UndexSphWorkspaceLen layout");

@@ -791,6 +791,11 @@ typedef struct UndexSphConfig {
      */
     double p_background;
     /**
+     * 1: pairs of different materials interact through the acoustic Riemann problem at their contact
+     * (`SphParams::contact_riemann`); 0: the seed's pair terms.
+     */
+    uint32_t contact_riemann;
+    /**
      * Programmed-burn ramp length [m].
      */
     double burn_width;

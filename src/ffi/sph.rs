@@ -133,6 +133,9 @@ pub struct SphConfig {
     pub wall_p_default: f64,
     /// Background pressure subtracted in the momentum equation [Pa] (0: the seed's form).
     pub p_background: f64,
+    /// 1: pairs of different materials interact through the acoustic Riemann problem at their contact
+    /// (`SphParams::contact_riemann`); 0: the seed's pair terms.
+    pub contact_riemann: u32,
     /// Programmed-burn ramp length [m].
     pub burn_width: f64,
     /// Domain lower corner [m].
@@ -169,6 +172,7 @@ impl SphConfig {
             wall_tait: p.wall_tait,
             wall_p_default: p.wall_p_default,
             p_background: p.p_background,
+            contact_riemann: p.contact_riemann as u32,
             burn_width: p.burn_width,
             lo: p.lo,
             hi: p.hi,
@@ -209,7 +213,7 @@ impl SphConfig {
             lo: self.lo,
             hi: self.hi,
             // Not exposed through the C ABI (yet): the seed's form.
-            contact_riemann: false,
+            contact_riemann: self.contact_riemann != 0,
         })
     }
 }
@@ -745,7 +749,7 @@ mod tests {
     #[test]
     fn exported_struct_sizes_match_the_c_static_asserts() {
         // ffi-tests/test_sph.c asserts the same numbers on the C side.
-        assert_eq!(core::mem::size_of::<SphConfig>(), 216);
+        assert_eq!(core::mem::size_of::<SphConfig>(), 224);
         assert_eq!(core::mem::size_of::<SphMaterial>(), 184);
         assert_eq!(core::mem::size_of::<SphParticles>(), 13 * core::mem::size_of::<usize>());
         assert_eq!(
