@@ -160,7 +160,9 @@ pub fn build_jet(case: &CaseConfig, bem: &BemFinal) -> RunResult<(SphSystem<2>, 
     let amb = case.ambient;
     let r_eq = meridian::equivalent_radius(bem.volume);
     let dx = jet_spacing(case, bem);
-    let margin = 1.5 * r_eq;
+    // Water around the bubble: 1.5 equivalent radii, at least 10 cm (a small rebounding bubble drives
+    // water far out, and the open boundary must stay away from it).
+    let margin = (1.5 * r_eq).max(0.1);
     let r_b = bem.r.iter().cloned().fold(0.0, f64::max);
     let z_top = bem.z.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let z_bot = bem.z.iter().cloned().fold(f64::INFINITY, f64::min);
