@@ -125,16 +125,7 @@ for k in ['r_max_m', 't_r_max_ms', 't_jet_ms', 'peak_pole_speed_mps', 'jet_speed
 print('SUMMARY OK')
 "#
     );
-    let out = std::process::Command::new("/usr/bin/python3")
-        .args(["-c", &script])
-        .output()
-        .expect("run /usr/bin/python3");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success() && stdout.contains("SUMMARY OK"),
-        "summary.json check failed:\n{stdout}\n{stderr}"
-    );
+    run_python(&script, "SUMMARY OK", "summary.json check failed");
 }
 
 /// The stages' VTK collections open in VTK's own reader (`/usr/bin/python3` with python3-vtk9):
@@ -177,16 +168,26 @@ check('3_sph_jet.pvd', {n_stage3}, particles)
 print('READBACK OK')
 "#
     );
+    run_python(
+        &script,
+        "READBACK OK",
+        "VTK read-back of the pipeline output failed (python3-vtk9 installed?)",
+    );
+}
+
+/// Runs a Python script with `/usr/bin/python3` (Debian's, which has python3-vtk9) and asserts that
+/// it succeeded and printed `ok_marker`.
+fn run_python(script: &str, ok_marker: &str, what: &str) {
     let out = std::process::Command::new("/usr/bin/python3")
-        .args(["-c", &script])
+        .args(["-c", script])
         .output()
         .expect("run /usr/bin/python3 (install python3 and python3-vtk9)");
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     println!("{stdout}{stderr}");
     assert!(
-        out.status.success() && stdout.contains("READBACK OK"),
-        "VTK read-back of the pipeline output failed (python3-vtk9 installed?):\n{stdout}\n{stderr}"
+        out.status.success() && stdout.contains(ok_marker),
+        "{what}:\n{stdout}\n{stderr}"
     );
 }
 

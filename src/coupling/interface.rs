@@ -286,6 +286,14 @@ mod tests {
         (pos, vel, area, mass, mat, p)
     }
 
+    /// Runs the extraction with `n` nodes and returns (r, z, u, state).
+    #[allow(clippy::type_complexity)]
+    fn extract(set: &MeridianParticles<'_>, n: usize) -> (Vec<f64>, Vec<f64>, Vec<[f64; 2]>, SphToBemState) {
+        let (mut r, mut z, mut u) = (vec![0.0; n], vec![0.0; n], vec![[0.0; 2]; n]);
+        let st = extract_interface(&CubicSpline, set, &mut r, &mut z, &mut u).unwrap();
+        (r, z, u, st)
+    }
+
     #[test]
     fn sphere_interface_volume_pressure_and_velocity() {
         let (a, zc, dx, u) = (0.02, -0.3, 0.0005, 40.0);
@@ -302,8 +310,7 @@ mod tests {
             gas_material: 0,
         };
         let n = 33;
-        let (mut r, mut z, mut uu) = (vec![0.0; n], vec![0.0; n], vec![[0.0; 2]; n]);
-        let st = extract_interface(&CubicSpline, &set, &mut r, &mut z, &mut uu).unwrap();
+        let (r, z, _, st) = extract(&set, n);
         let v_exact = 4.0 / 3.0 * PI * a * a * a;
         std::println!(
             "sphere a = {a} m: V0 = {:.4e} (exact {v_exact:.4e}, particles {:.4e}), P0 = {:.4e}, centre {:.5}, mean u_n = {:.3} (exact {u})",
@@ -366,8 +373,7 @@ mod tests {
             gas_material: 0,
         };
         let n = 33;
-        let (mut r, mut z, mut uu) = (vec![0.0; n], vec![0.0; n], vec![[0.0; 2]; n]);
-        let st = extract_interface(&CubicSpline, &set, &mut r, &mut z, &mut uu).unwrap();
+        let (r, z, _, st) = extract(&set, n);
         let v_exact = 4.0 / 3.0 * PI * a * a * a;
         let mut worst = 0.0f64;
         for k in 0..n {
@@ -379,9 +385,14 @@ mod tests {
             st.v0,
             worst
         );
-        // The products fill their lattice out to a − dg/2 … a: the interface within one coarse spacing.
+        // The products fill their lattice out to a − dg/2 … a: every node within one coarse spacing of
+        // the boundary, and on average within half of one, i.e. |ΔV/V| ≤ 3 (dg/2)/a.
         assert!(worst < dg, "{worst}");
-        assert!((st.v0 / v_exact - 1.0).abs() < 0.1);
+        assert!(
+            (st.v0 / v_exact - 1.0).abs() < 1.5 * dg / a,
+            "{}",
+            st.v0 / v_exact - 1.0
+        );
     }
 
     #[test]
