@@ -6,7 +6,7 @@
 //! times, and writes `output/sphere1d/summary.json`.
 //!
 //! Run: `cargo run --release --example sphere1d [-- --per-rc 25,50,100,200] [--limiter vanleer|minmod|first]
-//! [--burn-k K] [--cfl C] [--variants]` (`--variants` adds, at the finest resolution but one, runs with the
+//! [--burn-k K] [--cfl C] [--water mg|mg-s1=X|tait|tait-n=X] [--variants]` (`--variants` adds, at the finest resolution but one, runs with the
 //! other limiter, burn widths k = 1 and 4, CFL 0.2 and no p* floor).
 //!
 //! **Measured** (van Leer, burn width 2 Δr, CFL 0.4; peaks [MPa] at 10, 15, 20, 30 R_c; Cole 108.04,
@@ -26,11 +26,33 @@
 //! 64.4, 44.4, 26.7 MPa, the same limit within 0.2 %); burn widths 1 or 4 Δr, CFL 0.2 and
 //! dropping the p* ≥ 0 floor change them by < 0.1 %. Total energy is conserved to ~1e-14.
 //! The free outer surface at 40 R_c is not reached by the shock before the stop time 31 R_c/1480 m/s.
+//!
+//! **Decay time** θ (peak to peak/e) at 50 per R_c: 0.0731, 0.0876, 0.0986, 0.1142 ms at 10, 15,
+//! 20, 30 R_c, against Cole's θ law 0.0803, 0.0878, 0.0936, 0.1023 ms (−9.0, −0.3, +5.3, +11.6 %):
+//! the pulse length is right, only the peak decays too fast.
+//!
+//! **Water model** (`--water`, 50 per R_c, van Leer; the 50-cell peaks are ≈ 4–5 % below the
+//! converged ones). The weak-shock nonlinearity β = 1 + B/2A sets how fast a shock eats into its
+//! pulse. The prescribed Steinberg set has the Us–up slope S1 = 2.56 at small up, i.e. β ≈ 2 S1 ≈ 5.1
+//! (Us ≈ c0 + β up/2), against β ≈ 3.5 for real water (B/A ≈ 5, slope ≈ 1.75–2):
+//!
+//! | water | 10 R_c | 15 R_c | 20 R_c | 30 R_c | exponent 10–30 R_c |
+//! |---|---|---|---|---|---|
+//! | Steinberg Mie–Grüneisen (`mg`, default) | −2.3 % | −9.9 % | −14.2 % | −18.7 % | 1.297 |
+//! | `mg-s1=2.56` (S2 = S3 = 0) | −4.4 % | −11.4 % | −15.4 % | −19.5 % | 1.287 |
+//! | `mg-s1=2.0` | +0.3 % | −6.1 % | −9.8 % | −13.7 % | 1.267 |
+//! | `mg-s1=1.75` (β ≈ 3.5) | +3.2 % | −3.0 % | −6.6 % | −10.4 % | 1.258 |
+//! | Tait δ = 7 (`tait`, β = 4) | −2.2 % | −8.5 % | −12.1 % | −15.8 % | 1.267 |
+//! | Tait δ = 6 (`tait-n=6`, β = 3.5) | +0.4 % | −5.7 % | −9.1 % | −12.7 % | 1.257 |
+//!
+//! A water with real water's weak-shock nonlinearity moves the 30 R_c peak ≈ 8 points closer to
+//! Cole, but every model decays with exponent ≈ 1.26–1.30 between 10 and 30 R_c, not 1.13.
 
 use std::fmt::Write as _;
 use std::time::Instant;
 use undex::driver::sphere1d::{run_charge_in_water, ChargeInWater, ChargeRun, Limiter};
-use undex::similitude::shock_peak_pressure;
+use undex::eos::{Material, MieGruneisen, MieGruneisenParams, Tait, TaitParams};
+use undex::similitude::{shock_decay_time, shock_peak_pressure};
 
 fn arg<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
     args.iter()
@@ -57,8 +79,43 @@ struct Record {
     wall: f64,
 }
 
-fn run(per_rc: usize, limiter: Limiter, burn_k: f64, cfl: f64, floor: bool) -> Record {
+/// The water model named by `--water`: `mg` (Steinberg Mie–Grüneisen, physics.md §2, the default),
+/// `mg-s1=X` (the same with the Us–up slope S1 = X, S2 = S3 = 0), `tait` (δ = 7, B0 = ρ0 c0²/7) or
+/// `tait-n=X` (δ = X, B0 = ρ0 c0²/X), the Tait forms carrying the ambient pressure as background.
+fn water_model(spec: &str, p_amb: f64) -> Material {
+    let c0 = 1480.0;
+    if spec == "mg" {
+        return Material::MieGruneisen(MieGruneisen::water());
+    }
+    if let Some(v) = spec.strip_prefix("mg-s1=") {
+        let s1: f64 = v.parse().expect("--water mg-s1=X");
+        let p = MieGruneisenParams {
+            s1,
+            s2: 0.0,
+            s3: 0.0,
+            ..MieGruneisenParams::WATER
+        };
+        return Material::MieGruneisen(MieGruneisen::new(p).expect("Mie-Grueneisen parameters"));
+    }
+    let n: f64 = match spec {
+        "tait" => 7.0,
+        _ => spec
+            .strip_prefix("tait-n=")
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("unknown --water {spec}: mg, mg-s1=X, tait, tait-n=X")),
+    };
+    let p = TaitParams {
+        rho0: 1000.0,
+        b0: 1000.0 * c0 * c0 / n,
+        gamma: n,
+        p_background: p_amb,
+    };
+    Material::Tait(Tait::new(p).expect("Tait parameters"))
+}
+
+fn run(per_rc: usize, limiter: Limiter, burn_k: f64, cfl: f64, floor: bool, water: Material) -> Record {
     let prob = ChargeInWater {
+        water,
         cells_per_rc: per_rc,
         limiter,
         burn_width_cells: burn_k,
@@ -112,7 +169,10 @@ fn main() {
     let w = ChargeInWater::default().charge_kg;
     let ks = ChargeInWater::default().gauges_over_rc;
 
-    let mut recs: Vec<Record> = per.iter().map(|&n| run(n, limiter, burn_k, cfl, true)).collect();
+    let water_spec = arg(&args, "--water").unwrap_or("mg");
+    let water = water_model(water_spec, ChargeInWater::default().p_amb);
+    println!("water model: {water_spec}");
+    let mut recs: Vec<Record> = per.iter().map(|&n| run(n, limiter, burn_k, cfl, true, water)).collect();
     if args.iter().any(|a| a == "--variants") && !per.is_empty() {
         let n = if per.len() >= 2 { per[per.len() - 2] } else { per[0] };
         let other = if limiter == Limiter::Minmod {
@@ -120,11 +180,11 @@ fn main() {
         } else {
             Limiter::Minmod
         };
-        recs.push(run(n, other, burn_k, cfl, true));
-        recs.push(run(n, limiter, 1.0, cfl, true));
-        recs.push(run(n, limiter, 4.0, cfl, true));
-        recs.push(run(n, limiter, burn_k, 0.2, true));
-        recs.push(run(n, limiter, burn_k, cfl, false));
+        recs.push(run(n, other, burn_k, cfl, true, water));
+        recs.push(run(n, limiter, 1.0, cfl, true, water));
+        recs.push(run(n, limiter, 4.0, cfl, true, water));
+        recs.push(run(n, limiter, burn_k, 0.2, true, water));
+        recs.push(run(n, limiter, burn_k, cfl, false, water));
     }
 
     let rc = recs[0].run.rc;
@@ -212,10 +272,17 @@ fn main() {
             extrap = Some(v);
         }
     }
-    println!("arrival (time of peak) [ms] at the finest resolution:");
+    println!("arrival (time of peak) and decay time θ (peak/e) at the finest resolution, θ beside Cole's law:");
     let fin = &recs[per.len() - 1];
     for (k, g) in ks.iter().zip(&fin.run.gauges) {
-        println!("  {k:4.0} Rc: {:.4} ms", g.t_peak * 1e3);
+        let th_cole = shock_decay_time(w, k * rc).unwrap();
+        println!(
+            "  {k:4.0} Rc: peak at {:.4} ms, θ = {:.4} ms (Cole {:.4} ms, {:+.1} %)",
+            g.t_peak * 1e3,
+            g.theta * 1e3,
+            th_cole * 1e3,
+            100.0 * (g.theta / th_cole - 1.0)
+        );
     }
 
     let mut js = String::from("{\n  \"problem\": \"1 kg TNT sphere (JWL) in Mie-Grueneisen water, 1-D spherical Lagrangian Godunov (undex::driver::sphere1d)\",\n");

@@ -345,3 +345,28 @@ fn planar_tnt_slab_detonation_front_and_cj_pressure() {
     assert!((x[jf] / (d * t) - 1.0).abs() < 0.02);
     assert!((pmax / 21e9 - 1.0).abs() < 0.10);
 }
+
+/// The pulse's decay time θ (peak to peak/e) against Cole's empirical law θ = 0.0925 ms W^{1/3}
+/// (W^{1/3}/R)^{−0.22} (physics.md §3), 1 kg TNT, 25 cells per R_c. Measured: −8.6, +1.3, +7.2,
+/// +13.8 % at 10, 15, 20, 30 R_c (at 50 per R_c: −9.0, −0.3, +5.3, +11.6 %). Bound: 20 % (the
+/// computed pulse is not exactly exponential, and the law is an empirical fit). The peak pressure,
+/// by contrast, decays faster than Cole's law (exponent 1.30 vs 1.13, see examples/sphere1d.rs).
+#[test]
+fn decay_time_follows_coles_law() {
+    let prob = ChargeInWater {
+        cells_per_rc: 25,
+        ..ChargeInWater::default()
+    };
+    let run = run_charge_in_water(&prob).unwrap();
+    for (k, g) in prob.gauges_over_rc.iter().zip(&run.gauges) {
+        let cole = undex::similitude::shock_decay_time(prob.charge_kg, k * run.rc).unwrap();
+        let rel = g.theta / cole - 1.0;
+        println!(
+            "{k:4.0} R_c: θ = {:.4} ms, Cole {:.4} ms ({:+.1} %)",
+            g.theta * 1e3,
+            cole * 1e3,
+            100.0 * rel
+        );
+        assert!(g.theta.is_finite() && rel.abs() < 0.2, "θ {} vs Cole {cole}", g.theta);
+    }
+}

@@ -144,6 +144,14 @@ pub struct Gauge {
     pub peak: f64,
     /// Time of that peak [s].
     pub t_peak: f64,
+    /// Decay time θ [s]: from the peak to the first later time the pressure is at or below
+    /// `peak`/e (linear between steps), the pulse's exponential decay constant in Cole's sense
+    /// (physics.md §3); NaN until the pressure has fallen that far after the current peak.
+    pub theta: f64,
+    /// Pressure at the previous record [Pa] (for the interpolation of θ).
+    p_last: f64,
+    /// Time of the previous record [s].
+    t_last: f64,
 }
 
 /// The 1-D Lagrangian Godunov solver (module docs).
@@ -366,6 +374,9 @@ impl Sphere1d {
                 r: x,
                 peak: f64::NEG_INFINITY,
                 t_peak: self.t,
+                theta: f64::NAN,
+                p_last: f64::NEG_INFINITY,
+                t_last: self.t,
             })
             .collect();
         self.record_gauges();
@@ -685,10 +696,25 @@ impl Sphere1d {
     fn record_gauges(&mut self) {
         for k in 0..self.gauges.len() {
             let pv = self.pressure_at(self.gauges[k].r);
-            if pv > self.gauges[k].peak {
-                self.gauges[k].peak = pv;
-                self.gauges[k].t_peak = self.t;
+            let g = &mut self.gauges[k];
+            if pv > g.peak {
+                g.peak = pv;
+                g.t_peak = self.t;
+                g.theta = f64::NAN;
+            } else if g.theta.is_nan() && g.peak > 0.0 {
+                let target = g.peak * (-1.0f64).exp();
+                if pv <= target {
+                    // Linear between the previous record (above the target) and this one.
+                    let s = if g.p_last > pv {
+                        (g.p_last - target) / (g.p_last - pv)
+                    } else {
+                        1.0
+                    };
+                    g.theta = g.t_last + s * (self.t - g.t_last) - g.t_peak;
+                }
             }
+            g.p_last = pv;
+            g.t_last = self.t;
         }
     }
 }
@@ -702,9 +728,11 @@ fn volume_fn(s: Symmetry) -> fn(f64, f64) -> f64 {
 
 /// The shock-similitude problem of `examples/shock_similitude.rs` in exact spherical symmetry: a TNT
 /// sphere (JWL `Jwl::tnt()`, ρ0 = 1630 kg/m³, e0 = E0/ρ0) lit at its centre at t = 0 and burnt at
-/// D = 6930 m/s, in Steinberg Mie–Grüneisen water (`MieGruneisen::water()`, ρ = 1000 kg/m³) at the
-/// ambient pressure through the energy offset e = p_amb/(γ0 ρ0) (physics.md §2), out to a free
-/// surface at p_amb.
+/// D = 6930 m/s, by default in Steinberg Mie–Grüneisen water (`MieGruneisen::water()`, ρ = 1000
+/// kg/m³) at the ambient pressure through the energy offset e = p_amb/(γ0 ρ0) (physics.md §2), out to
+/// a free surface at p_amb. Another water model can be set through [`ChargeInWater::water`] (its
+/// initial energy is the EoS inverse at (`water_rho`, `p_amb`); a barotropic model such as Tait must
+/// carry the ambient pressure itself, e.g. as its background pressure).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChargeInWater {
     /// Charge mass W [kg].
@@ -727,10 +755,14 @@ pub struct ChargeInWater {
     pub p_star_floor: f64,
     /// Gauge radii / charge radius [-].
     pub gauges_over_rc: Vec<f64>,
+    /// Water equation of state (default Steinberg Mie–Grüneisen, physics.md §2).
+    pub water: Material,
+    /// Initial water density [kg/m³].
+    pub water_rho: f64,
 }
 
 impl Default for ChargeInWater {
-    /// 1 kg, 100 cells per R_c, water out to 40 R_c, 31 R_c/1480 m/s, 101325 Pa, burn width 2 Δr,
+    /// 1 kg, 100 cells per R_c, Steinberg Mie–Grüneisen water (ρ = 1000 kg/m³) out to 40 R_c, 31 R_c/1480 m/s, 101325 Pa, burn width 2 Δr,
     /// van Leer, CFL 0.4, p* ≥ 0, gauges at 10, 15, 20, 30 R_c.
     fn default() -> Self {
         ChargeInWater {
@@ -744,6 +776,8 @@ impl Default for ChargeInWater {
             cfl: 0.4,
             p_star_floor: 0.0,
             gauges_over_rc: vec![10.0, 15.0, 20.0, 30.0],
+            water: Material::MieGruneisen(MieGruneisen::water()),
+            water_rho: 1000.0,
         }
     }
 }
@@ -783,16 +817,17 @@ impl ChargeInWater {
             });
         }
         let jwl = Jwl::tnt();
-        let water = MieGruneisen::water();
+        crate::error::positive(self.water_rho, "water density")?;
+        let water = self.water;
         let rc = self.rc();
         let dr = rc / self.cells_per_rc as f64;
         let n = (self.r_out_over_rc * self.cells_per_rc as f64).round() as usize;
         let nodes: Vec<f64> = (0..=n).map(|i| i as f64 * dr).collect();
-        let e_w = self.p_amb / (water.params().gamma0 * water.params().rho0);
+        let e_w = water.energy_from_density_pressure(self.water_rho, self.p_amb)?;
         let nc = self.cells_per_rc;
         let mat: Vec<usize> = (0..n).map(|j| if j < nc { 0 } else { 1 }).collect();
         let rho: Vec<f64> = (0..n)
-            .map(|j| if j < nc { jwl.params().rho0 } else { water.params().rho0 })
+            .map(|j| if j < nc { jwl.params().rho0 } else { self.water_rho })
             .collect();
         let e: Vec<f64> = (0..n).map(|j| if j < nc { jwl.params().e0 } else { e_w }).collect();
         let u = vec![0.0; n];
@@ -802,15 +837,7 @@ impl ChargeInWater {
             p_star_floor: self.p_star_floor,
             ..Config::new(Symmetry::Spherical, Outer::Free { p: self.p_amb })
         };
-        let mut s = Sphere1d::new(
-            cfg,
-            vec![Material::Jwl(jwl), Material::MieGruneisen(water)],
-            nodes,
-            mat,
-            &rho,
-            &u,
-            &e,
-        )?;
+        let mut s = Sphere1d::new(cfg, vec![Material::Jwl(jwl), water], nodes, mat, &rho, &u, &e)?;
         let d = jwl.params().d_cj;
         let tl: Vec<f64> = (0..n)
             .map(|j| {
