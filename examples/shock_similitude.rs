@@ -42,6 +42,7 @@
 use std::time::Instant;
 use undex::driver::sphere1d::{run_charge_in_water, ChargeInWater};
 use undex::driver::spherical_charge::SphericalCharge;
+use undex::similitude::{shock_decay_time, Pulse};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -113,6 +114,16 @@ fn main() {
     })
     .unwrap_or_else(|e| panic!("1-D reference: {e}"));
     let wall_ref = t_ref.elapsed().as_secs_f64();
+    // Decay time θ (peak to peak/e) of each SPH gauge's history.
+    let theta: Vec<f64> = (0..ks.len())
+        .map(|k| {
+            let mut pulse = Pulse::default();
+            for (t, p) in &sys.gauge_history {
+                pulse.push(*t, p[k]);
+            }
+            pulse.theta
+        })
+        .collect();
     let mut r_over = Vec::new();
     let mut p_sph = Vec::new();
     let mut p_cole = Vec::new();
@@ -137,6 +148,25 @@ fn main() {
         p_cole.push(cole);
         p_ref.push(refp);
     }
+    println!(
+        "{:>8} {:>10} {:>12} {:>14}   decay time θ (peak to peak/e)",
+        "R/Rc", "SPH [ms]", "Cole [ms]", "1-D ref [ms]"
+    );
+    let mut th_cole = Vec::new();
+    let mut th_ref = Vec::new();
+    for ((k, th), g) in ks.iter().zip(&theta).zip(&reference.gauges) {
+        let c = shock_decay_time(w_charge, k * rc).unwrap();
+        println!(
+            "{k:8.0} {:10.4} {:12.4} {:14.4}   SPH/Cole {:+.1} %",
+            th * 1e3,
+            c * 1e3,
+            g.theta * 1e3,
+            100.0 * (th / c - 1.0)
+        );
+        th_cole.push(c * 1e3);
+        th_ref.push(g.theta * 1e3);
+    }
+    let theta_ms: Vec<f64> = theta.iter().map(|t| t * 1e3).collect();
     let e_end = sys.totals().energy;
     println!(
         "{steps} steps, wall time {wall:.1} s (1-D reference {wall_ref:.1} s); total energy {:.4e} J -> {:.4e} J ({:+.2} %)",
@@ -146,11 +176,14 @@ fn main() {
     );
     let arr = |v: &[f64]| v.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>().join(", ");
     let js = format!(
-        "{{\n  \"r_over_rc\": [{}],\n  \"p_peak_mpa\": [{}],\n  \"p_cole_mpa\": [{}],\n  \"p_reference_1d_mpa\": [{}],\n  \"wall_time_s\": {wall:.3},\n  \"particles_per_rc\": {},\n  \"visc_reconstruct\": {},\n  \"charge_kg\": {w_charge:.6},\n  \"particles\": {},\n  \"steps\": {steps}\n}}\n",
+        "{{\n  \"r_over_rc\": [{}],\n  \"p_peak_mpa\": [{}],\n  \"p_cole_mpa\": [{}],\n  \"p_reference_1d_mpa\": [{}],\n  \"theta_ms\": [{}],\n  \"theta_cole_ms\": [{}],\n  \"theta_reference_1d_ms\": [{}],\n  \"wall_time_s\": {wall:.3},\n  \"particles_per_rc\": {},\n  \"visc_reconstruct\": {},\n  \"charge_kg\": {w_charge:.6},\n  \"particles\": {},\n  \"steps\": {steps}\n}}\n",
         arr(&r_over),
         arr(&p_sph),
         arr(&p_cole),
         arr(&p_ref),
+        arr(&theta_ms),
+        arr(&th_cole),
+        arr(&th_ref),
         problem.per_rc,
         problem.visc_reconstruct,
         sys.len()

@@ -26,6 +26,59 @@ pub fn shock_decay_time(w_tnt: f64, r: f64) -> Result<f64> {
     Ok(0.0925e-3 * w3 * powf(w3 / r, -0.22))
 }
 
+/// The peak and decay time of a pressure pulse recorded sample by sample (a gauge's history), for
+/// comparison with [`shock_peak_pressure`] and [`shock_decay_time`]: the highest pressure, its time,
+/// and θ, the time from the peak to the first later sample at or below peak/e (linear between
+/// samples), Cole's exponential decay constant of the shock wave. No storage: [`Pulse::push`] one
+/// sample at a time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pulse {
+    /// Highest pressure so far [Pa] (−∞ before the first sample).
+    pub peak: f64,
+    /// Time of `peak` [s].
+    pub t_peak: f64,
+    /// Decay time [s] after the current peak; NaN until the pressure has fallen to peak/e.
+    pub theta: f64,
+    p_last: f64,
+    t_last: f64,
+}
+
+impl Default for Pulse {
+    fn default() -> Self {
+        Pulse {
+            peak: f64::NEG_INFINITY,
+            t_peak: f64::NAN,
+            theta: f64::NAN,
+            p_last: f64::NEG_INFINITY,
+            t_last: f64::NAN,
+        }
+    }
+}
+
+impl Pulse {
+    /// Adds the sample (time `t` [s], pressure `p` [Pa]); samples come in increasing time.
+    pub fn push(&mut self, t: f64, p: f64) {
+        if p > self.peak {
+            self.peak = p;
+            self.t_peak = t;
+            self.theta = f64::NAN;
+        } else if self.theta.is_nan() && self.peak > 0.0 {
+            let target = self.peak * crate::math::exp(-1.0);
+            if p <= target {
+                // The previous sample is above the target (else θ would be set already).
+                let s = if self.p_last > p {
+                    (self.p_last - target) / (self.p_last - p)
+                } else {
+                    1.0
+                };
+                self.theta = self.t_last + s * (t - self.t_last) - self.t_peak;
+            }
+        }
+        self.p_last = p;
+        self.t_last = t;
+    }
+}
+
 /// First bubble period [s]: T = 2.11 s · W^{1/3}/(H + 10.3)^{5/6} (free field, H in m of water).
 pub fn bubble_period(w_tnt: f64, depth: f64) -> Result<f64> {
     positive(w_tnt, "charge mass")?;
@@ -43,6 +96,41 @@ pub fn bubble_max_radius(w_tnt: f64, depth: f64) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pulse_recovers_peak_and_decay_time_of_a_sampled_exponential() {
+        // p = 0 before t0 = 1 ms, a linear rise over 5 µs to 10 MPa, then 10 MPa e^{−(t−t1)/θ} with
+        // θ = 80 µs, sampled every 0.7 µs: peak, its time and θ to within the sampling error
+        // (θ from linear interpolation of an exponential: relative error ≲ (Δt/θ)²).
+        let (t0, t1, th, pk, dt) = (1e-3, 1.005e-3, 80e-6, 10e6, 0.7e-6);
+        let mut pulse = Pulse::default();
+        assert!(pulse.theta.is_nan());
+        let mut t = 0.0;
+        while t < 2e-3 {
+            let p = if t < t0 {
+                0.0
+            } else if t < t1 {
+                pk * (t - t0) / (t1 - t0)
+            } else {
+                pk * crate::math::exp(-(t - t1) / th)
+            };
+            pulse.push(t, p);
+            t += dt;
+        }
+        std::println!(
+            "peak {:.6e} at {:.6e} s, θ = {:.6e} s",
+            pulse.peak,
+            pulse.t_peak,
+            pulse.theta
+        );
+        assert!((pulse.peak / pk - 1.0).abs() < dt / th);
+        assert!((pulse.t_peak - t1).abs() <= dt);
+        // θ is measured from the sampled peak, at most one step after t1.
+        assert!((pulse.theta - th).abs() < 1.01 * dt, "θ {}", pulse.theta);
+        // A later, higher pulse restarts the measurement.
+        pulse.push(2.1e-3, 2.0 * pk);
+        assert!(pulse.theta.is_nan() && pulse.peak == 2.0 * pk);
+    }
 
     #[test]
     fn seed_charge_numbers_of_physics_md() {

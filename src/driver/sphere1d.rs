@@ -50,6 +50,7 @@
 
 use crate::eos::{Eos, Jwl, Material, MieGruneisen};
 use crate::error::{Error, Result};
+use crate::similitude::Pulse;
 use crate::sph::burn::burn_fraction_jwl;
 use std::f64::consts::PI;
 use std::vec;
@@ -145,13 +146,9 @@ pub struct Gauge {
     /// Time of that peak [s].
     pub t_peak: f64,
     /// Decay time θ [s]: from the peak to the first later time the pressure is at or below
-    /// `peak`/e (linear between steps), the pulse's exponential decay constant in Cole's sense
-    /// (physics.md §3); NaN until the pressure has fallen that far after the current peak.
+    /// `peak`/e ([`crate::similitude::Pulse`]); NaN until the pressure has fallen that far.
     pub theta: f64,
-    /// Pressure at the previous record [Pa] (for the interpolation of θ).
-    p_last: f64,
-    /// Time of the previous record [s].
-    t_last: f64,
+    pulse: Pulse,
 }
 
 /// The 1-D Lagrangian Godunov solver (module docs).
@@ -375,8 +372,7 @@ impl Sphere1d {
                 peak: f64::NEG_INFINITY,
                 t_peak: self.t,
                 theta: f64::NAN,
-                p_last: f64::NEG_INFINITY,
-                t_last: self.t,
+                pulse: Pulse::default(),
             })
             .collect();
         self.record_gauges();
@@ -697,24 +693,8 @@ impl Sphere1d {
         for k in 0..self.gauges.len() {
             let pv = self.pressure_at(self.gauges[k].r);
             let g = &mut self.gauges[k];
-            if pv > g.peak {
-                g.peak = pv;
-                g.t_peak = self.t;
-                g.theta = f64::NAN;
-            } else if g.theta.is_nan() && g.peak > 0.0 {
-                let target = g.peak * (-1.0f64).exp();
-                if pv <= target {
-                    // Linear between the previous record (above the target) and this one.
-                    let s = if g.p_last > pv {
-                        (g.p_last - target) / (g.p_last - pv)
-                    } else {
-                        1.0
-                    };
-                    g.theta = g.t_last + s * (self.t - g.t_last) - g.t_peak;
-                }
-            }
-            g.p_last = pv;
-            g.t_last = self.t;
+            g.pulse.push(self.t, pv);
+            (g.peak, g.t_peak, g.theta) = (g.pulse.peak, g.pulse.t_peak, g.pulse.theta);
         }
     }
 }
