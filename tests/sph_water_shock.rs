@@ -182,3 +182,76 @@ fn steady_water_shocks_reach_the_hugoniot_with_a_bounded_gauge_overshoot() {
         assert!(pk_rec < 1.05 && pk_rec > 0.99, "reconstructed peak {pk_rec}");
     }
 }
+
+/// Water at u_p = 200 m/s striking a fixed four-layer dummy wall (1-D, `n` particles per 10 cm):
+/// returns (shocked plateau pressure / p_H, total energy change / initial kinetic energy). A fixed
+/// wall does no work, so total energy is conserved exactly in the continuum; the reflected state
+/// is at rest at the Hugoniot pressure of u_p.
+fn water_into_fixed_wall(n: usize) -> (f64, f64) {
+    use undex::sph::walls::WallPlane;
+    use undex::sph::WallDensity;
+    let water = MieGruneisen::water();
+    let up = 200.0;
+    let (us, p_h, _) = hugoniot(up);
+    let dx = 0.1 / n as f64;
+    let mut p = SphParams::new(Geometry::Cartesian, [-0.05, 0.0, 0.0], [0.2, 0.0, 0.0]);
+    p.alpha = 1.0;
+    p.beta = 10.0;
+    p.wall_density = WallDensity::MaterialInverse;
+    let mut sys = SphSystem::<1>::new(p, vec![Material::MieGruneisen(water)]);
+    for i in 0..n {
+        sys.add_fluid([(i as f64 + 0.5) * dx], [-up], 1000.0, 0.0, 1000.0 * dx, 1.3 * dx, 0);
+    }
+    let plane = WallPlane {
+        axis: 0,
+        side: 1.0,
+        position: 0.0,
+        lo: [0.0],
+        hi: [0.0],
+        dx,
+        layers: 4,
+    };
+    sys.add_wall_plane(&plane, 1000.0, 0.0, 1.3 * dx, 0).unwrap();
+    let e0 = sys.totals().energy;
+    // The reflected shock runs at Us − u_p against the stream: stop when it has crossed half the slab.
+    let t_end = 0.05 / (us - up);
+    sys.run_until(t_end, f64::INFINITY).unwrap();
+    sys.rebuild().unwrap();
+    sys.evaluate().unwrap();
+    let de = sys.totals().energy - e0;
+    let xs = (us - up) * t_end;
+    let (mut ps, mut k) = (0.0, 0);
+    for i in 0..sys.len() {
+        let x = sys.x[i][0];
+        if sys.kind[i] == 0 && x > 10.0 * dx && x < xs - 8.0 * dx {
+            ps += sys.p[i];
+            k += 1;
+        }
+    }
+    (ps / k as f64 / p_h, de / (0.5 * 1000.0 * 0.1 * up * up))
+}
+
+#[test]
+fn water_striking_a_fixed_dummy_wall_reflects_at_the_hugoniot_and_conserves_energy_as_dx_to_0() {
+    // Oracles: the Hugoniot (reflected state at rest at p_H(u_p)) and energy conservation (the wall
+    // does no work). The dummy-wall coupling is consistent but not conservative: the fluid's
+    // internal energy receives half of the pair work, as between two fluid particles, and the
+    // dummies keep no energy, so the impact start-up transient in the first rows loses a little
+    // energy. Measured: −3.20e-3 and −1.60e-3 of the initial kinetic energy at 200 and 400 per
+    // 10 cm (800: −0.80e-3), first order, i.e. a loss confined to a layer of fixed width in
+    // particles (≈ 0.64 dx of the stream's kinetic energy), and not growing once the fluid at the
+    // wall is at rest. Bounds: plateau within 2 % of p_H; |ΔE|/KE < 2.5e-3 at 400 and falling by
+    // a factor > 1.7 per halving of dx.
+    let (pa, ea) = water_into_fixed_wall(200);
+    let (pb, eb) = water_into_fixed_wall(400);
+    println!(
+        "water into a fixed wall at 200 m/s: plateau/p_H = {pa:.4}, {pb:.4}; energy change / KE = {ea:.3e}, {eb:.3e} \
+         (200, 400 per 10 cm)"
+    );
+    assert!((pb - 1.0).abs() < 0.02, "plateau {pb}");
+    assert!(eb.abs() < 2.5e-3, "energy {eb}");
+    assert!(
+        ea.abs() > 1.7 * eb.abs(),
+        "energy change does not fall with dx: {ea} -> {eb}"
+    );
+}
