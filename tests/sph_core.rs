@@ -236,6 +236,60 @@ fn symmetric_pair_update_equals_two_one_sided_and_pressure_repels() {
         }
         assert!(pw.abs() < 1e-10 * (pi.m * a.de).abs().max(1e-12), "power {pw}");
     }
+    // The same with the reconstructed viscosity (SphParams::visc_reconstruct) and random velocity
+    // gradients: the pair update must still be the two one-sided updates bit for bit, and conserve.
+    p.visc_reconstruct = true;
+    let mut grad = |rng: &mut Rng| {
+        let mut g = [[0.0; 3]; 3];
+        for row in g.iter_mut() {
+            for v in row.iter_mut() {
+                *v = 20.0 * (rng.next() - 0.5);
+            }
+        }
+        g
+    };
+    let mut reduced = 0;
+    for _ in 0..200 {
+        let xi = [rng.next() * 0.1, rng.next() * 0.1, rng.next() * 0.1];
+        let xj = [rng.next() * 0.1, rng.next() * 0.1, rng.next() * 0.1];
+        let pi = packed::<3>(&mut rng, xi, 0.06);
+        let pj = packed::<3>(&mut rng, xj, 0.05);
+        let (gi, gj) = (grad(&mut rng), grad(&mut rng));
+        let (mut a, mut b) = (Rate::default(), Rate::default());
+        pair_one_sided(&k, &p, &pi, &pj, &gi, &gj, &mut a);
+        pair_one_sided(&k, &p, &pj, &pi, &gj, &gi, &mut b);
+        let (mut c, mut d) = (Rate::default(), Rate::default());
+        pair_symmetric(&k, &p, &pi, &pj, &gi, &gj, &mut c, &mut d);
+        assert_eq!(a, c, "bit-identical i side (reconstructed)");
+        assert_eq!(b, d, "bit-identical j side (reconstructed)");
+        let mut pw = pi.m * a.de + pj.m * b.de;
+        for q in 0..3 {
+            pw += pi.m * pi.v[q] * a.dv[q] + pj.m * pj.v[q] * b.dv[q];
+        }
+        assert!(pw.abs() < 1e-10 * (pi.m * a.de).abs().max(1e-12), "power {pw}");
+        // The reconstruction only weakens the viscosity: heating ≥ 0, and ≤ the raw form's.
+        let mut raw = Rate::default();
+        let praw = SphParams {
+            visc_reconstruct: false,
+            ..p
+        };
+        pair_one_sided(&k, &praw, &pi, &pj, &gi, &gj, &mut raw);
+        assert!(
+            a.heat >= 0.0 && a.heat <= raw.heat * (1.0 + 1e-12),
+            "{} vs raw {}",
+            a.heat,
+            raw.heat
+        );
+        if a.heat < raw.heat * (1.0 - 1e-9) {
+            reduced += 1;
+        }
+    }
+    println!("reconstructed viscosity: {reduced} of 200 random pairs heated less than with the raw jump");
+    assert!(
+        reduced > 0,
+        "the random gradients never changed the viscosity: the test exercises nothing"
+    );
+    p.visc_reconstruct = false;
     // Sign: two particles at rest with positive pressure repel along their separation.
     let mut pi = packed::<2>(&mut rng, [0.0, 0.0], 0.05);
     let mut pj = packed::<2>(&mut rng, [0.04, 0.03], 0.05);
