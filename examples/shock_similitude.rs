@@ -1,7 +1,8 @@
 //! Shock similitude: a spherical TNT charge detonated at its centre in Mie–Grüneisen water, in the
 //! axisymmetric (r, z) mode. Prints the peak pressure at 10, 15, 20 and 30 charge radii beside Cole's
 //! law P_m = 52.4 MPa (W^{1/3}/R)^{1.13} (physics.md §3; W in kg, R in m) and writes
-//! `output/shock_similitude/summary.json`.
+//! `output/shock_similitude/summary.json` (with the decay times θ beside Cole's θ law) and the gauge
+//! histories to `output/shock_similitude/gauges.csv`.
 //!
 //! Run: `cargo run --release --example shock_similitude [-- --fine | --per-rc N] [--alpha A]
 //! [--beta B] [--raw]` (default 6 particles per charge radius, `--fine` 12; α = 1, β = 10).
@@ -40,6 +41,7 @@
 //! it is not used.
 
 use std::time::Instant;
+use undex::driver::output::csv::CsvWriter;
 use undex::driver::sphere1d::{run_charge_in_water, ChargeInWater};
 use undex::driver::spherical_charge::SphericalCharge;
 use undex::similitude::{shock_decay_time, Pulse};
@@ -189,6 +191,18 @@ fn main() {
         sys.len()
     );
     std::fs::create_dir_all("output/shock_similitude").unwrap();
+    // The gauge histories, for plotting the pulses against Cole's exponential.
+    let mut csv = CsvWriter::create(
+        "output/shock_similitude/gauges.csv",
+        &["t_ms", "p_10rc_mpa", "p_15rc_mpa", "p_20rc_mpa", "p_30rc_mpa"],
+    )
+    .unwrap();
+    for (t, p) in &sys.gauge_history {
+        let mut row = vec![t * 1e3];
+        row.extend(p.iter().map(|x| x / 1e6));
+        csv.row(&row).unwrap();
+    }
+    csv.flush().unwrap();
     std::fs::write("output/shock_similitude/summary.json", js).unwrap();
     println!("wrote output/shock_similitude/summary.json");
 }
