@@ -177,11 +177,26 @@ fn sod_nd<const D: usize>(nl: usize, width_cells: usize) -> (f64, f64) {
 
 #[test]
 fn sod_2d_between_free_slip_walls() {
-    // Bound: L1(ρ) < 0.05 at 100 particles per unit length (coarse), falling from 50.
-    let (a, ea) = sod_nd::<2>(50, 4);
-    let (b, eb) = sod_nd::<2>(100, 4);
-    println!("Sod 2-D (walls): L1(rho) = {a:.4} (dx = 1/50), {b:.4} (dx = 1/100); energy drift {ea:.2e}, {eb:.2e}");
-    assert!(b < 0.05 && b < a, "{a} {b}");
+    // Tube 0.16 wide at 50, 100, 200 particles per unit length (left side). Bounds: L1(ρ) < 0.05 at
+    // 100 and falling. Energy: the dummy walls are consistent but not conservative (the fluid's
+    // internal energy receives half of each fluid–wall pair's work, as between two fluid particles,
+    // and the dummies keep none; `tests/sph_water_shock.rs` measures the same defect at normal
+    // impact), so the drift is a wall-layer effect that must fall with dx at a fixed width.
+    // Measured: 9.52e-3, 5.86e-3, 2.00e-3 (and 1.88e-3 at 100 in a tube twice as wide), against
+    // 1e-3 for the wall-free 1-D run. Bound: a fall by more than 3 from 50 to 200.
+    let runs: Vec<(f64, f64)> = [(50, 4), (100, 8), (200, 16)]
+        .iter()
+        .map(|&(nl, wc)| sod_nd::<2>(nl, wc))
+        .collect();
+    for (nl, (a, ea)) in [50, 100, 200].iter().zip(&runs) {
+        println!("Sod 2-D (walls, tube 0.16 wide): dx = 1/{nl}: L1(rho) = {a:.4}, energy drift {ea:.2e}");
+    }
+    let (l1, de): (Vec<f64>, Vec<f64>) = runs.into_iter().unzip();
+    assert!(l1[1] < 0.05 && l1[2] < l1[1] && l1[1] < l1[0], "L1 {l1:?}");
+    assert!(
+        de[2] < de[1] && de[1] < de[0] && de[2] < de[0] / 3.0,
+        "energy drift {de:?}"
+    );
 }
 
 #[test]
