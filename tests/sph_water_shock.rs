@@ -64,25 +64,30 @@ fn symmetric_water_impact_reaches_the_hugoniot_pressure() {
     }
 }
 
-#[test]
-fn moving_dummy_wall_drives_a_hugoniot_shock() {
-    // A piston of four dummy layers moving at u_p = 200 m/s into water at rest (1-D): the shocked
-    // water between piston and shock moves with the piston at the Hugoniot pressure ρ0 Us u_p.
+/// A 10 cm water slab of `n` particles on x > 0 moving at `v_fluid` [m/s], against a four-layer
+/// dummy wall at x = 0 moving at `v_wall` [m/s] (1-D, α = 1, β = 10, wall density by the EoS
+/// inverse).
+fn slab_at_wall(n: usize, v_fluid: f64, v_wall: f64, slip: undex::sph::WallSlip) -> SphSystem<1> {
     use undex::sph::walls::WallPlane;
-    use undex::sph::{WallDensity, WallSlip};
+    use undex::sph::WallDensity;
     let water = MieGruneisen::water();
-    let up = 200.0;
-    let (us, p_h, _) = hugoniot(up);
-    let n = 400;
     let dx = 0.1 / n as f64;
     let mut p = SphParams::new(Geometry::Cartesian, [-0.05, 0.0, 0.0], [0.2, 0.0, 0.0]);
     p.alpha = 1.0;
     p.beta = 10.0;
     p.wall_density = WallDensity::MaterialInverse;
-    p.wall_slip = WallSlip::NoSlip;
+    p.wall_slip = slip;
     let mut sys = SphSystem::<1>::new(p, vec![Material::MieGruneisen(water)]);
     for i in 0..n {
-        sys.add_fluid([(i as f64 + 0.5) * dx], [0.0], 1000.0, 0.0, 1000.0 * dx, 1.3 * dx, 0);
+        sys.add_fluid(
+            [(i as f64 + 0.5) * dx],
+            [v_fluid],
+            1000.0,
+            0.0,
+            1000.0 * dx,
+            1.3 * dx,
+            0,
+        );
     }
     let plane = WallPlane {
         axis: 0,
@@ -95,8 +100,20 @@ fn moving_dummy_wall_drives_a_hugoniot_shock() {
     };
     let walls = sys.add_wall_plane(&plane, 1000.0, 0.0, 1.3 * dx, 0).unwrap();
     for w in walls {
-        sys.v[w] = [up];
+        sys.v[w] = [v_wall];
     }
+    sys
+}
+
+#[test]
+fn moving_dummy_wall_drives_a_hugoniot_shock() {
+    // A piston of four dummy layers moving at u_p = 200 m/s into water at rest (1-D): the shocked
+    // water between piston and shock moves with the piston at the Hugoniot pressure ρ0 Us u_p.
+    let up = 200.0;
+    let (us, p_h, _) = hugoniot(up);
+    let n = 400;
+    let dx = 0.1 / n as f64;
+    let mut sys = slab_at_wall(n, 0.0, up, undex::sph::WallSlip::NoSlip);
     let t_end = 0.05 / us;
     sys.run_until(t_end, f64::INFINITY).unwrap();
     sys.rebuild().unwrap();
@@ -188,30 +205,10 @@ fn steady_water_shocks_reach_the_hugoniot_with_a_bounded_gauge_overshoot() {
 /// wall does no work, so total energy is conserved exactly in the continuum; the reflected state
 /// is at rest at the Hugoniot pressure of u_p.
 fn water_into_fixed_wall(n: usize) -> (f64, f64) {
-    use undex::sph::walls::WallPlane;
-    use undex::sph::WallDensity;
-    let water = MieGruneisen::water();
     let up = 200.0;
     let (us, p_h, _) = hugoniot(up);
     let dx = 0.1 / n as f64;
-    let mut p = SphParams::new(Geometry::Cartesian, [-0.05, 0.0, 0.0], [0.2, 0.0, 0.0]);
-    p.alpha = 1.0;
-    p.beta = 10.0;
-    p.wall_density = WallDensity::MaterialInverse;
-    let mut sys = SphSystem::<1>::new(p, vec![Material::MieGruneisen(water)]);
-    for i in 0..n {
-        sys.add_fluid([(i as f64 + 0.5) * dx], [-up], 1000.0, 0.0, 1000.0 * dx, 1.3 * dx, 0);
-    }
-    let plane = WallPlane {
-        axis: 0,
-        side: 1.0,
-        position: 0.0,
-        lo: [0.0],
-        hi: [0.0],
-        dx,
-        layers: 4,
-    };
-    sys.add_wall_plane(&plane, 1000.0, 0.0, 1.3 * dx, 0).unwrap();
+    let mut sys = slab_at_wall(n, -up, 0.0, undex::sph::WallSlip::FreeSlip);
     let e0 = sys.totals().energy;
     // The reflected shock runs at Us − u_p against the stream: stop when it has crossed half the slab.
     let t_end = 0.05 / (us - up);
