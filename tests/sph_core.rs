@@ -239,7 +239,7 @@ fn symmetric_pair_update_equals_two_one_sided_and_pressure_repels() {
     // The same with the reconstructed viscosity (SphParams::visc_reconstruct) and random velocity
     // gradients: the pair update must still be the two one-sided updates bit for bit, and conserve.
     p.visc_reconstruct = true;
-    let mut grad = |rng: &mut Rng| {
+    let grad = |rng: &mut Rng| {
         let mut g = [[0.0; 3]; 3];
         for row in g.iter_mut() {
             for v in row.iter_mut() {
