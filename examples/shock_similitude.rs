@@ -4,8 +4,8 @@
 //! `output/shock_similitude/summary.json` (with the decay times θ beside Cole's θ law) and the gauge
 //! histories to `output/shock_similitude/gauges.csv`.
 //!
-//! Run: `cargo run --release --example shock_similitude [-- --fine | --per-rc N] [--alpha A]
-//! [--beta B] [--raw]` (default 6 particles per charge radius, `--fine` 12; α = 1, β = 10).
+//! Run: `cargo run --release --example shock_similitude [-- --coarse | --per-rc N] [--alpha A]
+//! [--beta B] [--raw]` (default 12 particles per charge radius, `--coarse` 6; α = 1, β = 10).
 //!
 //! Set-up: W = 1 kg TNT (JWL, ρ0 = 1630 kg/m³, e0 = E0/ρ0), programmed burn from the centre at
 //! D = 6930 m/s; water (Steinberg Mie–Grüneisen) at ambient pressure 101325 Pa through the energy
@@ -25,9 +25,9 @@
 //!
 //! | run | 10 R_c | 15 R_c | 20 R_c | 30 R_c | SPH/1-D reference − 1 | wall time |
 //! |---|---|---|---|---|---|---|
-//! | 6 per R_c (default) | −17.7 % | −23.5 % | −27.1 % | −31.4 % | −17.4, −16.7, −16.7, −17.5 % | 154 s |
-//! | 12 per R_c (`--fine`) | −3.7 % | −10.4 % | −14.7 % | −19.8 % | −3.4, −2.5, −2.6, −3.5 % | 1061 s |
-//! | 6 per R_c, `--raw` | −30 % | −38 % | −42 % | −48 % | −30, −33, −34, −37 % | |
+//! | 6 per R_c (`--coarse`) | −17.7 % | −23.5 % | −27.1 % | −31.4 % | −17.4, −16.7, −16.7, −17.5 % | 154 s |
+//! | 12 per R_c (default) | −3.7 % | −10.4 % | −14.7 % | −19.8 % | −3.4, −2.5, −2.6, −3.5 % | 1061 s |
+//! | 6 per R_c, `--coarse --raw` | −30 % | −38 % | −42 % | −48 % | −30, −33, −34, −37 % | |
 //! | 1-D reference, converged (`sphere1d`) | +2.0 % | −5.8 % | −10.1 % | −14.5 % | — | |
 //!
 //! **The target is not met**, and at 30 R_c it cannot be met by a solver that is right for these
@@ -53,9 +53,10 @@ fn main() {
             .position(|a| a == name)
             .map(|k| args.get(k + 1).and_then(|s| s.parse().ok()).expect("flag value"))
     };
-    let fine = args.iter().any(|a| a == "--fine");
+    // Default 12 particles per charge radius (≈ 15 min on 2 cores); `--coarse` 6 (≈ 2.5 min).
+    let coarse = args.iter().any(|a| a == "--coarse");
     let problem = SphericalCharge {
-        per_rc: flag("--per-rc").unwrap_or(if fine { 12.0 } else { 6.0 }),
+        per_rc: flag("--per-rc").unwrap_or(if coarse { 6.0 } else { 12.0 }),
         alpha: flag("--alpha").unwrap_or(1.0),
         beta: flag("--beta").unwrap_or(10.0),
         // The viscosity acts on the reconstructed pair velocity jumps (SphParams::visc_reconstruct);

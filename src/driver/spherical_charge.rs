@@ -37,11 +37,11 @@ pub struct SphericalCharge {
 }
 
 impl Default for SphericalCharge {
-    /// 1 kg, 6 per R_c, water to 34 R_c, 101325 Pa, α = 1, β = 10, reconstructed viscosity.
+    /// 1 kg, 12 per R_c (the example's default), water to 34 R_c, 101325 Pa, α = 1, β = 10, reconstructed viscosity.
     fn default() -> Self {
         SphericalCharge {
             charge_kg: 1.0,
-            per_rc: 6.0,
+            per_rc: 12.0,
             r_out_over_rc: 34.0,
             p_amb: 101_325.0,
             alpha: 1.0,
