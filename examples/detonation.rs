@@ -7,8 +7,11 @@
 use undex::driver::cases::{CaseConfig, Resolution};
 use undex::driver::handoff::sph_to_bem;
 use undex::driver::output::CaseDir;
-use undex::driver::sph_stage::{run_detonation, PRODUCTS};
+use undex::driver::sph_par::SphSystem;
+use undex::driver::sph_stage::{run_detonation, PRODUCTS, WATER};
+use undex::eos::{Eos, MieGruneisen};
 use undex::similitude::{shock_peak_pressure, PETN_TNT_EQUIVALENCE};
+use undex::sph::FLUID;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -71,6 +74,62 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         s.p0 * s.v0 / 0.25,
         det.steps,
         det.wall_time
+    );
+    water_energy_budget(
+        &det.sys,
+        (3.0 * s.v0 / (4.0 * std::f64::consts::PI)).cbrt(),
+        case.ambient.p_inf(),
+    )?;
+    Ok(())
+}
+
+/// The water's energy at the hand-off, split into kinetic, reversible compression (the internal
+/// energy on the isentrope through the ambient state at the particle's density) and heat (the rest,
+/// m (e − e_s(ρ)): what shocks and viscosity left behind), the heat also within 2 R_eq of the charge
+/// centre (the water next to the products) and beyond.
+fn water_energy_budget(sys: &SphSystem<2>, r_eq: f64, p_inf: f64) -> Result<(), Box<dyn std::error::Error>> {
+    let water = MieGruneisen::water();
+    let rho0 = water.params().rho0;
+    let e_amb = water.energy_from_density_pressure(rho0, p_inf)?;
+    // Isentrope e_s(ρ): de/dρ = p(ρ, e)/ρ², RK4 from (ρ0, e_amb) in 200 steps.
+    let isentrope = |rho: f64| -> Result<f64, undex::error::Error> {
+        let n = 200;
+        let dr = (rho - rho0) / n as f64;
+        let (mut r, mut e) = (rho0, e_amb);
+        let f = |r: f64, e: f64| water.pressure_from_density_energy(r, e).map(|p| p / (r * r));
+        for _ in 0..n {
+            let k1 = f(r, e)?;
+            let k2 = f(r + 0.5 * dr, e + 0.5 * dr * k1)?;
+            let k3 = f(r + 0.5 * dr, e + 0.5 * dr * k2)?;
+            let k4 = f(r + dr, e + dr * k3)?;
+            e += dr / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            r += dr;
+        }
+        Ok(e)
+    };
+    let (mut kin, mut comp, mut heat, mut heat_near, mut m_near) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..sys.len() {
+        if sys.kind[i] != FLUID || sys.mat[i] != WATER {
+            continue;
+        }
+        let m = sys.m[i];
+        let v2 = sys.v[i][0] * sys.v[i][0] + sys.v[i][1] * sys.v[i][1];
+        kin += 0.5 * m * v2;
+        let es = isentrope(sys.rho[i])?;
+        comp += m * (es - e_amb);
+        let q = m * (sys.e[i] - es);
+        heat += q;
+        let d = (sys.x[i][0] * sys.x[i][0] + sys.x[i][1] * sys.x[i][1]).sqrt();
+        if d < 2.0 * r_eq {
+            heat_near += q;
+            m_near += m;
+        }
+    }
+    println!(
+        "water at the hand-off: kinetic {kin:.0} J, isentropic compression {comp:.0} J, heat m(e - e_s(rho)) {heat:.0} J \
+         ({heat_near:.0} J within 2 R_eq = {:.1} mm of the centre, {:.2} g of water there)",
+        2e3 * r_eq,
+        m_near * 1e3
     );
     Ok(())
 }

@@ -13,6 +13,13 @@
 //! bubble is star-shaped about its centroid (true from the column charge's near-spherical products at
 //! hand-off, seed Fig. 4). Each ray is sampled out beyond the farthest products particle; the
 //! outermost crossing c = ½ is bracketed on that scan and found by bisection.
+//!
+//! The water velocity at a node (the BEM's initial normal velocity) is the Shepard average of the
+//! water particles within the colour kernel, each carried to the node along the monopole afterflow
+//! u ∝ 1/d² of the bubble (d the distance from the products' centroid): the BEM's potential flow
+//! near a nearly spherical bubble. The plain average of the water within 2 h_c of the interface, whose
+//! speed falls as 1/d², read the seed charge's interface speed 33 % low (55.8 m/s against 83.1 m/s
+//! near the wall), and the bubble started with 1.96 kJ of afterflow kinetic energy instead of ≈ 4.3 kJ.
 
 use super::meridian;
 use crate::error::{Error, Result};
@@ -68,12 +75,25 @@ impl MeridianParticles<'_> {
     }
 
     /// Colour c and water-side Shepard velocity at meridian point x (mirror images included).
-    fn sample<K: Kernel>(&self, k: &K, x: [f64; 2], hc: f64) -> (f64, [f64; 2], f64) {
+    ///
+    /// With `centre` = Some(z_c), each water particle's velocity is first carried to x along the
+    /// monopole afterflow of a bubble centred at (0, z_c), u ∝ 1/d² (d the distance from the
+    /// centre): it enters the average as u_j d_j²/d_x². The kernel reaches 2 h_c into the water,
+    /// over which the afterflow speed of a bubble of radius R falls by (R/(R + 2h_c))², so the plain
+    /// average reads low by a fraction of order h_c/R (−12 % for 2 h_c = 0.3 R in the tests; the
+    /// products' kernel is wide after their expansion); the carried average is exact for a spherical
+    /// source flow.
+    fn sample<K: Kernel>(&self, k: &K, x: [f64; 2], hc: f64, centre: Option<f64>) -> (f64, [f64; 2], f64) {
         let (mut num, mut den, mut wsum) = (0.0, 0.0, 0.0);
         let mut v = [0.0; 2];
+        let dx2 = centre.map(|zc| x[0] * x[0] + (x[1] - zc) * (x[1] - zc));
         for j in 0..self.pos.len() {
             let hj = hc;
             let [rj, zj] = self.pos[j];
+            let carry = match (centre, dx2) {
+                (Some(zc), Some(d2)) if d2 > 0.0 => (rj * rj + (zj - zc) * (zj - zc)) / d2,
+                _ => 1.0,
+            };
             for (img, sign) in [(rj, 1.0), (-rj, -1.0)] {
                 let dx = [x[0] - img, x[1] - zj];
                 let r2 = dx[0] * dx[0] + dx[1] * dx[1];
@@ -87,8 +107,8 @@ impl MeridianParticles<'_> {
                     num += aw;
                 } else {
                     wsum += aw;
-                    v[0] += aw * sign * self.vel[j][0];
-                    v[1] += aw * self.vel[j][1];
+                    v[0] += aw * sign * self.vel[j][0] * carry;
+                    v[1] += aw * self.vel[j][1] * carry;
                 }
             }
         }
@@ -188,7 +208,7 @@ pub fn extract_interface<K: Kernel>(
         let mut last = None;
         for i in 0..=steps {
             let s = s_max * i as f64 / steps as f64;
-            if p.sample(kernel, at(s), hc).0 >= 0.5 {
+            if p.sample(kernel, at(s), hc, None).0 >= 0.5 {
                 last = Some(i);
             }
         }
@@ -206,7 +226,7 @@ pub fn extract_interface<K: Kernel>(
         let mut hi = s_max * (i_last + 1) as f64 / steps as f64;
         for _ in 0..50 {
             let mid = 0.5 * (lo + hi);
-            if p.sample(kernel, at(mid), hc).0 >= 0.5 {
+            if p.sample(kernel, at(mid), hc, None).0 >= 0.5 {
                 lo = mid;
             } else {
                 hi = mid;
@@ -216,7 +236,7 @@ pub fn extract_interface<K: Kernel>(
         let x = at(s);
         r_out[k] = if k == 0 || k == n - 1 { 0.0 } else { x[0] };
         z_out[k] = x[1];
-        u_out[k] = p.sample(kernel, x, hc).1;
+        u_out[k] = p.sample(kernel, x, hc, Some(zc)).1;
     }
     // Mean outward normal speed, weighted by the area of each node's surface band.
     let (mut a_sum, mut un_sum) = (0.0, 0.0);
@@ -325,12 +345,46 @@ mod tests {
             let d = (r[k] * r[k] + (z[k] - zc) * (z[k] - zc)).sqrt();
             assert!((d - a).abs() < 0.75 * dx, "node {k}: radius {d}");
         }
-        // Water-side Shepard average sits about a particle spacing outside, where u is a bit smaller.
+        // The water-side average, carried to the interface along the source flow, is exact for it
+        // up to the lattice quadrature (measured −0.09 %; the plain average: −3.1 %).
         assert!(
-            (st.mean_normal_speed / u - 1.0).abs() < 0.15,
+            (st.mean_normal_speed / u - 1.0).abs() < 0.01,
             "{}",
             st.mean_normal_speed
         );
+    }
+
+    #[test]
+    fn source_flow_speed_with_a_wide_products_kernel() {
+        // After a large expansion the products' h (which sets the colour kernel) is several water
+        // spacings: here 6 dx. The water-side average then spans 12 dx = 0.3 a of a flow that falls
+        // as 1/d²; carried along the source flow it must still give U (measured +0.36 %; the plain average
+        // reads 35.15, −12 %).
+        let (a, zc, dx, u) = (0.02, 0.0, 0.0005, 40.0);
+        let (pos, vel, area, mass, mat, p) = lattice(a, zc, dx, u);
+        let h: Vec<f64> = mat.iter().map(|&m| if m == 0 { 6.0 * dx } else { 1.3 * dx }).collect();
+        let set = MeridianParticles {
+            pos: &pos,
+            vel: &vel,
+            area: &area,
+            h: &h,
+            mass: &mass,
+            pressure: &p,
+            material: &mat,
+            gas_material: 0,
+        };
+        let (_, _, un, st) = extract(&set, 33);
+        std::println!(
+            "wide kernel (h_c = 6 dx): mean u_n = {:.3} (exact {u}), V0 / exact = {:.4}",
+            st.mean_normal_speed,
+            st.v0 / (4.0 / 3.0 * PI * a * a * a)
+        );
+        assert!(
+            (st.mean_normal_speed / u - 1.0).abs() < 0.02,
+            "{}",
+            st.mean_normal_speed
+        );
+        assert!(un.iter().all(|v| v[0].is_finite() && v[1].is_finite()));
     }
 
     #[test]

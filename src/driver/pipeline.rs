@@ -183,7 +183,12 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
             .with("products_mass_kg", h1.state.gas_mass)
             .with("charge_mass_kg", det.products_mass)
             .with("products_internal_energy_j", h1.products_internal_energy)
-            .with("mean_outward_speed_mps", h1.state.mean_normal_speed),
+            .with("mean_outward_speed_mps", h1.state.mean_normal_speed)
+            .with("water_kinetic_energy_j", h1.water_kinetic_energy)
+            .with(
+                "afterflow_kinetic_energy_j",
+                afterflow_energy(h1.state.v0, h1.state.mean_normal_speed),
+            ),
     );
     if refs.wall_pressure_exp.is_finite() && summary.peak_wall_pressure_mpa.is_finite() {
         summary.extra.insert(
@@ -260,6 +265,15 @@ pub fn running_mean_peak(history: &[(f64, Vec<f64>)], k: usize, window: f64) -> 
         }
     }
     peak
+}
+
+/// Kinetic energy [J] of the incompressible monopole afterflow 2π ρ R³ Ṙ² of a sphere of volume
+/// `v0` [m³] whose wall moves out at `un` [m/s] (ρ = 1000 kg/m³): the water's share of the bubble
+/// energy the BEM starts with.
+fn afterflow_energy(v0: f64, un: f64) -> f64 {
+    use std::f64::consts::PI;
+    let r = (3.0 * v0 / (4.0 * PI)).cbrt();
+    2.0 * PI * 1000.0 * r * r * r * un * un
 }
 
 /// The examples' entry point: parses `--fine` / `--coarse` from the command line, runs the case

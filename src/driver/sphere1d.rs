@@ -48,7 +48,7 @@
 //! Eulerian radii; after every full step the pressure is interpolated linearly between the two cell
 //! centres (r_j + r_{j+1})/2 that bracket the gauge, and the peak and its time are kept.
 
-use crate::eos::{Eos, Jwl, Material, MieGruneisen};
+use crate::eos::{Eos, Jwl, JwlParams, Material, MieGruneisen};
 use crate::error::{Error, Result};
 use crate::similitude::Pulse;
 use crate::sph::burn::burn_fraction_jwl;
@@ -707,7 +707,8 @@ fn volume_fn(s: Symmetry) -> fn(f64, f64) -> f64 {
 }
 
 /// The shock-similitude problem of `examples/shock_similitude.rs` in exact spherical symmetry: a TNT
-/// sphere (JWL `Jwl::tnt()`, ρ0 = 1630 kg/m³, e0 = E0/ρ0) lit at its centre at t = 0 and burnt at
+/// sphere (by default JWL `Jwl::tnt()`, ρ0 = 1630 kg/m³, e0 = E0/ρ0; any JWL set through
+/// [`ChargeInWater::explosive`]) lit at its centre at t = 0 and burnt at
 /// D = 6930 m/s, by default in Steinberg Mie–Grüneisen water (`MieGruneisen::water()`, ρ = 1000
 /// kg/m³) at the ambient pressure through the energy offset e = p_amb/(γ0 ρ0) (physics.md §2), out to
 /// a free surface at p_amb. Another water model can be set through [`ChargeInWater::water`] (its
@@ -739,6 +740,8 @@ pub struct ChargeInWater {
     pub water: Material,
     /// Initial water density [kg/m³].
     pub water_rho: f64,
+    /// JWL set of the explosive (its ρ0, e0 and D are used; default TNT 1.63, physics.md §1).
+    pub explosive: JwlParams,
 }
 
 impl Default for ChargeInWater {
@@ -758,6 +761,7 @@ impl Default for ChargeInWater {
             gauges_over_rc: vec![10.0, 15.0, 20.0, 30.0],
             water: Material::MieGruneisen(MieGruneisen::water()),
             water_rho: 1000.0,
+            explosive: JwlParams::TNT,
         }
     }
 }
@@ -784,7 +788,7 @@ pub struct ChargeRun {
 impl ChargeInWater {
     /// Charge radius R_c = (3W/(4π ρ0))^{1/3} [m].
     pub fn rc(&self) -> f64 {
-        (3.0 * self.charge_kg / (4.0 * PI * Jwl::tnt().params().rho0)).cbrt()
+        (3.0 * self.charge_kg / (4.0 * PI * self.explosive.rho0)).cbrt()
     }
 
     /// Builds the solver at t = 0 with the burn and the gauges set.
@@ -796,7 +800,7 @@ impl ChargeInWater {
                 what: "need cells_per_rc >= 1 and r_out_over_rc > 1",
             });
         }
-        let jwl = Jwl::tnt();
+        let jwl = Jwl::new(self.explosive)?;
         crate::error::positive(self.water_rho, "water density")?;
         let water = self.water;
         let rc = self.rc();

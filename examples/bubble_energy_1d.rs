@@ -1,0 +1,111 @@
+//! Energy budget of the seed's charge at the SPH → BEM hand-off time (0.267 ms) in exact spherical
+//! symmetry: a 4 g PETN 1.77 sphere (the pipeline's JWL set, `driver::cases`) lit at its centre in
+//! Steinberg Mie–Grüneisen water at the case's ambient pressure (1 m depth), by the 1-D Lagrangian
+//! Godunov solver `driver::sphere1d`. Prints the products' internal energy, the water's kinetic
+//! energy, its reversible compression energy (internal energy on the isentrope through the ambient
+//! state, at each cell's density) and its heat m (e − e_s(ρ)) near the bubble (within 2 R_eq) and
+//! beyond, for comparison with the stage-1 SPH budget that `examples/detonation.rs` prints.
+//!
+//! Run: `cargo run --release --example bubble_energy_1d [-- --per-rc 25,50,100]`.
+
+use undex::driver::cases::CaseConfig;
+use undex::driver::cases::Resolution;
+use undex::driver::sphere1d::ChargeInWater;
+use undex::eos::{Eos, Jwl, MieGruneisen};
+
+fn isentrope(water: &MieGruneisen, rho0: f64, e0: f64, rho: f64) -> f64 {
+    let n = 200;
+    let dr = (rho - rho0) / n as f64;
+    let (mut r, mut e) = (rho0, e0);
+    let f = |r: f64, e: f64| water.pressure_from_density_energy(r, e).unwrap() / (r * r);
+    for _ in 0..n {
+        let k1 = f(r, e);
+        let k2 = f(r + 0.5 * dr, e + 0.5 * dr * k1);
+        let k3 = f(r + 0.5 * dr, e + 0.5 * dr * k2);
+        let k4 = f(r + dr, e + dr * k3);
+        e += dr / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        r += dr;
+    }
+    e
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let per: Vec<usize> = args
+        .iter()
+        .position(|a| a == "--per-rc")
+        .and_then(|k| args.get(k + 1))
+        .map(|s| s.split(',').map(|x| x.parse().expect("--per-rc N,N")).collect())
+        .unwrap_or_else(|| vec![25, 50, 100]);
+    let case = CaseConfig::near_wall(Resolution::default_run());
+    let jwl = Jwl::new(case.charge.explosive).unwrap();
+    let water = MieGruneisen::water();
+    let p_inf = case.ambient.p_inf();
+    let rho_w = water.params().rho0;
+    let e_w = water.energy_from_density_pressure(rho_w, p_inf).unwrap();
+    let w = case.charge.mass;
+    let rc = (3.0 * w / (4.0 * std::f64::consts::PI * jwl.params().rho0)).cbrt();
+    let t_end = 0.267e-3;
+    let r_out = 0.8; // the shock is at ≈ 0.45 m at 0.267 ms
+    println!(
+        "{w:.4} kg PETN sphere, R_c = {:.3} mm, p_inf = {p_inf:.0} Pa, to {t_end:.3e} s, water to {r_out} m",
+        rc * 1e3
+    );
+    for &n in &per {
+        let prob = ChargeInWater {
+            charge_kg: w,
+            cells_per_rc: n,
+            r_out_over_rc: r_out / rc,
+            t_end: Some(t_end),
+            p_amb: p_inf,
+            gauges_over_rc: vec![],
+            explosive: case.charge.explosive,
+            ..ChargeInWater::default()
+        };
+        let mut s = prob.build().unwrap();
+        let e_start = s.energy().total();
+        s.run_until(t_end).unwrap();
+        let r_eq = s.nodes()[n];
+        let (mut prod, mut kin, mut comp, mut heat, mut heat_near) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut hottest: f64 = 0.0;
+        for j in 0..s.len() {
+            let m = s.masses()[j];
+            let (rho_j, p_j) = (s.density()[j], s.pressure()[j]);
+            if j < n {
+                // The charge's cells (the first n) hold the products.
+                prod += m * jwl.energy_from_density_pressure(rho_j, p_j).unwrap();
+                continue;
+            }
+            let ej = water.energy_from_density_pressure(rho_j, p_j).unwrap();
+            let uj = s.velocity()[j];
+            kin += 0.5 * m * uj * uj;
+            let es = isentrope(&water, rho_w, e_w, rho_j);
+            comp += m * (es - e_w);
+            heat += m * (ej - es);
+            hottest = hottest.max(ej - es);
+            let rj = 0.5 * (s.nodes()[j] + s.nodes()[j + 1]);
+            if rj < 2.0 * r_eq {
+                heat_near += m * (ej - es);
+            }
+        }
+        let u_b = s.velocity()[n];
+        // Bubble energy as the BEM would start it: the products' internal energy plus the
+        // incompressible afterflow 2π ρ R³ Ṙ² of the interface speed.
+        let afterflow = 2.0 * std::f64::consts::PI * rho_w * r_eq.powi(3) * u_b * u_b;
+        println!(
+            "{n:4} per R_c: source strength R² Ṙ = {:.4} m³/s, afterflow 2πρR³Ṙ² = {afterflow:.0} J, products + afterflow = {:.0} J",
+            r_eq * r_eq * u_b,
+            prod + afterflow
+        );
+        println!(
+            "{n:4} per R_c: bubble R = {:.2} mm, interface u = {:.1} m/s; products internal {prod:.0} J, water kinetic {kin:.0} J, \
+             compression {comp:.0} J, heat {heat:.0} J ({heat_near:.0} J within 2 R = {:.1} mm; hottest cell {:.2e} J/kg); \
+             energy now {:.0} J of {e_start:.0} J (both with the water's ambient internal energy)",
+            r_eq * 1e3,
+            s.velocity()[n],
+            2e3 * r_eq,
+            hottest,
+            s.energy().total()
+        );
+    }
+}
