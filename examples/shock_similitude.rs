@@ -26,9 +26,14 @@
 //! | run | 10 R_c | 15 R_c | 20 R_c | 30 R_c | SPH/1-D reference − 1 | wall time |
 //! |---|---|---|---|---|---|---|
 //! | 6 per R_c (`--coarse`) | −17.7 % | −23.5 % | −27.1 % | −31.4 % | −17.4, −16.7, −16.7, −17.5 % | 154 s |
-//! | 12 per R_c (default) | −3.7 % | −10.4 % | −14.7 % | −19.8 % | −3.4, −2.5, −2.6, −3.5 % | 1061 s |
+//! | 12 per R_c (default) | −3.7 % | −10.4 % | −14.7 % | −19.8 % | −3.4, −2.5, −2.6, −3.5 % | 1061 s (quiet machine) |
 //! | 6 per R_c, `--coarse --raw` | −30 % | −38 % | −42 % | −48 % | −30, −33, −34, −37 % | |
 //! | 1-D reference, converged (`sphere1d`) | +2.0 % | −5.8 % | −10.1 % | −14.5 % | — | |
+//!
+//! Decay time θ (peak to peak/e) at 12 per R_c: 0.0621, 0.0745, 0.0836, 0.0959 ms at 10, 15, 20,
+//! 30 R_c (Cole's θ law −22, −15, −10, −6 %; the 1-D reference −14 … −15 % at every distance: the
+//! SPH pulse is a little shorter). At 6 per R_c the 30 R_c tail has a dip and bump near peak/e, so
+//! θ there (0.055 ms) is not meaningful. Gauge histories: `output/shock_similitude/gauges.csv`.
 //!
 //! **The target is not met**, and at 30 R_c it cannot be met by a solver that is right for these
 //! equations of state: the converged exact-symmetry solution with the same JWL TNT and Steinberg
