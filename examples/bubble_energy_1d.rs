@@ -92,8 +92,18 @@ fn main() {
         // Bubble energy as the BEM would start it: the products' internal energy plus the
         // incompressible afterflow 2π ρ R³ Ṙ² of the interface speed.
         let afterflow = 2.0 * std::f64::consts::PI * rho_w * r_eq.powi(3) * u_b * u_b;
+        // R_max of a spherical bubble that starts with that energy, the products expanding
+        // adiabatically with λ = 1.25 (the BEM's gas law, ≈ JWL's 1 + ω far out): the energy balance
+        // p_inf (V − V0) = E − E_gas0 (V0/V)^{λ−1}, solved by fixed-point iteration.
+        let v0 = 4.0 / 3.0 * std::f64::consts::PI * r_eq.powi(3);
+        let mut v = 100.0 * v0;
+        for _ in 0..100 {
+            v = v0 + (prod + afterflow - prod * (v0 / v).powf(0.25)) / p_inf;
+        }
+        let r_max = (3.0 * v / (4.0 * std::f64::consts::PI)).cbrt();
         println!(
-            "{n:4} per R_c: source strength R² Ṙ = {:.4} m³/s, afterflow 2πρR³Ṙ² = {afterflow:.0} J, products + afterflow = {:.0} J",
+            "{n:4} per R_c: source strength R² Ṙ = {:.4} m³/s, afterflow 2πρR³Ṙ² = {afterflow:.0} J, products + afterflow = {:.0} J, \
+             energy-balance R_max = {r_max:.4} m",
             r_eq * r_eq * u_b,
             prod + afterflow
         );
