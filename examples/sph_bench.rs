@@ -4,6 +4,13 @@
 //! (N × mean neighbours per particle, self included, per second of one rate evaluation, the way
 //! PySPH counts them) and bytes per particle, and writes `output/bench/sph.json`.
 //!
+//! Neighbours are counted as PySPH counts them: the pairs inside the kernel support,
+//! |x_ij| < 2 h̄_ij with h̄_ij = (h_i + h_j)/2, plus the particle itself (`neighbours_mean`; found by
+//! the benchmark from the positions and the lists after the rebuild, outside the timed work). The
+//! neighbour lists also hold the skin entries ((1 + skin) · 2 h̄_ij, skin 0.1), which the rate pass
+//! visits and skips: their mean, self included, is `list_entries_mean` (about 25 vs 21 in 2-D and
+//! 87 vs 76 in 3-D on these lattices with h = 1.3 dx).
+//!
 //! Each configuration runs with the seed's viscosity on the raw pair velocity jumps and with the
 //! reconstructed viscosity (`SphParams::visc_reconstruct`, one more neighbour pass for the velocity
 //! gradients; key `visc_reconstruct` in the JSON records).
@@ -16,7 +23,8 @@ use std::fmt::Write as _;
 use std::time::Instant;
 use undex::driver::sph_par::SphSystem;
 use undex::eos::{Material, MieGruneisen};
-use undex::sph::{Geometry, SphParams};
+use undex::kernel::SUPPORT;
+use undex::sph::{Geometry, SphParams, GHOST};
 
 struct Rec {
     dim: usize,
@@ -24,6 +32,7 @@ struct Rec {
     threads: usize,
     visc_reconstruct: bool,
     neighbours_mean: f64,
+    list_entries_mean: f64,
     rates_s: f64,
     rebuild_s: f64,
     interactions_per_s: f64,
@@ -55,6 +64,27 @@ fn lattice<const D: usize>(side: usize, reconstruct: bool) -> SphSystem<D> {
     sys
 }
 
+/// Number of list entries (i, j) with |x_i − x_j| < SUPPORT · (h_i + h_j)/2 (axis ghosts as their
+/// mirror images), self excluded: the pairs inside the kernel support.
+fn in_support<const D: usize>(sys: &SphSystem<D>) -> usize {
+    let mut count = 0;
+    for i in 0..sys.len() {
+        for &e in sys.neighbours_of(i) {
+            let j = (e & !GHOST) as usize;
+            let mut xj = sys.x[j];
+            if e & GHOST != 0 {
+                xj[0] = -xj[0];
+            }
+            let r2: f64 = (0..D).map(|k| (sys.x[i][k] - xj[k]).powi(2)).sum();
+            let rmax = SUPPORT * 0.5 * (sys.h[i] + sys.h[j]);
+            if r2 < rmax * rmax {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
 fn bench<const D: usize>(side: usize, threads: usize, reconstruct: bool, out: &mut Vec<Rec>) {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     let mut sys = lattice::<D>(side, reconstruct);
@@ -74,11 +104,12 @@ fn bench<const D: usize>(side: usize, threads: usize, reconstruct: bool, out: &m
         }
         let rates_s = t.elapsed().as_secs_f64() / reps as f64;
         let n = sys.len();
-        let mean = sys.neighbour_counts().iter().map(|&c| c as f64).sum::<f64>() / n as f64 + 1.0;
+        let entries = sys.neighbour_counts().iter().map(|&c| c as f64).sum::<f64>() / n as f64 + 1.0;
+        let mean = in_support(&sys) as f64 / n as f64 + 1.0;
         let ips = n as f64 * mean / rates_s;
         println!(
-            "D = {D}, N = {n:6}, threads = {threads}, reconstruct {reconstruct:5}: neighbours/particle (self incl.) {mean:6.1}, rebuild {:7.2} ms, \
-             rates {:7.2} ms, {:.3e} interactions/s, {:.0} bytes/particle",
+            "D = {D}, N = {n:6}, threads = {threads}, reconstruct {reconstruct:5}: neighbours/particle (self incl.) {mean:6.1} \
+             (list entries {entries:6.1}), rebuild {:7.2} ms, rates {:7.2} ms, {:.3e} interactions/s, {:.0} bytes/particle",
             rebuild_s * 1e3,
             rates_s * 1e3,
             ips,
@@ -90,6 +121,7 @@ fn bench<const D: usize>(side: usize, threads: usize, reconstruct: bool, out: &m
             threads,
             visc_reconstruct: reconstruct,
             neighbours_mean: mean,
+            list_entries_mean: entries,
             rates_s,
             rebuild_s,
             interactions_per_s: ips,
@@ -111,13 +143,14 @@ fn main() {
     for (k, r) in recs.iter().enumerate() {
         let _ = writeln!(
             js,
-            "  {{\"dim\": {}, \"n\": {}, \"threads\": {}, \"visc_reconstruct\": {}, \"neighbours_mean\": {:.3}, \"rates_s\": {:.6e}, \"rebuild_s\": {:.6e}, \
+            "  {{\"dim\": {}, \"n\": {}, \"threads\": {}, \"visc_reconstruct\": {}, \"neighbours_mean\": {:.3}, \"list_entries_mean\": {:.3}, \"rates_s\": {:.6e}, \"rebuild_s\": {:.6e}, \
              \"interactions_per_s\": {:.6e}, \"bytes_per_particle\": {:.1}}}{}",
             r.dim,
             r.n,
             r.threads,
             r.visc_reconstruct,
             r.neighbours_mean,
+            r.list_entries_mean,
             r.rates_s,
             r.rebuild_s,
             r.interactions_per_s,
