@@ -26,6 +26,14 @@ pub trait Kernel: Copy + Send + Sync {
     /// smoothing length `h` [m], in `D` dimensions (`D` ∈ {1, 2, 3}).
     fn w_dw<const D: usize>(&self, r: f64, h: f64) -> (f64, f64);
 
+    /// The radial derivative dW/dr [1/m^(D+1)] of [`Kernel::w_dw`] from q = r/h [-] and 1/h [1/m],
+    /// without a division and without branches (the same formula, for pair loops that form 1/h
+    /// together with their other reciprocals); 0 for q ≥ `SUPPORT`.
+    #[inline(always)]
+    fn dw_q<const D: usize>(&self, q: f64, h_inv: f64) -> f64 {
+        self.w_dw::<D>(q / h_inv, 1.0 / h_inv).1
+    }
+
     /// Kernel value and gradient ∇ᵢW = dW/dr · dx/r with respect to the first particle, for the
     /// separation `dx = xᵢ − xⱼ` [m]. The gradient is exactly zero at `dx = 0`.
     #[inline(always)]
@@ -117,6 +125,21 @@ impl Kernel for CubicSpline {
             (0.0, 0.0)
         }
     }
+
+    #[inline(always)]
+    fn dw_q<const D: usize>(&self, q: f64, h_inv: f64) -> f64 {
+        // Both branches of `w_dw` evaluated and selected (no mispredicted branch per pair).
+        let s = cubic_sigma(D) * h_pow::<D>(h_inv) * h_inv;
+        let inner = -3.0 * q + 2.25 * q * q;
+        let t = 2.0 - q;
+        let outer = -0.75 * t * t;
+        let d = if q < 1.0 { inner } else { outer };
+        if q < 2.0 {
+            s * d
+        } else {
+            0.0
+        }
+    }
 }
 
 impl Kernel for WendlandC2 {
@@ -142,6 +165,23 @@ impl Kernel for WendlandC2 {
             (s * w, s * dw / h)
         }
     }
+
+    #[inline(always)]
+    fn dw_q<const D: usize>(&self, q: f64, h_inv: f64) -> f64 {
+        let s = wendland_sigma(D) * h_pow::<D>(h_inv) * h_inv;
+        let t = 1.0 - 0.5 * q;
+        let t2 = t * t;
+        let dw = if D == 1 {
+            -1.5 * t2 * (1.5 * q + 1.0) + 1.5 * t2 * t
+        } else {
+            -5.0 * q * t2 * t
+        };
+        if q < 2.0 {
+            s * dw
+        } else {
+            0.0
+        }
+    }
 }
 
 impl Kernel for KernelKind {
@@ -150,6 +190,14 @@ impl Kernel for KernelKind {
         match self {
             KernelKind::CubicSpline => CubicSpline.w_dw::<D>(r, h),
             KernelKind::WendlandC2 => WendlandC2.w_dw::<D>(r, h),
+        }
+    }
+
+    #[inline(always)]
+    fn dw_q<const D: usize>(&self, q: f64, h_inv: f64) -> f64 {
+        match self {
+            KernelKind::CubicSpline => CubicSpline.dw_q::<D>(q, h_inv),
+            KernelKind::WendlandC2 => WendlandC2.dw_q::<D>(q, h_inv),
         }
     }
 }
@@ -234,6 +282,36 @@ mod tests {
             );
             assert!(g[c] < 0.0, "gradient must point against the separation");
         }
+    }
+
+    /// `dw_q` (the division-free form of the pair loops) against `w_dw`, to round-off, for q on both
+    /// sides of the branch points and outside the support.
+    fn check_dw_q<K: Kernel, const D: usize>(k: K) {
+        let h: f64 = 0.37;
+        let scale = 1.0 / h.powi(D as i32 + 1);
+        let mut worst: f64 = 0.0;
+        for i in 0..=1000 {
+            let q = i as f64 / 400.0;
+            let dw = k.w_dw::<D>(q * h, h).1;
+            let dq = k.dw_q::<D>(q, 1.0 / h);
+            worst = worst.max((dq - dw).abs() / scale);
+            if q >= SUPPORT {
+                assert_eq!(dq, 0.0);
+            }
+        }
+        std::println!("D={D}: max |dw_q - dW/dr| = {worst:.2e} (units of 1/h^(D+1))");
+        assert!(worst < 1e-14);
+    }
+
+    #[test]
+    fn division_free_derivative_matches_w_dw() {
+        check_dw_q::<CubicSpline, 1>(CubicSpline);
+        check_dw_q::<CubicSpline, 2>(CubicSpline);
+        check_dw_q::<CubicSpline, 3>(CubicSpline);
+        check_dw_q::<WendlandC2, 1>(WendlandC2);
+        check_dw_q::<WendlandC2, 2>(WendlandC2);
+        check_dw_q::<WendlandC2, 3>(WendlandC2);
+        check_dw_q::<KernelKind, 3>(KernelKind::WendlandC2);
     }
 
     #[test]

@@ -32,7 +32,7 @@
 use super::burn::burn_fraction_jwl;
 use super::geometry::{r_eff, ring};
 use super::neighbours::{Neighbours, GHOST};
-use super::viscosity::{mirrored_gradient, monaghan_split, reconstructed_vr, right_divide, VelocityGradient};
+use super::viscosity::{mirrored_gradient, monaghan_terms, reconstructed_vr, right_divide, VelocityGradient};
 use super::{Particles, SphParams, WALL};
 use crate::eos::{Eos, Material};
 use crate::error::{Error, Result};
@@ -293,6 +293,94 @@ fn pair_reconstructed_vr<const D: usize>(
     reconstructed_vr(vvdx, dx, r, hmax, params.reconstruct_eta_c(), gi, gj)
 }
 
+/// The quantities a pair shares between its two sides (one-sided and symmetric updates alike).
+struct PairCore<const D: usize> {
+    /// x_ij = x_i − x_j [m].
+    dx: [f64; D],
+    /// r_ij [m].
+    r: f64,
+    /// ∇_iW_ij = f x_ij [1/m^(D+2)].
+    f: f64,
+    /// v_ij · x_ij [m²/s].
+    vdx: f64,
+    /// ṽ_ij · x_ij [m²/s].
+    vvdx: f64,
+    /// Monaghan Π_ij.
+    pi_ij: f64,
+    /// μ_ij [m/s] (≤ 0).
+    mu: f64,
+}
+
+/// The shared pair quantities, or `None` outside the kernel support (skin entries) and for
+/// coincident points. One division per pair: 1/(r h̄ (r² + (η h̄)²) ρ̄) gives 1/r, 1/h̄ (for the
+/// kernel, [`Kernel::dw_q`]) and the two reciprocals of the Monaghan term
+/// ([`super::viscosity::monaghan_terms`]); the pair loop has no data-dependent branch beyond the
+/// support test.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_core<const R: bool, K: Kernel, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    pi: &Packed<D>,
+    pj: &Packed<D>,
+    gi: &VelocityGradient<D>,
+    gj: &VelocityGradient<D>,
+) -> Option<PairCore<D>> {
+    let mut dx = [0.0; D];
+    let mut r2 = 0.0;
+    for a in 0..D {
+        dx[a] = pi.x[a] - pj.x[a];
+        r2 += dx[a] * dx[a];
+    }
+    let hbar = 0.5 * (pi.h + pj.h);
+    let rmax = SUPPORT * hbar;
+    if r2 >= rmax * rmax || r2 == 0.0 {
+        return None; // skin entries and coincident points: no contribution
+    }
+    let r = crate::math::sqrt(r2);
+    let eh = params.eta * hbar;
+    let den = r2 + eh * eh;
+    let rhobar = 0.5 * (pi.rs + pj.rs);
+    let a = r * hbar;
+    let b = den * rhobar;
+    let inv = 1.0 / (a * b);
+    let a_inv = b * inv; // 1/(r h̄)
+    let b_inv = a * inv; // 1/((r² + η²h̄²) ρ̄)
+    let h_inv = r * a_inv;
+    let r_inv = hbar * a_inv;
+    let f = k.dw_q::<D>(r * h_inv, h_inv) * r_inv; // ∇_i W = f · dx
+    let mut vdx = 0.0; // v_ij · x_ij
+    let mut vvdx = 0.0; // ṽ_ij · x_ij
+    for a in 0..D {
+        vdx += (pi.v[a] - pj.v[a]) * dx[a];
+        vvdx += (pi.vv[a] - pj.vv[a]) * dx[a];
+    }
+    let (alpha, beta) = params.viscosity_coefficients();
+    let vr_lin = if R {
+        pair_reconstructed_vr(params, pi, pj, vvdx, &dx, r, gi, gj)
+    } else {
+        vvdx
+    };
+    let (pi_ij, mu) = monaghan_terms(
+        alpha,
+        beta,
+        vr_lin,
+        vvdx,
+        hbar * rhobar * b_inv,
+        0.5 * (pi.c + pj.c),
+        den * b_inv,
+    );
+    Some(PairCore {
+        dx,
+        r,
+        f,
+        vdx,
+        vvdx,
+        pi_ij,
+        mu,
+    })
+}
+
 /// Contribution of neighbour `pj` to the rates of particle `pi` (one-sided), accumulated into
 /// `acc`. Returns without effect for pairs outside the kernel support.
 #[inline(always)]
@@ -326,43 +414,18 @@ fn pair_one_sided_g<const R: bool, K: Kernel, const D: usize>(
     gj: &VelocityGradient<D>,
     acc: &mut Rate<D>,
 ) {
-    let mut dx = [0.0; D];
-    let mut r2 = 0.0;
-    for a in 0..D {
-        dx[a] = pi.x[a] - pj.x[a];
-        r2 += dx[a] * dx[a];
-    }
-    let hbar = 0.5 * (pi.h + pj.h);
-    let rmax = SUPPORT * hbar;
-    if r2 >= rmax * rmax || r2 == 0.0 {
-        return; // skin entries and coincident points: no contribution
-    }
-    let r = crate::math::sqrt(r2);
-    let (_, dw) = k.w_dw::<D>(r, hbar);
-    let f = dw / r; // ∇_i W = f · dx
-    let mut vdx = 0.0; // v_ij · x_ij
-    let mut vvdx = 0.0; // ṽ_ij · x_ij
-    for a in 0..D {
-        vdx += (pi.v[a] - pj.v[a]) * dx[a];
-        vvdx += (pi.vv[a] - pj.vv[a]) * dx[a];
-    }
-    let (alpha, beta) = params.viscosity_coefficients();
-    let vr_lin = if R {
-        pair_reconstructed_vr(params, pi, pj, vvdx, &dx, r, gi, gj)
-    } else {
-        vvdx
-    };
-    let (pi_ij, mu) = monaghan_split(
-        alpha,
-        beta,
-        params.eta,
-        vr_lin,
+    let Some(PairCore {
+        dx,
+        r,
+        f,
+        vdx,
         vvdx,
-        r2,
-        hbar,
-        0.5 * (pi.c + pj.c),
-        0.5 * (pi.rs + pj.rs),
-    );
+        pi_ij,
+        mu,
+    }) = pair_core::<R, K, D>(k, params, pi, pj, gi, gj)
+    else {
+        return;
+    };
     if is_contact(params, pi, pj) {
         let (qf, qe, w) = contact_pair(params, pi, pj, &dx, r);
         let sv = pj.vol * pi.rs_inv;
@@ -389,9 +452,7 @@ fn pair_one_sided_g<const R: bool, K: Kernel, const D: usize>(
     }
     acc.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dx[0];
     let amu = -mu;
-    if amu > acc.mu_max {
-        acc.mu_max = amu;
-    }
+    acc.mu_max = if amu > acc.mu_max { amu } else { acc.mu_max };
 }
 
 /// The symmetric pair update: the contributions of the pair (i, j) to both particles, from the same
@@ -408,43 +469,23 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
     acc_i: &mut Rate<D>,
     acc_j: &mut Rate<D>,
 ) {
-    let mut dx = [0.0; D];
-    let mut r2 = 0.0;
-    for a in 0..D {
-        dx[a] = pi.x[a] - pj.x[a];
-        r2 += dx[a] * dx[a];
-    }
-    let hbar = 0.5 * (pi.h + pj.h);
-    let rmax = SUPPORT * hbar;
-    if r2 >= rmax * rmax || r2 == 0.0 {
-        return;
-    }
-    let r = crate::math::sqrt(r2);
-    let (_, dw) = k.w_dw::<D>(r, hbar);
-    let f = dw / r;
-    let mut vdx = 0.0;
-    let mut vvdx = 0.0;
-    for a in 0..D {
-        vdx += (pi.v[a] - pj.v[a]) * dx[a];
-        vvdx += (pi.vv[a] - pj.vv[a]) * dx[a];
-    }
-    let (alpha, beta) = params.viscosity_coefficients();
-    let vr_lin = if params.visc_reconstruct {
-        pair_reconstructed_vr(params, pi, pj, vvdx, &dx, r, gi, gj)
+    let core = if params.visc_reconstruct {
+        pair_core::<true, K, D>(k, params, pi, pj, gi, gj)
     } else {
-        vvdx
+        pair_core::<false, K, D>(k, params, pi, pj, gi, gj)
     };
-    let (pi_ij, mu) = monaghan_split(
-        alpha,
-        beta,
-        params.eta,
-        vr_lin,
+    let Some(PairCore {
+        dx,
+        r,
+        f,
+        vdx,
         vvdx,
-        r2,
-        hbar,
-        0.5 * (pi.c + pj.c),
-        0.5 * (pi.rs + pj.rs),
-    );
+        pi_ij,
+        mu,
+    }) = core
+    else {
+        return;
+    };
     if is_contact(params, pi, pj) {
         // Both sides from the same p*: seen from j, dx → −dx and u* → −u* (bit for bit).
         let (qf, qe, w_i) = contact_pair(params, pi, pj, &dx, r);
@@ -496,12 +537,8 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
     acc_i.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dx[0];
     acc_j.dr += pi.vol * (pi.x[0] - pj.x[0]) * f * -dx[0];
     let amu = -mu;
-    if amu > acc_i.mu_max {
-        acc_i.mu_max = amu;
-    }
-    if amu > acc_j.mu_max {
-        acc_j.mu_max = amu;
-    }
+    acc_i.mu_max = if amu > acc_i.mu_max { amu } else { acc_i.mu_max };
+    acc_j.mu_max = if amu > acc_j.mu_max { amu } else { acc_j.mu_max };
 }
 
 /// All rates of particle `i` from its neighbour list (gather form, fixed neighbour order), with

@@ -44,10 +44,18 @@ pub fn monaghan_split(
         return (0.0, 0.0);
     }
     let e = eta * hbar;
-    let s = hbar / (r2 + e * e);
-    let mu = s * vr;
-    let mu_lin = s * vr_lin;
-    ((-alpha * cbar * mu_lin + beta * mu * mu) / rhobar, mu)
+    monaghan_terms(alpha, beta, vr_lin, vr, hbar / (r2 + e * e), cbar, 1.0 / rhobar)
+}
+
+/// [`monaghan_split`] from the precomputed factors `s` = h̄/(r² + (η h̄)²) [1/m] and `rho_inv` =
+/// 1/ρ̄ [m^D/kg], without a division or a branch (the pair loops form both reciprocals with their
+/// others from one division): (Π, μ) for approaching pairs (vr < 0), (0, 0) otherwise.
+#[inline(always)]
+pub fn monaghan_terms(alpha: f64, beta: f64, vr_lin: f64, vr: f64, s: f64, cbar: f64, rho_inv: f64) -> (f64, f64) {
+    let approaching = vr < 0.0;
+    let mu = if approaching { s * vr } else { 0.0 };
+    let mu_lin = if approaching { s * vr_lin } else { 0.0 };
+    ((-alpha * cbar * mu_lin + beta * mu * mu) * rho_inv, mu)
 }
 
 /// A velocity gradient G with G[a][b] = ∂v_a/∂x_b [1/s] (in the meridian (r, z) plane for axisymmetry).
