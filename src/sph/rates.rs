@@ -293,92 +293,161 @@ fn pair_reconstructed_vr<const D: usize>(
     reconstructed_vr(vvdx, dx, r, hmax, params.reconstruct_eta_c(), gi, gj)
 }
 
-/// The quantities a pair shares between its two sides (one-sided and symmetric updates alike).
-struct PairCore<const D: usize> {
+/// The quantities a pair shares between its two sides (one-sided and symmetric updates alike), for
+/// `L` pairs of one particle side by side (lane `l` holds pair l; the pair loop of
+/// [`particle_rate`] runs four lanes at once so that the compiler can use packed arithmetic, the
+/// single-pair updates one). Every lane is computed by the same expressions, so a pair's values do
+/// not depend on its lane or on `L`.
+struct PairCore<const L: usize, const D: usize> {
+    /// Inside the kernel support and not coincident (the other lanes carry harmless values).
+    inside: [bool; L],
     /// x_ij = x_i − x_j [m].
-    dx: [f64; D],
+    dx: [[f64; D]; L],
     /// r_ij [m].
-    r: f64,
+    r: [f64; L],
     /// ∇_iW_ij = f x_ij [1/m^(D+2)].
-    f: f64,
+    f: [f64; L],
     /// v_ij · x_ij [m²/s].
-    vdx: f64,
+    vdx: [f64; L],
     /// ṽ_ij · x_ij [m²/s].
-    vvdx: f64,
+    vvdx: [f64; L],
     /// Monaghan Π_ij.
-    pi_ij: f64,
+    pi_ij: [f64; L],
     /// μ_ij [m/s] (≤ 0).
-    mu: f64,
+    mu: [f64; L],
+    /// The one-sided terms of `pi` for a pair without the contact treatment: force factor
+    /// s = ((q_i V_j + q_j V_j)/ρ*_i + m_j Π_ij) f (dv_i −= s x_ij), and the pair's parts of de_i,
+    /// the viscous heating, dρ_i (before the factor ρ_i) and D[r].
+    s: [f64; L],
+    /// Part of de_i/dt.
+    de: [f64; L],
+    /// Part of the viscous heating.
+    heat: [f64; L],
+    /// Part of Σ V_j v_ij·∇W.
+    drho: [f64; L],
+    /// Part of D[r].
+    dr: [f64; L],
 }
 
-/// The shared pair quantities, or `None` outside the kernel support (skin entries) and for
-/// coincident points. One division per pair: 1/(r h̄ (r² + (η h̄)²) ρ̄) gives 1/r, 1/h̄ (for the
-/// kernel, [`Kernel::dw_q`]) and the two reciprocals of the Monaghan term
-/// ([`super::viscosity::monaghan_terms`]); the pair loop has no data-dependent branch beyond the
-/// support test.
+/// The shared pair quantities of particle `pi` with the `L` neighbours `pj`; `inside` is false
+/// outside the kernel support (skin entries) and for coincident points, whose lanes are computed
+/// with r² = (SUPPORT h̄)² and must be ignored. One division per pair: 1/(r² h̄ (r² + (η h̄)²) ρ̄)
+/// gives 1/r, 1/h̄ (for the kernel, [`Kernel::dw_q`]) and the two reciprocals of the Monaghan term
+/// ([`super::viscosity::monaghan_terms`]); no data-dependent branch (the reconstruction aside).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_core<const R: bool, K: Kernel, const D: usize>(
+fn pair_core<const L: usize, const R: bool, K: Kernel, const D: usize>(
     k: &K,
     params: &SphParams,
     pi: &Packed<D>,
-    pj: &Packed<D>,
+    pj: &[&Packed<D>; L],
     gi: &VelocityGradient<D>,
-    gj: &VelocityGradient<D>,
-) -> Option<PairCore<D>> {
-    let mut dx = [0.0; D];
-    let mut r2 = 0.0;
-    for a in 0..D {
-        dx[a] = pi.x[a] - pj.x[a];
-        r2 += dx[a] * dx[a];
+    gj: &[&VelocityGradient<D>; L],
+) -> PairCore<L, D> {
+    let mut c = PairCore {
+        inside: [false; L],
+        dx: [[0.0; D]; L],
+        r: [0.0; L],
+        f: [0.0; L],
+        vdx: [0.0; L],
+        vvdx: [0.0; L],
+        pi_ij: [0.0; L],
+        mu: [0.0; L],
+        s: [0.0; L],
+        de: [0.0; L],
+        heat: [0.0; L],
+        drho: [0.0; L],
+        dr: [0.0; L],
+    };
+    let mut r2 = [0.0; L];
+    for l in 0..L {
+        for a in 0..D {
+            c.dx[l][a] = pi.x[a] - pj[l].x[a];
+            r2[l] += c.dx[l][a] * c.dx[l][a];
+        }
     }
-    let hbar = 0.5 * (pi.h + pj.h);
-    let rmax = SUPPORT * hbar;
-    if r2 >= rmax * rmax || r2 == 0.0 {
-        return None; // skin entries and coincident points: no contribution
+    // Short loops over the lanes, one step each, so that the compiler unrolls them and packs the
+    // lanes into vector registers.
+    let mut hbar = [0.0; L];
+    let mut rhobar = [0.0; L];
+    let mut cbar = [0.0; L];
+    for l in 0..L {
+        hbar[l] = 0.5 * (pi.h + pj[l].h);
+        rhobar[l] = 0.5 * (pi.rs + pj[l].rs);
+        cbar[l] = 0.5 * (pi.c + pj[l].c);
     }
-    let r = crate::math::sqrt(r2);
-    let eh = params.eta * hbar;
-    let den = r2 + eh * eh;
-    let rhobar = 0.5 * (pi.rs + pj.rs);
-    let a = r * hbar;
-    let b = den * rhobar;
-    let inv = 1.0 / (a * b);
-    let a_inv = b * inv; // 1/(r h̄)
-    let b_inv = a * inv; // 1/((r² + η²h̄²) ρ̄)
-    let h_inv = r * a_inv;
-    let r_inv = hbar * a_inv;
-    let f = k.dw_q::<D>(r * h_inv, h_inv) * r_inv; // ∇_i W = f · dx
-    let mut vdx = 0.0; // v_ij · x_ij
-    let mut vvdx = 0.0; // ṽ_ij · x_ij
-    for a in 0..D {
-        vdx += (pi.v[a] - pj.v[a]) * dx[a];
-        vvdx += (pi.vv[a] - pj.vv[a]) * dx[a];
+    for l in 0..L {
+        let rmax = SUPPORT * hbar[l];
+        let rmax2 = rmax * rmax;
+        c.inside[l] = r2[l] < rmax2 && r2[l] != 0.0;
+        r2[l] = if c.inside[l] { r2[l] } else { rmax2 };
+    }
+    // The square root and the one division of the pair run side by side (neither waits for the
+    // other): 1/(r² h̄ (r² + η²h̄²) ρ̄) gives 1/r², 1/h̄ and 1/((r² + η²h̄²) ρ̄).
+    for l in 0..L {
+        c.r[l] = crate::math::sqrt(r2[l]);
+    }
+    let mut den = [0.0; L];
+    let mut b = [0.0; L];
+    let mut hb = [0.0; L];
+    let mut inv = [0.0; L];
+    for l in 0..L {
+        let eh = params.eta * hbar[l];
+        den[l] = r2[l] + eh * eh;
+        b[l] = den[l] * rhobar[l];
+        hb[l] = hbar[l] * b[l];
+        inv[l] = 1.0 / (r2[l] * hb[l]);
+    }
+    let mut h_inv = [0.0; L];
+    let mut b_inv = [0.0; L]; // 1/((r² + η²h̄²) ρ̄)
+    let mut r_inv = [0.0; L];
+    let mut q = [0.0; L];
+    for l in 0..L {
+        h_inv[l] = r2[l] * b[l] * inv[l];
+        b_inv[l] = r2[l] * hbar[l] * inv[l];
+        r_inv[l] = c.r[l] * (hb[l] * inv[l]); // r/r²
+        q[l] = c.r[l] * h_inv[l];
+    }
+    for l in 0..L {
+        c.f[l] = k.dw_q::<D>(q[l], h_inv[l]) * r_inv[l]; // ∇_i W = f · dx
+    }
+    for l in 0..L {
+        for a in 0..D {
+            c.vdx[l] += (pi.v[a] - pj[l].v[a]) * c.dx[l][a]; // v_ij · x_ij
+            c.vvdx[l] += (pi.vv[a] - pj[l].vv[a]) * c.dx[l][a]; // ṽ_ij · x_ij
+        }
+    }
+    let mut vr_lin = c.vvdx;
+    if R {
+        for l in 0..L {
+            vr_lin[l] = pair_reconstructed_vr(params, pi, pj[l], c.vvdx[l], &c.dx[l], c.r[l], gi, gj[l]);
+        }
     }
     let (alpha, beta) = params.viscosity_coefficients();
-    let vr_lin = if R {
-        pair_reconstructed_vr(params, pi, pj, vvdx, &dx, r, gi, gj)
-    } else {
-        vvdx
-    };
-    let (pi_ij, mu) = monaghan_terms(
-        alpha,
-        beta,
-        vr_lin,
-        vvdx,
-        hbar * rhobar * b_inv,
-        0.5 * (pi.c + pj.c),
-        den * b_inv,
-    );
-    Some(PairCore {
-        dx,
-        r,
-        f,
-        vdx,
-        vvdx,
-        pi_ij,
-        mu,
-    })
+    for l in 0..L {
+        let (pi_ij, mu) = monaghan_terms(
+            alpha,
+            beta,
+            vr_lin[l],
+            c.vvdx[l],
+            hbar[l] * rhobar[l] * b_inv[l],
+            cbar[l],
+            den[l] * b_inv[l],
+        );
+        c.pi_ij[l] = pi_ij;
+        c.mu[l] = mu;
+    }
+    for l in 0..L {
+        let (pj, f) = (pj[l], c.f[l]);
+        let pres = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
+        let visc = pj.m * c.pi_ij[l];
+        c.s[l] = (pres + visc) * f;
+        c.de[l] = 0.5 * f * (pres * c.vdx[l] + visc * c.vvdx[l]);
+        c.heat[l] = 0.5 * f * visc * c.vvdx[l];
+        c.drho[l] = pj.vol * c.vdx[l] * f;
+        c.dr[l] = pj.vol * (pj.x[0] - pi.x[0]) * f * c.dx[l][0];
+    }
+    c
 }
 
 /// Contribution of neighbour `pj` to the rates of particle `pi` (one-sided), accumulated into
@@ -414,20 +483,27 @@ fn pair_one_sided_g<const R: bool, K: Kernel, const D: usize>(
     gj: &VelocityGradient<D>,
     acc: &mut Rate<D>,
 ) {
-    let Some(PairCore {
-        dx,
-        r,
-        f,
-        vdx,
-        vvdx,
-        pi_ij,
-        mu,
-    }) = pair_core::<R, K, D>(k, params, pi, pj, gi, gj)
-    else {
+    let c = pair_core::<1, R, K, D>(k, params, pi, &[pj], gi, &[gj]);
+    accumulate_one_sided(params, pi, pj, &c, 0, acc);
+}
+
+/// Adds lane `l` of `c` (the pair of `pi` with `pj`) to the rates of `pi`; nothing for a lane
+/// outside the support.
+#[inline(always)]
+fn accumulate_one_sided<const L: usize, const D: usize>(
+    params: &SphParams,
+    pi: &Packed<D>,
+    pj: &Packed<D>,
+    c: &PairCore<L, D>,
+    l: usize,
+    acc: &mut Rate<D>,
+) {
+    if !c.inside[l] {
         return;
-    };
+    }
+    let (dx, r, f) = (&c.dx[l], c.r[l], c.f[l]);
     if is_contact(params, pi, pj) {
-        let (qf, qe, w) = contact_pair(params, pi, pj, &dx, r);
+        let (qf, qe, w) = contact_pair(params, pi, pj, dx, r);
         let sv = pj.vol * pi.rs_inv;
         let s = qf * sv * f;
         for a in 0..D {
@@ -440,18 +516,15 @@ fn pair_one_sided_g<const R: bool, K: Kernel, const D: usize>(
         acc.drho += dd;
         acc.drho_contact += dd;
     } else {
-        let pres = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
-        let visc = pj.m * pi_ij;
-        let s = (pres + visc) * f;
         for a in 0..D {
-            acc.dv[a] -= s * dx[a];
+            acc.dv[a] -= c.s[l] * dx[a];
         }
-        acc.de += 0.5 * f * (pres * vdx + visc * vvdx);
-        acc.heat += 0.5 * f * visc * vvdx;
-        acc.drho += pj.vol * vdx * f;
+        acc.de += c.de[l];
+        acc.heat += c.heat[l];
+        acc.drho += c.drho[l];
     }
-    acc.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dx[0];
-    let amu = -mu;
+    acc.dr += c.dr[l];
+    let amu = -c.mu[l];
     acc.mu_max = if amu > acc.mu_max { amu } else { acc.mu_max };
 }
 
@@ -469,23 +542,15 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
     acc_i: &mut Rate<D>,
     acc_j: &mut Rate<D>,
 ) {
-    let core = if params.visc_reconstruct {
-        pair_core::<true, K, D>(k, params, pi, pj, gi, gj)
+    let c = if params.visc_reconstruct {
+        pair_core::<1, true, K, D>(k, params, pi, &[pj], gi, &[gj])
     } else {
-        pair_core::<false, K, D>(k, params, pi, pj, gi, gj)
+        pair_core::<1, false, K, D>(k, params, pi, &[pj], gi, &[gj])
     };
-    let Some(PairCore {
-        dx,
-        r,
-        f,
-        vdx,
-        vvdx,
-        pi_ij,
-        mu,
-    }) = core
-    else {
+    if !c.inside[0] {
         return;
-    };
+    }
+    let (dx, r, f, vdx, vvdx, pi_ij, mu) = (c.dx[0], c.r[0], c.f[0], c.vdx[0], c.vvdx[0], c.pi_ij[0], c.mu[0]);
     if is_contact(params, pi, pj) {
         // Both sides from the same p*: seen from j, dx → −dx and u* → −u* (bit for bit).
         let (qf, qe, w_i) = contact_pair(params, pi, pj, &dx, r);
@@ -541,6 +606,61 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
     acc_j.mu_max = if amu > acc_j.mu_max { amu } else { acc_j.mu_max };
 }
 
+/// Lanes of the pair loop of [`particle_rate`].
+const LANES: usize = 4;
+
+/// The pair sums of particle `i` over its list `entries`, in list order: groups of [`LANES`]
+/// entries through [`pair_core`] side by side, then accumulated one by one (so the sums are those
+/// of a loop over single pairs, bit for bit); groups with an axis ghost and the tail one by one.
+/// `grad` is used with `R` only.
+#[inline(always)]
+fn pair_loop<const R: bool, K: Kernel, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    entries: &[u32],
+    i: usize,
+    acc: &mut Rate<D>,
+) {
+    let pi = &packed[i];
+    let zero = [[0.0; D]; D];
+    let gi = if R { &grad[i] } else { &zero };
+    let one = |e: u32, acc: &mut Rate<D>| {
+        let j = (e & !GHOST) as usize;
+        if e & GHOST != 0 {
+            let g = packed[j].mirrored();
+            let gj = if R { mirrored_gradient(&grad[j]) } else { zero };
+            pair_one_sided_g::<R, K, D>(k, params, pi, &g, gi, &gj, acc);
+        } else {
+            let gj = if R { &grad[j] } else { &zero };
+            pair_one_sided_g::<R, K, D>(k, params, pi, &packed[j], gi, gj, acc);
+        }
+    };
+    let mut groups = entries.chunks_exact(LANES);
+    for g in &mut groups {
+        let mut any_ghost = 0;
+        for &e in g {
+            any_ghost |= e & GHOST;
+        }
+        if any_ghost != 0 {
+            for &e in g {
+                one(e, acc);
+            }
+            continue;
+        }
+        let pj: [&Packed<D>; LANES] = core::array::from_fn(|l| &packed[g[l] as usize]);
+        let gj: [&VelocityGradient<D>; LANES] = core::array::from_fn(|l| if R { &grad[g[l] as usize] } else { &zero });
+        let c = pair_core::<LANES, R, K, D>(k, params, pi, &pj, gi, &gj);
+        for l in 0..LANES {
+            accumulate_one_sided(params, pi, pj[l], &c, l, acc);
+        }
+    }
+    for &e in groups.remainder() {
+        one(e, acc);
+    }
+}
+
 /// All rates of particle `i` from its neighbour list (gather form, fixed neighbour order), with
 /// gravity and the axisymmetric hoop terms. `grad` holds the velocity gradients of
 /// [`velocity_gradient`] for [`SphParams::visc_reconstruct`] (may be empty otherwise: zero gradients).
@@ -556,30 +676,11 @@ pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     let pi = &packed[i];
     let mut acc = Rate::default();
     let axi = params.geometry.axi();
-    let zero = [[0.0; D]; D];
     if params.visc_reconstruct && grad.len() == packed.len() {
-        let gi = &grad[i];
-        for &e in lists.of(i) {
-            if e & GHOST != 0 {
-                let j = (e & !GHOST) as usize;
-                let g = packed[j].mirrored();
-                let gj = mirrored_gradient(&grad[j]);
-                pair_one_sided_g::<true, K, D>(k, params, pi, &g, gi, &gj, &mut acc);
-            } else {
-                let j = e as usize;
-                pair_one_sided_g::<true, K, D>(k, params, pi, &packed[j], gi, &grad[j], &mut acc);
-            }
-        }
+        pair_loop::<true, K, D>(k, params, packed, grad, lists.of(i), i, &mut acc);
     } else {
         // Raw jumps (or no gradients supplied: zero slopes, i.e. the same).
-        for &e in lists.of(i) {
-            if e & GHOST != 0 {
-                let g = packed[(e & !GHOST) as usize].mirrored();
-                pair_one_sided_g::<false, K, D>(k, params, pi, &g, &zero, &zero, &mut acc);
-            } else {
-                pair_one_sided_g::<false, K, D>(k, params, pi, &packed[e as usize], &zero, &zero, &mut acc);
-            }
-        }
+        pair_loop::<false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
     }
     if pi.wall != 0.0 {
         acc.drho = 0.0;
