@@ -382,6 +382,9 @@ fn pair_core<const L: usize, const R: bool, K: Kernel, const D: usize>(
         c.inside[l] = r2[l] < rmax2 && r2[l] != 0.0;
         r2[l] = if c.inside[l] { r2[l] } else { rmax2 };
     }
+    if L == 1 && !c.inside[0] {
+        return c; // a single pair outside the support: nothing more to compute
+    }
     // The square root and the one division of the pair run side by side (neither waits for the
     // other): 1/(r² h̄ (r² + η²h̄²) ρ̄) gives 1/r², 1/h̄ and 1/((r² + η²h̄²) ρ̄).
     for l in 0..L {
@@ -420,7 +423,9 @@ fn pair_core<const L: usize, const R: bool, K: Kernel, const D: usize>(
     let mut vr_lin = c.vvdx;
     if R {
         for l in 0..L {
-            vr_lin[l] = pair_reconstructed_vr(params, pi, pj[l], c.vvdx[l], &c.dx[l], c.r[l], gi, gj[l]);
+            if c.inside[l] && c.vvdx[l] < 0.0 {
+                vr_lin[l] = pair_reconstructed_vr(params, pi, pj[l], c.vvdx[l], &c.dx[l], c.r[l], gi, gj[l]);
+            }
         }
     }
     let (alpha, beta) = params.viscosity_coefficients();
@@ -608,13 +613,14 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
 
 /// Lanes of the pair loop of [`particle_rate`].
 const LANES: usize = 4;
+const LANES_R: usize = 1;
 
 /// The pair sums of particle `i` over its list `entries`, in list order: groups of [`LANES`]
 /// entries through [`pair_core`] side by side, then accumulated one by one (so the sums are those
 /// of a loop over single pairs, bit for bit); groups with an axis ghost and the tail one by one.
 /// `grad` is used with `R` only.
 #[inline(always)]
-fn pair_loop<const R: bool, K: Kernel, const D: usize>(
+fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
     k: &K,
     params: &SphParams,
     packed: &[Packed<D>],
@@ -637,7 +643,7 @@ fn pair_loop<const R: bool, K: Kernel, const D: usize>(
             pair_one_sided_g::<R, K, D>(k, params, pi, &packed[j], gi, gj, acc);
         }
     };
-    let mut groups = entries.chunks_exact(LANES);
+    let mut groups = entries.chunks_exact(G);
     for g in &mut groups {
         let mut any_ghost = 0;
         for &e in g {
@@ -649,10 +655,10 @@ fn pair_loop<const R: bool, K: Kernel, const D: usize>(
             }
             continue;
         }
-        let pj: [&Packed<D>; LANES] = core::array::from_fn(|l| &packed[g[l] as usize]);
-        let gj: [&VelocityGradient<D>; LANES] = core::array::from_fn(|l| if R { &grad[g[l] as usize] } else { &zero });
-        let c = pair_core::<LANES, R, K, D>(k, params, pi, &pj, gi, &gj);
-        for l in 0..LANES {
+        let pj: [&Packed<D>; G] = core::array::from_fn(|l| &packed[g[l] as usize]);
+        let gj: [&VelocityGradient<D>; G] = core::array::from_fn(|l| if R { &grad[g[l] as usize] } else { &zero });
+        let c = pair_core::<G, R, K, D>(k, params, pi, &pj, gi, &gj);
+        for l in 0..G {
             accumulate_one_sided(params, pi, pj[l], &c, l, acc);
         }
     }
@@ -677,10 +683,10 @@ pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     let mut acc = Rate::default();
     let axi = params.geometry.axi();
     if params.visc_reconstruct && grad.len() == packed.len() {
-        pair_loop::<true, K, D>(k, params, packed, grad, lists.of(i), i, &mut acc);
+        pair_loop::<LANES_R, true, K, D>(k, params, packed, grad, lists.of(i), i, &mut acc);
     } else {
         // Raw jumps (or no gradients supplied: zero slopes, i.e. the same).
-        pair_loop::<false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
+        pair_loop::<LANES, false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
     }
     if pi.wall != 0.0 {
         acc.drho = 0.0;
@@ -745,18 +751,31 @@ pub fn velocity_gradient<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     gradient_pairs(packed, lists, i, |pj, dx, r2| {
         let hbar = 0.5 * (pi.h + pj.h);
         let r = crate::math::sqrt(r2);
-        let (_, dw) = k.w_dw::<D>(r, hbar);
-        let w = pj.vol * dw / r; // V_j ∇_iW = w · dx
+        // One division: 1/(r² h̄) gives 1/h̄ and 1/r.
+        let inv = 1.0 / (r2 * hbar);
+        let h_inv = r2 * inv;
+        let dw = k.dw_q::<D>(r * h_inv, h_inv);
+        let w = pj.vol * dw * (r * hbar * inv); // V_j ∇_iW = w · dx
         for a in 0..D {
             let dv = pj.v[a] - pi.v[a];
             dv_lo[a] = if dv < dv_lo[a] { dv } else { dv_lo[a] };
             dv_hi[a] = if dv > dv_hi[a] { dv } else { dv_hi[a] };
+            let wdv = w * dv;
+            let wdx = w * dx[a];
             for c in 0..D {
-                b[a][c] += w * dv * dx[c];
-                m[a][c] -= w * dx[a] * dx[c];
+                b[a][c] += wdv * dx[c];
+            }
+            // M is symmetric: its upper triangle here, the lower one copied below.
+            for c in a..D {
+                m[a][c] -= wdx * dx[c];
             }
         }
     });
+    for a in 0..D {
+        for c in 0..a {
+            m[a][c] = m[c][a];
+        }
+    }
     let Some(mut g) = right_divide(&b, &m) else {
         return zero;
     };
@@ -766,26 +785,40 @@ pub fn velocity_gradient<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     // plateau (the foot of a shock) the slope vanishes, and the pair across the foot keeps its full
     // viscosity; without it the kernel-averaged gradients make neighbours in a shock front look
     // "smooth" and the front rings (+27 % overshoot of a 30 MPa water shock).
-    let mut psi = [1.0f64; D];
+    // The limiter min over pairs of dv_hi/d (for d above the range) is dv_hi/max d (division is
+    // monotone), and likewise below: the sweep only tracks the extreme excursions.
+    let mut half_g = zero;
+    for a in 0..D {
+        for c in 0..D {
+            half_g[a][c] = -0.5 * g[a][c];
+        }
+    }
+    let mut d_max = [f64::NEG_INFINITY; D];
+    let mut d_min = [f64::INFINITY; D];
     gradient_pairs(packed, lists, i, |_, dx, _| {
         for a in 0..D {
             let mut d = 0.0;
             for c in 0..D {
-                d -= 0.5 * g[a][c] * dx[c];
+                d += half_g[a][c] * dx[c];
             }
-            // Excursions below 1e-10 of the neighbour range are round-off (a linear field at a free
-            // surface has its extremum at the particle itself).
-            let tol = 1e-10 * (dv_hi[a] - dv_lo[a]);
-            let lim = if d > dv_hi[a] + tol {
-                dv_hi[a] / d
-            } else if d < dv_lo[a] - tol {
-                dv_lo[a] / d
-            } else {
-                1.0
-            };
-            psi[a] = if lim < psi[a] { lim } else { psi[a] };
+            d_max[a] = if d > d_max[a] { d } else { d_max[a] };
+            d_min[a] = if d < d_min[a] { d } else { d_min[a] };
         }
     });
+    let mut psi = [1.0f64; D];
+    for a in 0..D {
+        // Excursions below 1e-10 of the neighbour range are round-off (a linear field at a free
+        // surface has its extremum at the particle itself).
+        let tol = 1e-10 * (dv_hi[a] - dv_lo[a]);
+        if d_max[a] > dv_hi[a] + tol {
+            let lim = dv_hi[a] / d_max[a];
+            psi[a] = if lim < psi[a] { lim } else { psi[a] };
+        }
+        if d_min[a] < dv_lo[a] - tol {
+            let lim = dv_lo[a] / d_min[a];
+            psi[a] = if lim < psi[a] { lim } else { psi[a] };
+        }
+    }
     for a in 0..D {
         for c in 0..D {
             g[a][c] *= psi[a];
