@@ -33,13 +33,15 @@ use std::vec::Vec;
 use crate::eos::{Eos, Material};
 use crate::error::{Error, Result};
 use crate::sph::burn::lighting_times;
+use crate::sph::exec::Avx2;
 use crate::sph::integrate::{evaluate, rebuild, step, StepInfo, Workspace};
 use crate::sph::rates::{Packed, Rate};
 use crate::sph::viscosity::VelocityGradient;
 use crate::sph::walls::{WallAux, WallPlane};
 use crate::sph::{totals, Exec, Particles, Serial, SphParams, Totals, FLUID, WALL};
 
-/// The rayon executor: one task per particle (or chunk), lowest-index error reporting.
+/// The rayon executor: one task per particle (or chunk), lowest-index error reporting. On x86-64
+/// CPUs with AVX2 it reports so ([`Exec::avx2`]), and the pair passes run their AVX2 copy.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Rayon;
 
@@ -79,6 +81,15 @@ impl Exec for Rayon {
             return Serial.run2(a, ca, b, f);
         }
         Ok(())
+    }
+
+    fn avx2(&self) -> Option<Avx2> {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: detected just now.
+            return Some(unsafe { Avx2::assume() });
+        }
+        None
     }
 }
 

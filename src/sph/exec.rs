@@ -4,6 +4,25 @@
 
 use crate::error::Result;
 
+/// Proof that the CPU supports AVX2 (x86-64). With it, [`super::integrate::evaluate`] runs the pair
+/// passes as a copy of the same code compiled for AVX2 (bit-identical results: the compiler does
+/// not contract to FMA, and every operation is an IEEE one either way; tested against the serial
+/// executor). The `no_std` core cannot detect CPU features itself: the std driver's executor does
+/// (`driver::sph_par::Rayon`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Avx2(());
+
+impl Avx2 {
+    /// The proof, unchecked.
+    ///
+    /// # Safety
+    ///
+    /// The CPU running the code must support AVX2.
+    pub unsafe fn assume() -> Self {
+        Avx2(())
+    }
+}
+
 /// Runs a closure once per particle (or per fixed-size chunk of an output slice).
 pub trait Exec: Sync {
     /// Calls `f(i, &mut out[i*chunk .. (i+1)*chunk])` for every `i`; returns the error of the
@@ -19,6 +38,11 @@ pub trait Exec: Sync {
         A: Send,
         B: Send,
         F: Fn(usize, &mut [A], &mut B) -> Result<()> + Sync;
+
+    /// AVX2 support of the CPU, where the executor knows it (default: not used).
+    fn avx2(&self) -> Option<Avx2> {
+        None
+    }
 }
 
 /// The serial executor (the `no_std` core's own).

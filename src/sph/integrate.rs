@@ -18,7 +18,7 @@ use super::exec::Exec;
 use super::gauges::gauge_pressure;
 use super::geometry::{ring, smoothing_length};
 use super::neighbours::{build, grid_for, Cells, CellsRef, Grid, ListsRef, NeighbourLists};
-use super::rates::{pack_one, particle_rate, velocity_gradient, Packed, Rate};
+use super::rates::{pack_one, particle_rate_with, velocity_gradient_with, Packed, Rate};
 use super::viscosity::VelocityGradient;
 use super::walls::{apply, wall_one, WallAux};
 use super::{Particles, SphParams, WALL};
@@ -197,6 +197,7 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
         );
     }
     let packed: &[Packed<D>] = ws.packed;
+    let avx2 = exec.avx2();
     if params.visc_reconstruct {
         let n = packed.len();
         if ws.grad.len() != n {
@@ -207,13 +208,13 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
             });
         }
         exec.run(ws.grad, 1, |i, out| {
-            out[0] = velocity_gradient(k, packed, &lists, i);
+            out[0] = velocity_gradient_with(avx2, k, packed, &lists, i);
             Ok(())
         })?;
     }
     let grad: &[VelocityGradient<D>] = if params.visc_reconstruct { ws.grad } else { &[] };
     exec.run(ws.rate, 1, |i, out| {
-        out[0] = particle_rate(k, params, packed, grad, &lists, i);
+        out[0] = particle_rate_with(avx2, k, params, packed, grad, &lists, i);
         Ok(())
     })?;
     Ok(())

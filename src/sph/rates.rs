@@ -30,6 +30,7 @@
 //! [`Error::ParticleLost`].
 
 use super::burn::burn_fraction_jwl;
+use super::exec::Avx2;
 use super::geometry::{r_eff, ring};
 use super::neighbours::{Neighbours, GHOST};
 use super::viscosity::{mirrored_gradient, monaghan_terms, reconstructed_vr, right_divide, VelocityGradient};
@@ -293,6 +294,27 @@ fn pair_reconstructed_vr<const D: usize>(
     reconstructed_vr(vvdx, dx, r, hmax, params.reconstruct_eta_c(), gi, gj)
 }
 
+/// The correctly rounded square root, as [`crate::math::sqrt`] (bit for bit). On x86-64 through
+/// the SSE2 intrinsic, which the compiler sees as a square root: it packs the lanes of
+/// [`pair_core`] into `sqrtpd` and VEX-encodes it when AVX is enabled. libm's `sqrt` is inline
+/// assembly (legacy-SSE `sqrtsd`), opaque to the vectoriser; in code built with AVX
+/// (`-C target-cpu=x86-64-v3` or `native`) its SSE/AVX transitions made the pair loop ten times
+/// slower (measured).
+#[inline(always)]
+fn sqrt(x: f64) -> f64 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_sd, _mm_sqrt_pd};
+        // SAFETY: the intrinsics need SSE2, which this branch is compiled for (part of the x86-64
+        // baseline); they touch no memory.
+        unsafe { _mm_cvtsd_f64(_mm_sqrt_pd(_mm_set_sd(x))) }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    {
+        crate::math::sqrt(x)
+    }
+}
+
 /// The quantities a pair shares between its two sides (one-sided and symmetric updates alike), for
 /// `L` pairs of one particle side by side (lane `l` holds pair l; the pair loop of
 /// [`particle_rate`] runs four lanes at once so that the compiler can use packed arithmetic, the
@@ -388,7 +410,7 @@ fn pair_core<const L: usize, const R: bool, K: Kernel, const D: usize>(
     // The square root and the one division of the pair run side by side (neither waits for the
     // other): 1/(r² h̄ (r² + η²h̄²) ρ̄) gives 1/r², 1/h̄ and 1/((r² + η²h̄²) ρ̄).
     for l in 0..L {
-        c.r[l] = crate::math::sqrt(r2[l]);
+        c.r[l] = sqrt(r2[l]);
     }
     let mut den = [0.0; L];
     let mut b = [0.0; L];
@@ -679,6 +701,52 @@ pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     lists: &N,
     i: usize,
 ) -> Rate<D> {
+    particle_rate_impl(k, params, packed, grad, lists, i)
+}
+
+/// [`particle_rate`], compiled for AVX2 where `avx2` is given (the same source, bit-identical
+/// results; see [`Avx2`]).
+#[inline]
+pub fn particle_rate_with<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    avx2: Option<Avx2>,
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    lists: &N,
+    i: usize,
+) -> Rate<D> {
+    #[cfg(target_arch = "x86_64")]
+    if avx2.is_some() {
+        // SAFETY: `Avx2` proves that the CPU supports AVX2.
+        return unsafe { particle_rate_avx2(k, params, packed, grad, lists, i) };
+    }
+    let _ = avx2;
+    particle_rate_impl(k, params, packed, grad, lists, i)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn particle_rate_avx2<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    lists: &N,
+    i: usize,
+) -> Rate<D> {
+    particle_rate_impl(k, params, packed, grad, lists, i)
+}
+
+#[inline(always)]
+fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    lists: &N,
+    i: usize,
+) -> Rate<D> {
     let pi = &packed[i];
     let mut acc = Rate::default();
     let axi = params.geometry.axi();
@@ -739,6 +807,45 @@ pub fn velocity_gradient<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     lists: &N,
     i: usize,
 ) -> VelocityGradient<D> {
+    velocity_gradient_impl(k, packed, lists, i)
+}
+
+/// [`velocity_gradient`], compiled for AVX2 where `avx2` is given (bit-identical; see [`Avx2`]).
+#[inline]
+pub fn velocity_gradient_with<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    avx2: Option<Avx2>,
+    k: &K,
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+) -> VelocityGradient<D> {
+    #[cfg(target_arch = "x86_64")]
+    if avx2.is_some() {
+        // SAFETY: `Avx2` proves that the CPU supports AVX2.
+        return unsafe { velocity_gradient_avx2(k, packed, lists, i) };
+    }
+    let _ = avx2;
+    velocity_gradient_impl(k, packed, lists, i)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn velocity_gradient_avx2<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+) -> VelocityGradient<D> {
+    velocity_gradient_impl(k, packed, lists, i)
+}
+
+#[inline(always)]
+fn velocity_gradient_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+) -> VelocityGradient<D> {
     let pi = &packed[i];
     let zero = [[0.0; D]; D];
     if pi.wall != 0.0 {
@@ -750,7 +857,7 @@ pub fn velocity_gradient<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     let mut dv_hi = [0.0; D];
     gradient_pairs(packed, lists, i, |pj, dx, r2| {
         let hbar = 0.5 * (pi.h + pj.h);
-        let r = crate::math::sqrt(r2);
+        let r = sqrt(r2);
         // One division: 1/(r² h̄) gives 1/h̄ and 1/r.
         let inv = 1.0 / (r2 * hbar);
         let h_inv = r2 * inv;
