@@ -633,7 +633,8 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
     acc_j.mu_max = if amu > acc_j.mu_max { amu } else { acc_j.mu_max };
 }
 
-/// Lanes of the pair loop of [`particle_rate`].
+/// Lanes of the pair loop of [`particle_rate`] in 3-D (twice as many in 1-D and 2-D, measured
+/// faster there).
 const LANES: usize = 4;
 const LANES_R: usize = 1;
 
@@ -754,7 +755,11 @@ fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         pair_loop::<LANES_R, true, K, D>(k, params, packed, grad, lists.of(i), i, &mut acc);
     } else {
         // Raw jumps (or no gradients supplied: zero slopes, i.e. the same).
-        pair_loop::<LANES, false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
+        if D < 3 {
+            pair_loop::<{ 2 * LANES }, false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
+        } else {
+            pair_loop::<LANES, false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
+        }
     }
     if pi.wall != 0.0 {
         acc.drho = 0.0;
