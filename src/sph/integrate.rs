@@ -157,7 +157,8 @@ pub fn evaluate<E: Exec, const D: usize>(
     }
 }
 
-/// [`evaluate`] for a given kernel type.
+/// [`evaluate`] for a given kernel type. Where the executor reports AVX2 ([`Exec::avx2`]), the
+/// velocity-gradient and rate passes run their AVX2 copies (same source, bit-identical results).
 pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
     exec: &E,
     k: &K,

@@ -636,6 +636,8 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
 /// Lanes of the pair loop of [`particle_rate`] in 3-D (twice as many in 1-D and 2-D, measured
 /// faster there).
 const LANES: usize = 4;
+/// Lanes with the reconstructed viscosity: one (measured: four lanes were slower, the
+/// reconstruction's branches and its `exp` do not pack).
 const LANES_R: usize = 1;
 
 /// The pair sums of particle `i` over its list `entries`, in list order: groups of [`LANES`]
