@@ -175,9 +175,14 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
             Ok(())
         })?;
     }
-    for i in 0..parts.len() {
-        parts.p[i] = ws.packed[i].p;
-        parts.c[i] = ws.packed[i].c;
+    {
+        // The EoS outputs back into the state, through the executor (in parallel, not a serial loop).
+        let packed: &[Packed<D>] = ws.packed;
+        exec.run2(parts.p, 1, parts.c, |i, p, c| {
+            p[0] = packed[i].p;
+            *c = packed[i].c;
+            Ok(())
+        })?;
     }
     let lists = ListsRef {
         idx: ws.nbr,
