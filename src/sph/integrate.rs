@@ -18,7 +18,7 @@ use super::exec::Exec;
 use super::gauges::gauge_pressure;
 use super::geometry::{ring, smoothing_length};
 use super::neighbours::{build, grid_for, Cells, CellsRef, Grid, ListsRef, NeighbourLists};
-use super::rates::{pack_one, particle_rate, velocity_gradient, Packed, Rate};
+use super::rates::{pack_one, particle_rate_with, velocity_gradient_with, Packed, Rate};
 use super::viscosity::VelocityGradient;
 use super::walls::{apply, wall_one, WallAux};
 use super::{Particles, SphParams, WALL};
@@ -157,7 +157,8 @@ pub fn evaluate<E: Exec, const D: usize>(
     }
 }
 
-/// [`evaluate`] for a given kernel type.
+/// [`evaluate`] for a given kernel type. Where the executor reports AVX2 ([`Exec::avx2`]), the
+/// velocity-gradient and rate passes run their AVX2 copies (same source, bit-identical results).
 pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
     exec: &E,
     k: &K,
@@ -174,9 +175,14 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
             Ok(())
         })?;
     }
-    for i in 0..parts.len() {
-        parts.p[i] = ws.packed[i].p;
-        parts.c[i] = ws.packed[i].c;
+    {
+        // The EoS outputs back into the state, through the executor (in parallel, not a serial loop).
+        let packed: &[Packed<D>] = ws.packed;
+        exec.run2(parts.p, 1, parts.c, |i, p, c| {
+            p[0] = packed[i].p;
+            *c = packed[i].c;
+            Ok(())
+        })?;
     }
     let lists = ListsRef {
         idx: ws.nbr,
@@ -197,6 +203,7 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
         );
     }
     let packed: &[Packed<D>] = ws.packed;
+    let avx2 = exec.avx2();
     if params.visc_reconstruct {
         let n = packed.len();
         if ws.grad.len() != n {
@@ -207,13 +214,13 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
             });
         }
         exec.run(ws.grad, 1, |i, out| {
-            out[0] = velocity_gradient(k, packed, &lists, i);
+            out[0] = velocity_gradient_with(avx2, k, packed, &lists, i);
             Ok(())
         })?;
     }
     let grad: &[VelocityGradient<D>] = if params.visc_reconstruct { ws.grad } else { &[] };
     exec.run(ws.rate, 1, |i, out| {
-        out[0] = particle_rate(k, params, packed, grad, &lists, i);
+        out[0] = particle_rate_with(avx2, k, params, packed, grad, &lists, i);
         Ok(())
     })?;
     Ok(())
