@@ -140,8 +140,9 @@ pub struct SphParams {
     /// `examples/shock_similitude.rs` at 6 particles per charge radius peaks 17 % below an exact
     /// spherical-symmetry reference instead of 30–37 %. The price: a steady water shock overshoots at
     /// a gauge by +3 % (none with the raw jumps; the overshoot falls with resolution), Sod's plateau
-    /// sits a few per cent high, and a rate evaluation costs about twice as much. false in the
-    /// seed's form.
+    /// sits a few per cent high, and a rate evaluation costs 3–4 times as much as the raw form's
+    /// (two more neighbour passes for the limited velocity gradients, and a pair loop that does not
+    /// vectorise; `examples/sph_bench.rs`). false in the seed's form.
     pub visc_reconstruct: bool,
 }
 
