@@ -306,6 +306,28 @@ mod tests {
         (pos, vel, area, mass, mat, p)
     }
 
+    /// The set over the given arrays, products = material 0.
+    fn particles<'a>(
+        pos: &'a [[f64; 2]],
+        vel: &'a [[f64; 2]],
+        area: &'a [f64],
+        h: &'a [f64],
+        mass: &'a [f64],
+        pressure: &'a [f64],
+        material: &'a [u32],
+    ) -> MeridianParticles<'a> {
+        MeridianParticles {
+            pos,
+            vel,
+            area,
+            h,
+            mass,
+            pressure,
+            material,
+            gas_material: 0,
+        }
+    }
+
     /// Runs the extraction with `n` nodes and returns (r, z, u, state).
     #[allow(clippy::type_complexity)]
     fn extract(set: &MeridianParticles<'_>, n: usize) -> (Vec<f64>, Vec<f64>, Vec<[f64; 2]>, SphToBemState) {
@@ -319,16 +341,7 @@ mod tests {
         let (a, zc, dx, u) = (0.02, -0.3, 0.0005, 40.0);
         let (pos, vel, area, mass, mat, p) = lattice(a, zc, dx, u);
         let h: Vec<f64> = vec![1.3 * dx; pos.len()];
-        let set = MeridianParticles {
-            pos: &pos,
-            vel: &vel,
-            area: &area,
-            h: &h,
-            mass: &mass,
-            pressure: &p,
-            material: &mat,
-            gas_material: 0,
-        };
+        let set = particles(&pos, &vel, &area, &h, &mass, &p, &mat);
         let n = 33;
         let (r, z, _, st) = extract(&set, n);
         let v_exact = 4.0 / 3.0 * PI * a * a * a;
@@ -363,16 +376,7 @@ mod tests {
         let (a, zc, dx, u) = (0.02, 0.0, 0.0005, 40.0);
         let (pos, vel, area, mass, mat, p) = lattice(a, zc, dx, u);
         let h: Vec<f64> = mat.iter().map(|&m| if m == 0 { 6.0 * dx } else { 1.3 * dx }).collect();
-        let set = MeridianParticles {
-            pos: &pos,
-            vel: &vel,
-            area: &area,
-            h: &h,
-            mass: &mass,
-            pressure: &p,
-            material: &mat,
-            gas_material: 0,
-        };
+        let set = particles(&pos, &vel, &area, &h, &mass, &p, &mat);
         let (_, _, un, st) = extract(&set, 33);
         std::println!(
             "wide kernel (h_c = 6 dx): mean u_n = {:.3} (exact {u}), V0 / exact = {:.4}",
@@ -416,16 +420,7 @@ mod tests {
         }
         let n_all = pos.len();
         let (vel, mass, p) = (vec![[0.0; 2]; n_all], vec![1.0; n_all], vec![1.0e6; n_all]);
-        let set = MeridianParticles {
-            pos: &pos,
-            vel: &vel,
-            area: &area,
-            h: &h,
-            mass: &mass,
-            pressure: &p,
-            material: &mat,
-            gas_material: 0,
-        };
+        let set = particles(&pos, &vel, &area, &h, &mass, &p, &mat);
         let n = 33;
         let (r, z, _, st) = extract(&set, n);
         let v_exact = 4.0 / 3.0 * PI * a * a * a;
