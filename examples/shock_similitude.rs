@@ -26,7 +26,7 @@
 //! | run | 10 R_c | 15 R_c | 20 R_c | 30 R_c | SPH/1-D reference − 1 | wall time |
 //! |---|---|---|---|---|---|---|
 //! | 6 per R_c (`--coarse`) | −17.7 % | −23.5 % | −27.1 % | −31.4 % | −17.4, −16.7, −16.7, −17.5 % | 154 s |
-//! | 12 per R_c (default) | −3.7 % | −10.4 % | −14.7 % | −19.8 % | −3.4, −2.5, −2.6, −3.5 % | 1061 s (quiet machine) |
+//! | 12 per R_c (default) | −3.7 % | −10.4 % | −14.7 % | −19.8 % | −3.4, −2.5, −2.6, −3.5 % | 1181 s (1061 s on the previous session's faster day) |
 //! | 6 per R_c, `--coarse --raw` | −30 % | −38 % | −42 % | −48 % | −30, −33, −34, −37 % | |
 //! | 1-D reference, converged (`sphere1d`) | +2.0 % | −5.8 % | −10.1 % | −14.5 % | — | |
 //!
@@ -58,7 +58,7 @@ fn main() {
             .position(|a| a == name)
             .map(|k| args.get(k + 1).and_then(|s| s.parse().ok()).expect("flag value"))
     };
-    // Default 12 particles per charge radius (≈ 15 min on 2 cores); `--coarse` 6 (≈ 2.5 min).
+    // Default 12 particles per charge radius (20 min on 2 cores); `--coarse` 6 (≈ 3 min).
     let coarse = args.iter().any(|a| a == "--coarse");
     let problem = SphericalCharge {
         per_rc: flag("--per-rc").unwrap_or(if coarse { 6.0 } else { 12.0 }),
