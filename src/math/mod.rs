@@ -5,10 +5,24 @@
 
 pub mod elliptic;
 
-/// Square root.
+/// The correctly rounded square root. On x86-64 through the SSE2 intrinsic, which the compiler
+/// sees as a square root and can vectorise (`sqrtpd`, VEX-encoded when AVX is enabled); libm's
+/// `sqrt` is inline assembly (legacy-SSE `sqrtsd`), opaque to the vectoriser, and in code built with
+/// AVX its SSE/AVX transitions made the SPH pair loop ten times slower (measured). Both are IEEE
+/// square roots: the results are the same bit for bit.
 #[inline(always)]
 pub fn sqrt(x: f64) -> f64 {
-    libm::sqrt(x)
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_sd, _mm_sqrt_pd};
+        // SAFETY: the intrinsics need SSE2, which this branch is compiled for (part of the x86-64
+        // baseline); they touch no memory.
+        unsafe { _mm_cvtsd_f64(_mm_sqrt_pd(_mm_set_sd(x))) }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    {
+        libm::sqrt(x)
+    }
 }
 
 /// Natural exponential.

@@ -38,6 +38,8 @@ use super::{Particles, SphParams, WALL};
 use crate::eos::{Eos, Material};
 use crate::error::{Error, Result};
 use crate::kernel::{Kernel, SUPPORT};
+// The SSE2 intrinsic on x86-64, which the compiler packs across the lanes of [`pair_core`].
+use crate::math::sqrt;
 
 /// The per-particle data the pair loop reads, packed together (one or two cache lines per
 /// neighbour). Built by [`pack`].
@@ -292,27 +294,6 @@ fn pair_reconstructed_vr<const D: usize>(
 ) -> f64 {
     let hmax = if pi.h > pj.h { pi.h } else { pj.h };
     reconstructed_vr(vvdx, dx, r, hmax, params.reconstruct_eta_c(), gi, gj)
-}
-
-/// The correctly rounded square root, as [`crate::math::sqrt`] (bit for bit). On x86-64 through
-/// the SSE2 intrinsic, which the compiler sees as a square root: it packs the lanes of
-/// [`pair_core`] into `sqrtpd` and VEX-encodes it when AVX is enabled. libm's `sqrt` is inline
-/// assembly (legacy-SSE `sqrtsd`), opaque to the vectoriser; in code built with AVX
-/// (`-C target-cpu=x86-64-v3` or `native`) its SSE/AVX transitions made the pair loop ten times
-/// slower (measured).
-#[inline(always)]
-fn sqrt(x: f64) -> f64 {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-    {
-        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_sd, _mm_sqrt_pd};
-        // SAFETY: the intrinsics need SSE2, which this branch is compiled for (part of the x86-64
-        // baseline); they touch no memory.
-        unsafe { _mm_cvtsd_f64(_mm_sqrt_pd(_mm_set_sd(x))) }
-    }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-    {
-        crate::math::sqrt(x)
-    }
 }
 
 /// The quantities a pair shares between its two sides (one-sided and symmetric updates alike), for
