@@ -57,63 +57,45 @@ impl ExactRiemann {
         s
     }
 
-    /// (ρ, u, p) at ξ = x/t.
+    /// (ρ, u, p) at ξ = x/t. Right of the contact the pattern is the mirror image (x → −x, u → −u)
+    /// of a left-hand one, so one wave sampler serves both sides.
     pub fn sample(&self, xi: f64) -> (f64, f64, f64) {
-        let g = self.g;
-        let (ps, us) = (self.ps, self.us);
-        if xi <= us {
-            let (rho, u, p) = self.l;
-            let c = (g * p / rho).sqrt();
-            if ps > p {
-                let s = u - c * ((g + 1.0) / (2.0 * g) * ps / p + (g - 1.0) / (2.0 * g)).sqrt();
-                if xi < s {
-                    (rho, u, p)
-                } else {
-                    let q = ps / p;
-                    let gg = (g - 1.0) / (g + 1.0);
-                    (rho * (q + gg) / (gg * q + 1.0), us, ps)
-                }
-            } else {
-                let cs = c * (ps / p).powf((g - 1.0) / (2.0 * g));
-                if xi < u - c {
-                    (rho, u, p)
-                } else if xi > us - cs {
-                    (rho * (ps / p).powf(1.0 / g), us, ps)
-                } else {
-                    let k = 2.0 / (g + 1.0) + (g - 1.0) / ((g + 1.0) * c) * (u - xi);
-                    (
-                        rho * k.powf(2.0 / (g - 1.0)),
-                        2.0 / (g + 1.0) * (c + (g - 1.0) / 2.0 * u + xi),
-                        p * k.powf(2.0 * g / (g - 1.0)),
-                    )
-                }
-            }
+        if xi <= self.us {
+            self.sample_left(self.l, self.us, xi)
         } else {
             let (rho, u, p) = self.r;
-            let c = (g * p / rho).sqrt();
-            if ps > p {
-                let s = u + c * ((g + 1.0) / (2.0 * g) * ps / p + (g - 1.0) / (2.0 * g)).sqrt();
-                if xi > s {
-                    (rho, u, p)
-                } else {
-                    let q = ps / p;
-                    let gg = (g - 1.0) / (g + 1.0);
-                    (rho * (q + gg) / (gg * q + 1.0), us, ps)
-                }
+            let (rho_s, u_s, p_s) = self.sample_left((rho, -u, p), -self.us, -xi);
+            (rho_s, -u_s, p_s)
+        }
+    }
+
+    /// The left-hand wave (shock or rarefaction) from state (ρ, u, p) into the star region (p*, u*
+    /// = `us`), sampled at ξ ≤ u*.
+    fn sample_left(&self, (rho, u, p): (f64, f64, f64), us: f64, xi: f64) -> (f64, f64, f64) {
+        let (g, ps) = (self.g, self.ps);
+        let c = (g * p / rho).sqrt();
+        if ps > p {
+            let s = u - c * ((g + 1.0) / (2.0 * g) * ps / p + (g - 1.0) / (2.0 * g)).sqrt();
+            if xi < s {
+                (rho, u, p)
             } else {
-                let cs = c * (ps / p).powf((g - 1.0) / (2.0 * g));
-                if xi > u + c {
-                    (rho, u, p)
-                } else if xi < us + cs {
-                    (rho * (ps / p).powf(1.0 / g), us, ps)
-                } else {
-                    let k = 2.0 / (g + 1.0) - (g - 1.0) / ((g + 1.0) * c) * (u - xi);
-                    (
-                        rho * k.powf(2.0 / (g - 1.0)),
-                        2.0 / (g + 1.0) * (-c + (g - 1.0) / 2.0 * u + xi),
-                        p * k.powf(2.0 * g / (g - 1.0)),
-                    )
-                }
+                let q = ps / p;
+                let gg = (g - 1.0) / (g + 1.0);
+                (rho * (q + gg) / (gg * q + 1.0), us, ps)
+            }
+        } else {
+            let cs = c * (ps / p).powf((g - 1.0) / (2.0 * g));
+            if xi < u - c {
+                (rho, u, p)
+            } else if xi > us - cs {
+                (rho * (ps / p).powf(1.0 / g), us, ps)
+            } else {
+                let k = 2.0 / (g + 1.0) + (g - 1.0) / ((g + 1.0) * c) * (u - xi);
+                (
+                    rho * k.powf(2.0 / (g - 1.0)),
+                    2.0 / (g + 1.0) * (c + (g - 1.0) / 2.0 * u + xi),
+                    p * k.powf(2.0 * g / (g - 1.0)),
+                )
             }
         }
     }
