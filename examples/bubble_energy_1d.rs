@@ -10,24 +10,9 @@
 
 use undex::driver::cases::CaseConfig;
 use undex::driver::cases::Resolution;
+use undex::driver::handoff::afterflow_kinetic_energy;
 use undex::driver::sphere1d::ChargeInWater;
-use undex::eos::{Eos, Jwl, MieGruneisen};
-
-fn isentrope(water: &MieGruneisen, rho0: f64, e0: f64, rho: f64) -> f64 {
-    let n = 200;
-    let dr = (rho - rho0) / n as f64;
-    let (mut r, mut e) = (rho0, e0);
-    let f = |r: f64, e: f64| water.pressure_from_density_energy(r, e).unwrap() / (r * r);
-    for _ in 0..n {
-        let k1 = f(r, e);
-        let k2 = f(r + 0.5 * dr, e + 0.5 * dr * k1);
-        let k3 = f(r + 0.5 * dr, e + 0.5 * dr * k2);
-        let k4 = f(r + dr, e + dr * k3);
-        e += dr / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        r += dr;
-    }
-    e
-}
+use undex::eos::{isentrope_energy, Eos, Jwl, MieGruneisen};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -79,7 +64,7 @@ fn main() {
             let ej = water.energy_from_density_pressure(rho_j, p_j).unwrap();
             let uj = s.velocity()[j];
             kin += 0.5 * m * uj * uj;
-            let es = isentrope(&water, rho_w, e_w, rho_j);
+            let es = isentrope_energy(&water, rho_w, e_w, rho_j, 200).unwrap();
             comp += m * (es - e_w);
             heat += m * (ej - es);
             hottest = hottest.max(ej - es);
@@ -91,11 +76,11 @@ fn main() {
         let u_b = s.velocity()[n];
         // Bubble energy as the BEM would start it: the products' internal energy plus the
         // incompressible afterflow 2π ρ R³ Ṙ² of the interface speed.
-        let afterflow = 2.0 * std::f64::consts::PI * rho_w * r_eq.powi(3) * u_b * u_b;
+        let v0 = 4.0 / 3.0 * std::f64::consts::PI * r_eq.powi(3);
+        let afterflow = afterflow_kinetic_energy(v0, u_b, rho_w);
         // R_max of a spherical bubble that starts with that energy, the products expanding
         // adiabatically with λ = 1.25 (the BEM's gas law, ≈ JWL's 1 + ω far out): the energy balance
         // p_inf (V − V0) = E − E_gas0 (V0/V)^{λ−1}, solved by fixed-point iteration.
-        let v0 = 4.0 / 3.0 * std::f64::consts::PI * r_eq.powi(3);
         let mut v = 100.0 * v0;
         for _ in 0..100 {
             v = v0 + (prod + afterflow - prod * (v0 / v).powf(0.25)) / p_inf;

@@ -9,7 +9,7 @@ use undex::driver::handoff::sph_to_bem;
 use undex::driver::output::CaseDir;
 use undex::driver::sph_par::SphSystem;
 use undex::driver::sph_stage::{run_detonation, PRODUCTS, WATER};
-use undex::eos::{Eos, MieGruneisen};
+use undex::eos::{isentrope_energy, Eos, MieGruneisen};
 use undex::similitude::{shock_peak_pressure, PETN_TNT_EQUIVALENCE};
 use undex::sph::FLUID;
 
@@ -91,22 +91,6 @@ fn water_energy_budget(sys: &SphSystem<2>, r_eq: f64, p_inf: f64) -> Result<(), 
     let water = MieGruneisen::water();
     let rho0 = water.params().rho0;
     let e_amb = water.energy_from_density_pressure(rho0, p_inf)?;
-    // Isentrope e_s(ρ): de/dρ = p(ρ, e)/ρ², RK4 from (ρ0, e_amb) in 200 steps.
-    let isentrope = |rho: f64| -> Result<f64, undex::error::Error> {
-        let n = 200;
-        let dr = (rho - rho0) / n as f64;
-        let (mut r, mut e) = (rho0, e_amb);
-        let f = |r: f64, e: f64| water.pressure_from_density_energy(r, e).map(|p| p / (r * r));
-        for _ in 0..n {
-            let k1 = f(r, e)?;
-            let k2 = f(r + 0.5 * dr, e + 0.5 * dr * k1)?;
-            let k3 = f(r + 0.5 * dr, e + 0.5 * dr * k2)?;
-            let k4 = f(r + dr, e + dr * k3)?;
-            e += dr / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-            r += dr;
-        }
-        Ok(e)
-    };
     let (mut kin, mut comp, mut heat, mut heat_near, mut m_near) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for i in 0..sys.len() {
         if sys.kind[i] != FLUID || sys.mat[i] != WATER {
@@ -115,7 +99,7 @@ fn water_energy_budget(sys: &SphSystem<2>, r_eq: f64, p_inf: f64) -> Result<(), 
         let m = sys.m[i];
         let v2 = sys.v[i][0] * sys.v[i][0] + sys.v[i][1] * sys.v[i][1];
         kin += 0.5 * m * v2;
-        let es = isentrope(sys.rho[i])?;
+        let es = isentrope_energy(&water, rho0, e_amb, sys.rho[i], 200)?;
         comp += m * (es - e_amb);
         let q = m * (sys.e[i] - es);
         heat += q;

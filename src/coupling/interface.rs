@@ -86,12 +86,13 @@ impl MeridianParticles<'_> {
     fn sample<K: Kernel>(&self, k: &K, x: [f64; 2], hc: f64, centre: Option<f64>) -> (f64, [f64; 2], f64) {
         let (mut num, mut den, mut wsum) = (0.0, 0.0, 0.0);
         let mut v = [0.0; 2];
-        let dx2 = centre.map(|zc| x[0] * x[0] + (x[1] - zc) * (x[1] - zc));
+        // (z_c, d_x²) when the velocities are carried.
+        let carried = centre.map(|zc| (zc, x[0] * x[0] + (x[1] - zc) * (x[1] - zc)));
         for j in 0..self.pos.len() {
             let hj = hc;
             let [rj, zj] = self.pos[j];
-            let carry = match (centre, dx2) {
-                (Some(zc), Some(d2)) if d2 > 0.0 => (rj * rj + (zj - zc) * (zj - zc)) / d2,
+            let carry = match carried {
+                Some((zc, d2)) if d2 > 0.0 => (rj * rj + (zj - zc) * (zj - zc)) / d2,
                 _ => 1.0,
             };
             for (img, sign) in [(rj, 1.0), (-rj, -1.0)] {

@@ -40,6 +40,14 @@ pub struct SphToBem {
     pub water_kinetic_energy: f64,
 }
 
+/// Kinetic energy [J] of the incompressible monopole afterflow, 2π ρ R³ Ṙ², around a sphere of
+/// volume `v0` [m³] whose wall moves out at `un` [m/s] in water of density `rho` [kg/m³]: the
+/// water's share of the bubble energy the BEM starts from.
+pub fn afterflow_kinetic_energy(v0: f64, un: f64, rho: f64) -> f64 {
+    let r = (3.0 * v0 / (4.0 * PI)).cbrt();
+    2.0 * PI * rho * r * r * r * un * un
+}
+
 /// Extracts the bubble from an axisymmetric particle set (products = material `gas_material`) as
 /// `n_nodes` meridian nodes (seed §2.3.1; colour function, see [`crate::coupling::interface`]).
 pub fn sph_to_bem(sys: &SphSystem<2>, gas_material: u32, n_nodes: usize) -> RunResult<SphToBem> {

@@ -22,7 +22,7 @@ use crate::driver::bem_stage::{
 };
 use crate::driver::cases::CaseConfig;
 use crate::driver::error::RunResult;
-use crate::driver::handoff::{sph_to_bem, SphToBem};
+use crate::driver::handoff::{afterflow_kinetic_energy, sph_to_bem, SphToBem};
 use crate::driver::jet_stage::{run_jet_stage, JetResult};
 use crate::driver::output::json::{Handoff, JsonObject, PipelineSummary};
 use crate::driver::output::CaseDir;
@@ -187,7 +187,7 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
             .with("water_kinetic_energy_j", h1.water_kinetic_energy)
             .with(
                 "afterflow_kinetic_energy_j",
-                afterflow_energy(h1.state.v0, h1.state.mean_normal_speed),
+                afterflow_kinetic_energy(h1.state.v0, h1.state.mean_normal_speed, 1000.0),
             ),
     );
     if refs.wall_pressure_exp.is_finite() && summary.peak_wall_pressure_mpa.is_finite() {
@@ -265,15 +265,6 @@ pub fn running_mean_peak(history: &[(f64, Vec<f64>)], k: usize, window: f64) -> 
         }
     }
     peak
-}
-
-/// Kinetic energy [J] of the incompressible monopole afterflow 2π ρ R³ Ṙ² of a sphere of volume
-/// `v0` [m³] whose wall moves out at `un` [m/s] (ρ = 1000 kg/m³): the water's share of the bubble
-/// energy the BEM starts with.
-fn afterflow_energy(v0: f64, un: f64) -> f64 {
-    use std::f64::consts::PI;
-    let r = (3.0 * v0 / (4.0 * PI)).cbrt();
-    2.0 * PI * 1000.0 * r * r * r * un * un
 }
 
 /// The examples' entry point: parses `--fine` / `--coarse` from the command line, runs the case

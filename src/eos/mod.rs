@@ -44,6 +44,31 @@ pub trait Eos {
     fn energy_from_density_pressure(&self, rho: f64, p: f64) -> Result<f64>;
 }
 
+/// Specific internal energy [J/kg] at density `rho` [kg/m³] on the isentrope through (`rho0`,
+/// `e0`): de/dρ = p(ρ, e)/ρ², integrated by classical RK4 in `steps` equal steps in ρ. Used to split
+/// a state's internal energy into its reversible (compression) part e_s(ρ) − e0 and its heat
+/// e − e_s(ρ). Errors on `steps` = 0 or a state the EoS refuses.
+pub fn isentrope_energy<E: Eos + ?Sized>(eos: &E, rho0: f64, e0: f64, rho: f64, steps: usize) -> Result<f64> {
+    if steps == 0 {
+        return Err(Error::InvalidParameter {
+            what: "isentrope: steps > 0",
+        });
+    }
+    let dr = (rho - rho0) / steps as f64;
+    let f = |r: f64, e: f64| eos.pressure_from_density_energy(r, e).map(|p| p / (r * r));
+    let (mut r, mut e) = (rho0, e0);
+    for _ in 0..steps {
+        let k1 = f(r, e)?;
+        let k2 = f(r + 0.5 * dr, e + 0.5 * dr * k1)?;
+        let k3 = f(r + 0.5 * dr, e + 0.5 * dr * k2)?;
+        let k4 = f(r + dr, e + dr * k3)?;
+        e += dr / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        r += dr;
+    }
+    finite(e, "isentrope energy")?;
+    Ok(e)
+}
+
 /// Checks the common state inputs: finite, ρ > 0, e finite.
 #[inline]
 pub(crate) fn check_state(rho: f64, e: f64) -> Result<()> {
@@ -133,5 +158,24 @@ pub(crate) mod testutil {
         let dpdr = (p(rho + hr, e) - p(rho - hr, e)) / (2.0 * hr);
         let dpde = (p(rho, e + he) - p(rho, e - he)) / (2.0 * he);
         (dpdr + p(rho, e) / (rho * rho) * dpde).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod isentrope_tests {
+    use super::*;
+
+    #[test]
+    fn isentrope_of_an_ideal_gas_is_the_power_law() {
+        // Oracle: for p = (γ − 1) ρ e the isentrope is e = e0 (ρ/ρ0)^{γ−1}.
+        let gas = IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap();
+        for &rho in &[0.3, 1.0, 2.5] {
+            let e = isentrope_energy(&gas, 1.0, 2.5, rho, 100).unwrap();
+            let exact = 2.5 * libm::pow(rho, 0.4);
+            std::println!("ρ = {rho}: e = {e:.12}, exact {exact:.12}");
+            assert!((e / exact - 1.0).abs() < 1e-9, "{e} vs {exact}");
+        }
+        assert!(isentrope_energy(&gas, 1.0, 2.5, 2.0, 0).is_err());
+        assert!(isentrope_energy(&gas, 1.0, 2.5, -1.0, 10).is_err());
     }
 }
