@@ -69,7 +69,7 @@ pub mod vtk;
 pub use csv::{CsvWriter, History};
 pub use json::{Handoff, Json, JsonObject, PipelineSummary};
 pub use plot::{LinePlot, SeriesStyle};
-pub use progress::{RunLog, StageProgress};
+pub use progress::{RecentRate, RunLog, StageProgress};
 pub use vtk::{FrameSeries, PvdCollection, SurfaceOfRevolution, VtkEncoding, VtpWriter, VtuWriter};
 
 use std::fmt;

@@ -4,11 +4,17 @@
 //! `2> file`) it prints a plain line at every 10 % of the stage and at least every 30 s instead. The
 //! environment variable `UNDEX_PROGRESS` overrides the choice: `bar`, `plain` or `off`.
 //!
+//! The time left is estimated from the *recent* rate of simulated time per wall second
+//! ([`RecentRate`]: the last quarter of the elapsed wall time, at least 3 s), not from the mean
+//! since the start: a stage whose time step shrinks (a shock sharpening, a bubble collapsing) runs
+//! slower and slower, and a mean-rate estimate then shows a fraction of what remains.
+//!
 //! [`RunLog`] prints stage messages to stderr (above a running bar, without tearing it) and appends
 //! them to the log file with the elapsed wall time.
 
 use super::{OutputError, OutputResult};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::collections::VecDeque;
 use std::fmt::Display;
 use std::fs::{File, OpenOptions};
 use std::io::{IsTerminal, Write};
@@ -76,6 +82,7 @@ pub struct StageProgress {
     last_print: Instant,
     next_decile: u32,
     finished: bool,
+    rate: RecentRate,
 }
 
 impl StageProgress {
@@ -91,7 +98,7 @@ impl StageProgress {
         let bar = (mode == ProgressMode::Bar).then(|| {
             let bar = ProgressBar::with_draw_target(Some(STEPS), ProgressDrawTarget::stderr_with_hz(10));
             let style = ProgressStyle::with_template(
-                "{prefix:>16.bold} [{bar:32.cyan/blue}] {percent:>3}% {elapsed:>4} (eta {eta}) {wide_msg}",
+                "{prefix:>16.bold} [{bar:32.cyan/blue}] {percent:>3}% {elapsed:>4} {wide_msg}",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");
@@ -114,6 +121,7 @@ impl StageProgress {
             last_print: now - BAR_INTERVAL,
             next_decile: 1,
             finished: false,
+            rate: RecentRate::new(),
         }
     }
 
@@ -121,6 +129,9 @@ impl StageProgress {
     /// every step: the bar is redrawn at most ~12 times a second and plain lines come at every 10 %.
     pub fn update(&mut self, t: f64, extra: impl Display) {
         let frac = self.fraction(t);
+        if self.mode != ProgressMode::Off {
+            self.rate.push(self.start.elapsed().as_secs_f64(), t);
+        }
         match self.mode {
             ProgressMode::Off => {}
             ProgressMode::Bar => {
@@ -131,7 +142,8 @@ impl StageProgress {
                 self.last_print = now;
                 if let Some(bar) = &self.bar {
                     bar.set_position((frac * STEPS as f64) as u64);
-                    bar.set_message(format!("t = {} {extra}", fmt_time(t)));
+                    let eta = self.eta_text(t, "(eta ", ") ");
+                    bar.set_message(format!("{eta}t = {} {extra}", fmt_time(t)));
                 }
             }
             ProgressMode::Plain => {
@@ -141,11 +153,7 @@ impl StageProgress {
                     self.next_decile = decile + 1;
                     self.last_print = now;
                     let elapsed = self.start.elapsed().as_secs_f64();
-                    let eta = if frac > 0.0 && frac < 1.0 {
-                        format!(", ~{:.0} s left", elapsed * (1.0 - frac) / frac)
-                    } else {
-                        String::new()
-                    };
+                    let eta = self.eta_text(t, ", ", " left");
                     eprintln!(
                         "[{}] {:>3.0} %  t = {}  ({elapsed:.1} s elapsed{eta})  {extra}",
                         self.name,
@@ -165,6 +173,14 @@ impl StageProgress {
     /// The wall time since the stage started.
     pub fn elapsed(&self) -> Duration {
         self.start.elapsed()
+    }
+
+    /// The time left at the recent rate, as `{before}~12 s{after}`, or "" when it is not known yet.
+    fn eta_text(&self, t: f64, before: &str, after: &str) -> String {
+        match self.rate.remaining_s(t, self.t_end) {
+            Some(left) => format!("{before}~{}{after}", fmt_wall(left)),
+            None => String::new(),
+        }
     }
 
     fn fraction(&self, t: f64) -> f64 {
@@ -201,6 +217,73 @@ impl Drop for StageProgress {
         if !self.finished {
             self.close("(stopped)");
         }
+    }
+}
+
+/// The recent rate of simulated time per wall second, for the time left of a stage.
+///
+/// Samples `(wall, t)` are kept at least [`RecentRate::SPACING_S`] apart; the rate is taken over the
+/// last quarter of the elapsed wall time (at least [`RecentRate::MIN_WINDOW_S`]), so that it follows
+/// a time step that shrinks as the stage goes on.
+#[derive(Debug, Clone, Default)]
+pub struct RecentRate {
+    samples: VecDeque<(f64, f64)>,
+}
+
+impl RecentRate {
+    /// The least wall time between two kept samples [s].
+    pub const SPACING_S: f64 = 0.1;
+    /// The shortest window the rate is taken over [s].
+    pub const MIN_WINDOW_S: f64 = 3.0;
+    /// The window as a fraction of the elapsed wall time.
+    pub const WINDOW_FRACTION: f64 = 0.25;
+    const MAX_SAMPLES: usize = 4096;
+
+    /// No samples yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Records simulated time `t` [s] at wall time `wall` [s since the stage started].
+    pub fn push(&mut self, wall: f64, t: f64) {
+        if !(wall.is_finite() && t.is_finite()) {
+            return;
+        }
+        if let Some(&(w_last, _)) = self.samples.back() {
+            if wall - w_last < Self::SPACING_S {
+                return;
+            }
+        }
+        if self.samples.len() == Self::MAX_SAMPLES {
+            // Thin the history by half (every other sample), keeping its span.
+            let kept: VecDeque<_> = self.samples.iter().copied().step_by(2).collect();
+            self.samples = kept;
+        }
+        self.samples.push_back((wall, t));
+    }
+
+    /// Wall seconds left to reach `t_end` from `t` at the recent rate, or `None` before a window's
+    /// worth of samples exists or while simulated time does not advance.
+    pub fn remaining_s(&self, t: f64, t_end: f64) -> Option<f64> {
+        let &(w_now, t_now) = self.samples.back()?;
+        let window = (Self::WINDOW_FRACTION * w_now).max(Self::MIN_WINDOW_S);
+        let start = w_now - window;
+        // The newest sample at or before the window's start (the window spans at least `window`).
+        let &(w0, t0) = self.samples.iter().rev().find(|&&(w, _)| w <= start)?;
+        let rate = (t_now - t0) / (w_now - w0);
+        let left = (t_end - t.max(t_now)) / rate;
+        (rate > 0.0 && left.is_finite()).then_some(left.max(0.0))
+    }
+}
+
+/// A wall-time span for people: `45 s`, `12 min`, `2.3 h`.
+pub fn fmt_wall(s: f64) -> String {
+    if s < 90.0 {
+        format!("{s:.0} s")
+    } else if s < 5400.0 {
+        format!("{:.0} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
     }
 }
 
@@ -337,6 +420,53 @@ mod tests {
         assert_eq!(fmt_time(2.67e-4), "267.0 µs");
         assert_eq!(fmt_time(1.5), "1.500 s");
         assert_eq!(fmt_time(0.0), "0 s");
+    }
+
+    /// A stage whose simulated-time rate falls by 6× halfway through (its time step shrinks): the
+    /// recent-rate estimate of the time left must match the exact time left (computed here from the
+    /// two rates) once a window has passed, where the mean-rate estimate shows a fraction of it.
+    #[test]
+    fn time_left_follows_a_shrinking_step() {
+        let (t_end, r1, r2) = (1.0, 0.05, 0.05 / 6.0); // [s], [s/s] before and after halfway
+        let w_half = 0.5 / r1; // wall time at halfway: 10 s
+        let t_of = |w: f64| if w <= w_half { r1 * w } else { 0.5 + r2 * (w - w_half) };
+        let mut rate = RecentRate::new();
+        let w_check = w_half + 8.0; // 8 s after the slow-down (window there: max(3, 4.5) s)
+        let mut w = 0.0;
+        while w <= w_check + 1e-9 {
+            rate.push(w, t_of(w));
+            w += 0.05;
+        }
+        let t = t_of(w_check);
+        let exact = (t_end - t) / r2;
+        let recent = rate.remaining_s(t, t_end).unwrap();
+        let mean = w_check * (t_end - t) / t;
+        std::println!("time left: exact {exact:.1} s, recent rate {recent:.1} s, mean rate {mean:.1} s");
+        assert!(
+            (recent - exact).abs() < 0.02 * exact,
+            "recent {recent} vs exact {exact}"
+        );
+        assert!(
+            mean < 0.5 * exact,
+            "the mean-rate estimate was expected to fail here: {mean}"
+        );
+        // Nothing known before a window exists, nor when time does not advance.
+        let mut fresh = RecentRate::new();
+        fresh.push(0.0, 0.0);
+        fresh.push(1.0, 0.1);
+        assert_eq!(fresh.remaining_s(0.1, 1.0), None);
+        let mut stuck = RecentRate::new();
+        for k in 0..100 {
+            stuck.push(k as f64 * 0.1, 0.3);
+        }
+        assert_eq!(stuck.remaining_s(0.3, 1.0), None);
+    }
+
+    #[test]
+    fn wall_spans() {
+        assert_eq!(fmt_wall(45.2), "45 s");
+        assert_eq!(fmt_wall(720.0), "12 min");
+        assert_eq!(fmt_wall(8280.0), "2.3 h");
     }
 
     #[test]
