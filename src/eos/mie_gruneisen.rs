@@ -174,6 +174,12 @@ impl MieGruneisen {
             Some(eta) => eta / (1.0 - eta),
             None => f64::INFINITY,
         };
+        // A Hugoniot denominator with a root at (or rounding to) η = 0 admits no compression at all.
+        if !(mu_max > 0.0) {
+            return Err(Error::InvalidParameter {
+                what: "Mie-Grueneisen S1, S2, S3 leave no admissible compression (mu_max = 0)",
+            });
+        }
         Ok(MieGruneisen { p, mu_max })
     }
 
@@ -419,6 +425,27 @@ mod tests {
         assert!((w.pressure_from_density_energy(1000.0, e).unwrap() - 101325.0).abs() < 1e-6);
         assert!(w.pressure_from_density_energy(0.0, 0.0).is_err());
         assert!(w.pressure_from_density_energy(1000.0, f64::NAN).is_err());
+    }
+
+    #[test]
+    fn sets_without_admissible_compression_are_refused() {
+        // S1 = 1e300: 1 − S1 η vanishes at η = 1e-300, below the root finder's resolution (2^-200),
+        // so μ_max rounds to 0: no compression is admissible and the set must be refused.
+        for s1 in [1e300, f64::MAX] {
+            let p = MieGruneisenParams {
+                s1,
+                ..MieGruneisenParams::WATER
+            };
+            assert!(MieGruneisen::new(p).is_err(), "S1 = {s1} accepted");
+        }
+        // A stiff but usable set stays accepted (root at η = 1e-3).
+        let p = MieGruneisenParams {
+            s1: 1e3,
+            s2: 0.0,
+            s3: 0.0,
+            ..MieGruneisenParams::WATER
+        };
+        assert!(MieGruneisen::new(p).unwrap().compression_limit() > 0.0);
     }
 
     #[test]
