@@ -37,6 +37,7 @@
 extern crate std;
 
 pub mod bem;
+pub mod bem3d;
 pub mod coupling;
 #[cfg(feature = "driver")]
 pub mod driver;

@@ -1,0 +1,311 @@
+//! Sphere meshes of flat triangles on caller buffers: an icosahedron or an octahedron whose faces are
+//! cut into `k²` triangles by a regular barycentric grid, every grid point projected radially onto
+//! the sphere ("geodesic" spheres; Baumgardner & Frederickson 1985 for the icosahedral one).
+//!
+//! * icosphere: `20 k²` triangles, `10 k² + 2` nodes;
+//! * octasphere: `8 k²` triangles, `4 k² + 2` nodes (k = 16: 2048 triangles, k = 32: 8192, the sizes
+//!   of the bempp-cl comparison in docs/bem3d.md).
+//!
+//! Node numbering is deterministic and needs no hash table: the base vertices first, then the
+//! `k − 1` interior points of each base edge (from its lower-numbered end), then the interior points
+//! of each base face. Triangles are counter-clockwise seen from outside (outward normals).
+
+use crate::error::{Error, Result};
+use crate::math::sqrt;
+
+/// The base polyhedron of a sphere mesh.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SphereBase {
+    /// Regular icosahedron (20 faces): the most uniform triangles.
+    Icosahedron = 0,
+    /// Regular octahedron (8 faces): 8 k² triangles (bempp-cl's `regular_sphere` sizes).
+    Octahedron = 1,
+}
+
+/// Largest number of divisions per base edge accepted (keeps node indices far inside `u32`).
+pub const MAX_DIVISIONS: usize = 4096;
+
+const PHI: f64 = 1.618_033_988_749_895; // golden ratio (1 + √5)/2
+
+const ICO_V: [[f64; 3]; 12] = [
+    [-1.0, PHI, 0.0],
+    [1.0, PHI, 0.0],
+    [-1.0, -PHI, 0.0],
+    [1.0, -PHI, 0.0],
+    [0.0, -1.0, PHI],
+    [0.0, 1.0, PHI],
+    [0.0, -1.0, -PHI],
+    [0.0, 1.0, -PHI],
+    [PHI, 0.0, -1.0],
+    [PHI, 0.0, 1.0],
+    [-PHI, 0.0, -1.0],
+    [-PHI, 0.0, 1.0],
+];
+
+const ICO_F: [[usize; 3]; 20] = [
+    [0, 11, 5],
+    [0, 5, 1],
+    [0, 1, 7],
+    [0, 7, 10],
+    [0, 10, 11],
+    [1, 5, 9],
+    [5, 11, 4],
+    [11, 10, 2],
+    [10, 7, 6],
+    [7, 1, 8],
+    [3, 9, 4],
+    [3, 4, 2],
+    [3, 2, 6],
+    [3, 6, 8],
+    [3, 8, 9],
+    [4, 9, 5],
+    [2, 4, 11],
+    [6, 2, 10],
+    [8, 6, 7],
+    [9, 8, 1],
+];
+
+const OCT_V: [[f64; 3]; 6] = [
+    [1.0, 0.0, 0.0],
+    [-1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, -1.0, 0.0],
+    [0.0, 0.0, 1.0],
+    [0.0, 0.0, -1.0],
+];
+
+const OCT_F: [[usize; 3]; 8] = [
+    [0, 2, 4],
+    [2, 1, 4],
+    [1, 3, 4],
+    [3, 0, 4],
+    [2, 0, 5],
+    [1, 2, 5],
+    [3, 1, 5],
+    [0, 3, 5],
+];
+
+fn base(b: SphereBase) -> (&'static [[f64; 3]], &'static [[usize; 3]]) {
+    match b {
+        SphereBase::Icosahedron => (&ICO_V, &ICO_F),
+        SphereBase::Octahedron => (&OCT_V, &OCT_F),
+    }
+}
+
+/// Number of base edges (Euler: E = V + F − 2).
+fn n_edges(b: SphereBase) -> usize {
+    let (v, f) = base(b);
+    v.len() + f.len() - 2
+}
+
+/// Index of the base edge {a, b} in the order the faces first meet their edges.
+fn edge_index(faces: &[[usize; 3]], a: usize, b: usize) -> usize {
+    let key = (a.min(b), a.max(b));
+    let mut count = 0;
+    for (fi, f) in faces.iter().enumerate() {
+        for e in 0..3 {
+            let (p, q) = (f[e], f[(e + 1) % 3]);
+            let k = (p.min(q), p.max(q));
+            // an edge is numbered by the first face that lists it
+            let seen_before = faces[..fi]
+                .iter()
+                .any(|g| (0..3).any(|m| (g[m].min(g[(m + 1) % 3]), g[m].max(g[(m + 1) % 3])) == k));
+            if seen_before {
+                continue;
+            }
+            if k == key {
+                return count;
+            }
+            count += 1;
+        }
+    }
+    usize::MAX
+}
+
+/// Node and triangle counts of a sphere mesh with `k` divisions per base edge:
+/// `(nodes, triangles)`. Errors when `k` is 0 or above [`MAX_DIVISIONS`].
+pub fn sphere_counts(b: SphereBase, k: usize) -> Result<(usize, usize)> {
+    if k == 0 || k > MAX_DIVISIONS {
+        return Err(Error::OutOfRange {
+            what: "divisions per base edge",
+            value: k as f64,
+            min: 1.0,
+            max: MAX_DIVISIONS as f64,
+        });
+    }
+    let (v, f) = base(b);
+    let nodes = v.len() + n_edges(b) * (k - 1) + f.len() * (k - 1) * (k.saturating_sub(2)) / 2;
+    Ok((nodes, f.len() * k * k))
+}
+
+/// Global node index of the grid point (i, j) of base face `fi` (barycentric weights
+/// `(k − i − j, i, j) / k` on the face's vertices `f[0], f[1], f[2]`).
+fn grid_node(b: SphereBase, k: usize, fi: usize, i: usize, j: usize) -> usize {
+    let (v, faces) = base(b);
+    let f = faces[fi];
+    let l0 = k - i - j;
+    let w = [l0, i, j];
+    // a base vertex
+    for m in 0..3 {
+        if w[m] == k {
+            return f[m];
+        }
+    }
+    // on a base edge: exactly one weight is zero
+    for m in 0..3 {
+        if w[m] == 0 {
+            let (p, q) = (f[(m + 1) % 3], f[(m + 2) % 3]);
+            let wp = w[(m + 1) % 3]; // weight of p: steps from q towards p
+            let e = edge_index(faces, p, q);
+            // position counted from the lower-numbered end
+            let pos = if p < q { k - wp } else { wp };
+            return v.len() + e * (k - 1) + (pos - 1);
+        }
+    }
+    // interior: rows i = 1..k−2, j = 1..k−1−i
+    let per_face = (k - 1) * (k - 2) / 2;
+    let mut off = 0;
+    for ii in 1..i {
+        off += k - 1 - ii;
+    }
+    v.len() + n_edges(b) * (k - 1) + fi * per_face + off + (j - 1)
+}
+
+/// Writes a sphere mesh of radius `radius` [m] centred at `centre` [m]: `vertices` (3 per node,
+/// x y z) and `triangles` (3 node indices per triangle, counter-clockwise seen from outside), with
+/// the lengths from [`sphere_counts`]. Writes nothing on error.
+pub fn sphere_mesh(
+    b: SphereBase,
+    k: usize,
+    radius: f64,
+    centre: [f64; 3],
+    vertices: &mut [f64],
+    triangles: &mut [u32],
+) -> Result<()> {
+    let (nn, nt) = sphere_counts(b, k)?;
+    crate::error::positive(radius, "sphere radius")?;
+    for c in centre {
+        crate::error::finite(c, "sphere centre")?;
+    }
+    if vertices.len() != 3 * nn {
+        return Err(Error::LengthMismatch {
+            what: "vertices",
+            expected: 3 * nn,
+            got: vertices.len(),
+        });
+    }
+    if triangles.len() != 3 * nt {
+        return Err(Error::LengthMismatch {
+            what: "triangles",
+            expected: 3 * nt,
+            got: triangles.len(),
+        });
+    }
+    let (v, faces) = base(b);
+    let mut t = 0;
+    for (fi, f) in faces.iter().enumerate() {
+        for i in 0..=k {
+            for j in 0..=k - i {
+                let l0 = (k - i - j) as f64;
+                let mut p = [0.0; 3];
+                for d in 0..3 {
+                    p[d] = l0 * v[f[0]][d] + i as f64 * v[f[1]][d] + j as f64 * v[f[2]][d];
+                }
+                let s = radius / sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+                let g = grid_node(b, k, fi, i, j);
+                for d in 0..3 {
+                    vertices[3 * g + d] = centre[d] + s * p[d];
+                }
+                // the two triangles of the grid cell with lower corner (i, j)
+                if i + j < k {
+                    let tri = [g, grid_node(b, k, fi, i + 1, j), grid_node(b, k, fi, i, j + 1)];
+                    for m in 0..3 {
+                        triangles[3 * t + m] = tri[m] as u32;
+                    }
+                    t += 1;
+                }
+                if i + j + 1 < k {
+                    let tri = [
+                        grid_node(b, k, fi, i + 1, j),
+                        grid_node(b, k, fi, i + 1, j + 1),
+                        grid_node(b, k, fi, i, j + 1),
+                    ];
+                    for m in 0..3 {
+                        triangles[3 * t + m] = tri[m] as u32;
+                    }
+                    t += 1;
+                }
+            }
+        }
+    }
+    debug_assert_eq!(t, nt);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(b: SphereBase, k: usize) {
+        let (nn, nt) = sphere_counts(b, k).unwrap();
+        let mut v = [0.0; 3 * 1000];
+        let mut t = [0u32; 3 * 2000];
+        sphere_mesh(b, k, 2.0, [1.0, 0.0, 0.0], &mut v[..3 * nn], &mut t[..3 * nt]).unwrap();
+        // Euler characteristic, every node used, radius, orientation (outward), closed surface
+        let edges_expected = nn + nt - 2;
+        assert_eq!(3 * nt, 2 * edges_expected);
+        let mut used = [false; 1000];
+        let mut vol = 0.0;
+        for tri in t[..3 * nt].chunks(3) {
+            let p: [[f64; 3]; 3] = core::array::from_fn(|m| {
+                let g = tri[m] as usize;
+                used[g] = true;
+                [v[3 * g] - 1.0, v[3 * g + 1], v[3 * g + 2]]
+            });
+            // signed volume of the tetrahedron (centre, p0, p1, p2): positive for outward triangles
+            let c = [
+                p[1][1] * p[2][2] - p[1][2] * p[2][1],
+                p[1][2] * p[2][0] - p[1][0] * p[2][2],
+                p[1][0] * p[2][1] - p[1][1] * p[2][0],
+            ];
+            let six_v = p[0][0] * c[0] + p[0][1] * c[1] + p[0][2] * c[2];
+            assert!(six_v > 0.0);
+            vol += six_v / 6.0;
+        }
+        assert!(used[..nn].iter().all(|&u| u));
+        for g in 0..nn {
+            let r = ((v[3 * g] - 1.0).powi(2) + v[3 * g + 1].powi(2) + v[3 * g + 2].powi(2)).sqrt();
+            assert!((r - 2.0).abs() < 1e-14);
+        }
+        let exact = 4.0 / 3.0 * core::f64::consts::PI * 8.0;
+        assert!(vol < exact && vol > 0.3 * exact);
+        if k >= 4 {
+            assert!(vol > 0.9 * exact, "k {k}: {vol} vs {exact}");
+        }
+        // closed and consistently oriented: each directed edge once, and its reverse once
+        let tris = &t[..3 * nt];
+        for a in tris.chunks(3) {
+            for e in 0..3 {
+                let (p, q) = (a[e], a[(e + 1) % 3]);
+                let count = |x: u32, y: u32| {
+                    tris.chunks(3)
+                        .filter(|b| (0..3).any(|m| b[m] == x && b[(m + 1) % 3] == y))
+                        .count()
+                };
+                assert_eq!((count(p, q), count(q, p)), (1, 1));
+            }
+        }
+    }
+
+    #[test]
+    fn spheres_are_closed_outward_and_on_the_sphere() {
+        for k in 1..6 {
+            check(SphereBase::Icosahedron, k);
+            check(SphereBase::Octahedron, k);
+        }
+        assert_eq!(sphere_counts(SphereBase::Octahedron, 16).unwrap(), (1026, 2048));
+        assert_eq!(sphere_counts(SphereBase::Icosahedron, 4).unwrap(), (162, 320));
+        assert!(sphere_counts(SphereBase::Octahedron, 0).is_err());
+    }
+}

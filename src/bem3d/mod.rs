@@ -1,0 +1,42 @@
+//! Three-dimensional Laplace boundary element method on flat triangles with linear (nodal) elements
+//! (issue 14): the panel integrals, influence blocks, collocation matrices, sphere meshes and the
+//! exterior Dirichlet → Neumann solve. Beside the axisymmetric [`crate::bem`], which stays the fast
+//! path for the seed's cases.
+//!
+//! * [`panel`]: single- and double-layer coefficients of one panel on one point, exact (closed form)
+//!   for every point including the self and near-singular cases, Gauss rules far away.
+//! * [`assemble`]: [`Mesh`], the points × panels block, collocation rows at the nodes (split over
+//!   threads by the caller, bit-identical for any split), the free term from the rigid mode, the
+//!   dense solve.
+//! * [`mesh`]: icosahedral and octahedral sphere meshes on caller buffers.
+//!
+//! Linear elements with collocation at the nodes are the discretisation of the seed's ref. 48 (Zhang,
+//! Yeo, Khoo & Wang 2001): the unknowns live at the nodes, where a bubble surface moves, and a mesh of
+//! T triangles has about T/2 unknowns (constant elements would have T). The method notes, the
+//! validation and the bempp-cl comparison are in docs/bem3d.md.
+//!
+//! ```
+//! use undex::bem3d::*;
+//! let (nn, nt) = sphere_counts(SphereBase::Octahedron, 4).unwrap();
+//! let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+//! sphere_mesh(SphereBase::Octahedron, 4, 1.0, [0.0; 3], &mut v, &mut t).unwrap();
+//! let mesh = Mesh::new(&v, &t).unwrap();
+//! let mut k = vec![0.0; nn * nn];
+//! assemble_rows(&mesh, &Rules::DEFAULT, 0, None, Some(&mut k)).unwrap();
+//! let mut c = vec![0.0; nn];
+//! exterior_free_term(&k, nn, &mut c).unwrap();
+//! assert!(c.iter().all(|ci| (ci - 0.5).abs() < 0.05)); // ½ at a smooth point
+//! ```
+
+// Index loops mirror the formulas; `!(x > 0)` also rejects NaN.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod assemble;
+pub mod mesh;
+pub mod panel;
+
+pub use assemble::{
+    assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh,
+};
+pub use mesh::{sphere_counts, sphere_mesh, SphereBase, MAX_DIVISIONS};
+pub use panel::{influence, influence_exact, normal_area, solid_angle, PanelInfluence, Rules};
