@@ -55,8 +55,10 @@ pub struct Rules {
 }
 
 impl Rules {
-    /// Default: exact within 2 panel sizes, 7 points to 6, 3 points beyond (relative quadrature error
-    /// below 1e-5 per coefficient, docs/bem3d.md).
+    /// Default: exact within 2 panel sizes, 7 points to 6, 3 points beyond. The quadrature error is
+    /// below 5e-4 of a coefficient's size (largest just beyond 6 panel sizes, where the 3-point rule
+    /// starts; tests/bem3d_panel.rs) and changes the sphere's Dirichlet → Neumann error by less
+    /// than 1e-3 of itself (tests/bem3d_sphere.rs, docs/bem3d.md).
     pub const DEFAULT: Rules = Rules { mid: 2.0, far: 6.0 };
     /// Exact formulas for every panel (the reference).
     pub const EXACT: Rules = Rules {
