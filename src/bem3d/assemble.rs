@@ -9,7 +9,7 @@
 //! `c_i = 1 + Σ_j K_ij`, which is the solid angle at the node over 4π and makes the discrete
 //! operator exact for constants.
 
-use super::panel::{influence, PanelInfluence, Rules};
+use super::panel::{influence_geom, PanelGeom, Rules};
 use crate::bem::linalg::{lu_factor, lu_solve};
 use crate::error::{Error, Result};
 
@@ -127,11 +127,11 @@ pub fn influence_block(points: &[f64], mesh: &Mesh<'_>, rules: &Rules, slp: &mut
     })?;
     check_len("slp block", slp.len(), len)?;
     check_len("dlp block", dlp.len(), len)?;
-    for p in 0..np {
-        let x = [points[3 * p], points[3 * p + 1], points[3 * p + 2]];
-        for t in 0..nt {
-            let a = mesh.panel(t);
-            let f = influence(&x, &a, is_vertex(&x, &a), rules);
+    for t in 0..nt {
+        let g = PanelGeom::new(&mesh.panel(t));
+        for p in 0..np {
+            let x = [points[3 * p], points[3 * p + 1], points[3 * p + 2]];
+            let f = influence_geom(&x, &g, is_vertex(&x, &g.a), rules);
             let o = (p * nt + t) * 3;
             slp[o..o + 3].copy_from_slice(&f.slp);
             dlp[o..o + 3].copy_from_slice(&f.dlp);
@@ -140,36 +140,13 @@ pub fn influence_block(points: &[f64], mesh: &Mesh<'_>, rules: &Rules, slp: &mut
     Ok(())
 }
 
-/// Adds one row's panel contributions: `S_ij`, `K_ij` of node `x` for every node `j`.
-#[inline]
-fn row_into(x: &[f64; 3], mesh: &Mesh<'_>, rules: &Rules, mut slp: Option<&mut [f64]>, mut dlp: Option<&mut [f64]>) {
-    if let Some(s) = slp.as_deref_mut() {
-        s.fill(0.0);
-    }
-    if let Some(d) = dlp.as_deref_mut() {
-        d.fill(0.0);
-    }
-    for t in 0..mesh.n_triangles() {
-        let idx = mesh.triangle(t);
-        let a = mesh.panel(t);
-        let f: PanelInfluence = influence(x, &a, is_vertex(x, &a), rules);
-        if let Some(s) = slp.as_deref_mut() {
-            for j in 0..3 {
-                s[idx[j]] += f.slp[j];
-            }
-        }
-        if let Some(d) = dlp.as_deref_mut() {
-            for j in 0..3 {
-                d[idx[j]] += f.dlp[j];
-            }
-        }
-    }
-}
+/// Rows handled together, so that each panel's geometry is computed once per block of rows.
+const ROW_BLOCK: usize = 16;
 
 /// Collocation rows `row0 .. row0 + R` of the nodal single-layer matrix `S` and double-layer
 /// matrix `K` (row-major, `R × N`, N nodes; see the module doc); either output may be `None`.
-/// Rows are independent, so a caller may split the rows over threads and get bit-identical matrices
-/// for any split. Nothing written on error.
+/// Every entry is summed over the panels in panel order, so a caller may split the rows over threads
+/// and get bit-identical matrices for any split. Nothing written on error.
 pub fn assemble_rows(
     mesh: &Mesh<'_>,
     rules: &Rules,
@@ -180,7 +157,7 @@ pub fn assemble_rows(
     rules.validate()?;
     let n = mesh.n_nodes();
     let len = slp.as_deref().or(dlp.as_deref()).map_or(0, |s| s.len());
-    if len % n != 0 || row0 + len / n > n {
+    if len % n != 0 || row0 > n || len / n > n - row0 {
         return Err(Error::LengthMismatch {
             what: "matrix rows (a multiple of n_nodes, within the node count)",
             expected: (n - row0.min(n)) * n,
@@ -190,13 +167,36 @@ pub fn assemble_rows(
     if let (Some(s), Some(d)) = (slp.as_deref(), dlp.as_deref()) {
         check_len("dlp rows", d.len(), s.len())?;
     }
-    let rows = len / n;
     let (mut slp, mut dlp) = (slp, dlp);
-    for r in 0..rows {
-        let x = mesh.node(row0 + r);
-        let s = slp.as_deref_mut().map(|m| &mut m[r * n..(r + 1) * n]);
-        let d = dlp.as_deref_mut().map(|m| &mut m[r * n..(r + 1) * n]);
-        row_into(&x, mesh, rules, s, d);
+    if let Some(s) = slp.as_deref_mut() {
+        s.fill(0.0);
+    }
+    if let Some(d) = dlp.as_deref_mut() {
+        d.fill(0.0);
+    }
+    let rows = len / n;
+    let mut b0 = 0;
+    while b0 < rows {
+        let b1 = (b0 + ROW_BLOCK).min(rows);
+        for t in 0..mesh.n_triangles() {
+            let idx = mesh.triangle(t);
+            let g = PanelGeom::new(&mesh.panel(t));
+            for r in b0..b1 {
+                let x = mesh.node(row0 + r);
+                let f = influence_geom(&x, &g, idx.contains(&(row0 + r)), rules);
+                if let Some(s) = slp.as_deref_mut() {
+                    for j in 0..3 {
+                        s[r * n + idx[j]] += f.slp[j];
+                    }
+                }
+                if let Some(d) = dlp.as_deref_mut() {
+                    for j in 0..3 {
+                        d[r * n + idx[j]] += f.dlp[j];
+                    }
+                }
+            }
+        }
+        b0 = b1;
     }
     Ok(())
 }

@@ -210,18 +210,62 @@ const TRI7: [([f64; 3], f64); 7] = [
     ([A2, A2, B2], W2),
 ];
 
-#[inline(always)]
-fn influence_rule(x: &[f64; 3], a: &[[f64; 3]; 3], n: &[f64; 3], area: f64, rule: &[([f64; 3], f64)]) -> PanelInfluence {
-    let w = dot(&sub(x, &a[0]), n);
-    let mut out = PanelInfluence::default();
-    for &(lam, wq) in rule {
-        let mut r2 = 0.0;
-        for d in 0..3 {
-            let y = lam[0] * a[0][d] + lam[1] * a[1][d] + lam[2] * a[2][d];
-            r2 += (x[d] - y) * (x[d] - y);
+/// A panel's vertices with what the quadrature needs precomputed: centroid, squared longest edge,
+/// unit normal, area and the points of the 3- and 7-point rules. Build it once per panel and reuse
+/// it for many points ([`influence_geom`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PanelGeom {
+    /// Vertices [m] (counter-clockwise about the normal).
+    pub a: [[f64; 3]; 3],
+    /// Centroid [m].
+    pub c: [f64; 3],
+    /// Squared longest edge [m²].
+    pub h2: f64,
+    /// Unit normal (zero for a degenerate panel).
+    pub n: [f64; 3],
+    /// Area [m²].
+    pub area: f64,
+    q3: [[f64; 3]; 3],
+    q7: [[f64; 3]; 7],
+}
+
+impl PanelGeom {
+    /// Precomputes the geometry of panel `a`.
+    #[inline]
+    pub fn new(a: &[[f64; 3]; 3]) -> PanelGeom {
+        let mut h2: f64 = 0.0;
+        for k in 0..3 {
+            let e = sub(&a[(k + 1) % 3], &a[k]);
+            h2 = h2.max(dot(&e, &e));
         }
-        let inv_r = 1.0 / sqrt(r2);
-        let s = wq * area * INV_4PI * inv_r;
+        let at = |l: &[f64; 3]| -> [f64; 3] { core::array::from_fn(|d| l[0] * a[0][d] + l[1] * a[1][d] + l[2] * a[2][d]) };
+        let (n, area) = normal_area(a);
+        PanelGeom {
+            a: *a,
+            c: at(&[1.0 / 3.0; 3]),
+            h2,
+            n,
+            area,
+            q3: core::array::from_fn(|q| at(&TRI3[q].0)),
+            q7: core::array::from_fn(|q| at(&TRI7[q].0)),
+        }
+    }
+}
+
+#[inline(always)]
+fn influence_rule<const Q: usize>(
+    x: &[f64; 3],
+    g: &PanelGeom,
+    pts: &[[f64; 3]; Q],
+    rule: &[([f64; 3], f64); Q],
+) -> PanelInfluence {
+    let w = dot(&sub(x, &g.c), &g.n);
+    let mut out = PanelInfluence::default();
+    for q in 0..Q {
+        let d = sub(x, &pts[q]);
+        let inv_r = 1.0 / sqrt(dot(&d, &d));
+        let (lam, wq) = rule[q];
+        let s = wq * g.area * INV_4PI * inv_r;
         let dl = s * w * inv_r * inv_r;
         for j in 0..3 {
             out.slp[j] += s * lam[j];
@@ -235,25 +279,20 @@ fn influence_rule(x: &[f64; 3], a: &[[f64; 3]; 3], n: &[f64; 3], area: f64, rule
 /// farther away (see [`Rules`]); `x_in_plane` as for [`influence_exact`].
 #[inline]
 pub fn influence(x: &[f64; 3], a: &[[f64; 3]; 3], x_in_plane: bool, rules: &Rules) -> PanelInfluence {
-    let mut h2: f64 = 0.0;
-    let mut c = [0.0; 3];
-    for k in 0..3 {
-        let e = sub(&a[(k + 1) % 3], &a[k]);
-        h2 = h2.max(dot(&e, &e));
-        for d in 0..3 {
-            c[d] += a[k][d] / 3.0;
-        }
-    }
-    let dc = sub(x, &c);
+    influence_geom(x, &PanelGeom::new(a), x_in_plane, rules)
+}
+
+/// [`influence`] with the panel's geometry precomputed.
+#[inline]
+pub fn influence_geom(x: &[f64; 3], g: &PanelGeom, x_in_plane: bool, rules: &Rules) -> PanelInfluence {
+    let dc = sub(x, &g.c);
     let d2 = dot(&dc, &dc);
-    if x_in_plane || d2 <= rules.mid * rules.mid * h2 {
-        return influence_exact(x, a, x_in_plane);
-    }
-    let (n, area) = normal_area(a);
-    if d2 > rules.far * rules.far * h2 {
-        influence_rule(x, a, &n, area, &TRI3)
+    if x_in_plane || d2 <= rules.mid * rules.mid * g.h2 {
+        influence_exact(x, &g.a, x_in_plane)
+    } else if d2 > rules.far * rules.far * g.h2 {
+        influence_rule(x, g, &g.q3, &TRI3)
     } else {
-        influence_rule(x, a, &n, area, &TRI7)
+        influence_rule(x, g, &g.q7, &TRI7)
     }
 }
 
