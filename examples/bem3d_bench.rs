@@ -42,8 +42,8 @@ fn assemble(mesh: &Mesh<'_>, layer: Layer, out: &mut [f64]) {
     out.par_chunks_mut(ROWS_PER_TASK * n).enumerate().for_each(|(c, rows)| {
         let row0 = c * ROWS_PER_TASK;
         let r = match layer {
-            Layer::Single => assemble_rows(mesh, &Rules::DEFAULT, row0, Some(rows), None),
-            Layer::Double => assemble_rows(mesh, &Rules::DEFAULT, row0, None, Some(rows)),
+            Layer::Single => assemble_rows(mesh, &Bem3dRules::DEFAULT, row0, Some(rows), None),
+            Layer::Double => assemble_rows(mesh, &Bem3dRules::DEFAULT, row0, None, Some(rows)),
         };
         r.expect("assembly");
     });

@@ -254,6 +254,31 @@ typedef uint32_t UndexSphMaterialKind;
 #endif // __cplusplus
 
 /**
+ * The base polyhedron of a sphere mesh.
+ */
+enum UndexSphereBase
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Regular icosahedron (20 faces): the most uniform triangles.
+     */
+    UNDEX_SPHERE_BASE_ICOSAHEDRON = 0,
+    /**
+     * Regular octahedron (8 faces): 8 k² triangles (bempp-cl's `regular_sphere` sizes).
+     */
+    UNDEX_SPHERE_BASE_OCTAHEDRON = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum UndexSphereBase UndexSphereBase;
+#else
+typedef uint32_t UndexSphereBase;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * Nondimensional parameters of a bubble run (docs/physics.md §4) and the numerical controls.
  */
 typedef struct UndexBemParams {
@@ -608,6 +633,48 @@ typedef struct UndexHandoffPoint {
      */
     uint32_t reserved;
 } UndexHandoffPoint;
+
+/**
+ * When [`influence`] uses quadrature instead of the exact formulas: with `d` the distance of the
+ * point from the panel's centroid and `h` the panel's longest edge, the 3-point rule for `d > far·h`,
+ * the 7-point rule for `mid·h < d ≤ far·h`, the exact formulas for `d ≤ mid·h`.
+ */
+typedef struct UndexBem3dRules {
+    /**
+     * Distance ratio beyond which the 7-point rule is used [1] (≥ 1).
+     */
+    double mid;
+    /**
+     * Distance ratio beyond which the 3-point rule is used [1] (≥ `mid`).
+     */
+    double far;
+} UndexBem3dRules;
+/**
+ * Default: exact within 2 panel sizes, 7 points to 6, 3 points beyond. The quadrature error is
+ * below 5e-4 of a coefficient's size (largest just beyond 6 panel sizes, where the 3-point rule
+ * starts; tests/bem3d_panel.rs) and changes the sphere's Dirichlet → Neumann error by less
+ * than 1e-3 of itself (tests/bem3d_sphere.rs, docs/bem3d.md).
+ */
+#define UndexBem3dRules_DEFAULT (UndexBem3dRules){ .mid = 2.0, .far = 6.0 }
+/**
+ * Exact formulas for every panel (the reference): the switch distances are beyond any mesh.
+ */
+#define UndexBem3dRules_EXACT (UndexBem3dRules){ .mid = 1e300, .far = 1e300 }
+
+/**
+ * Single- and double-layer coefficients of a panel's three vertex shape functions at a point
+ * (`slp` [m], `dlp` [1]).
+ */
+typedef struct UndexPanelInfluence {
+    /**
+     * `S_j`, j = vertex 0, 1, 2 of the panel [m].
+     */
+    double slp[3];
+    /**
+     * `D_j`, j = vertex 0, 1, 2 of the panel [1].
+     */
+    double dlp[3];
+} UndexPanelInfluence;
 
 /**
  * The state handed from SPH to the BEM, and what was measured to check it (plain scalars, shared
@@ -1392,6 +1459,129 @@ UndexStatus undex_bem_handoff_lattice(const struct UndexBemParams *params,
                                       size_t *n_gas_out,
                                       double *ws,
                                       size_t ws_len);
+
+/**
+ * Writes the default quadrature switch (exact integrals within 2 panel sizes, the 7-point rule to 6,
+ * the 3-point rule beyond).
+ *
+ * # Safety
+ * `out` must be NULL or point to a writable `UndexBem3dRules`.
+ */
+UndexStatus undex_bem3d_rules_default(struct UndexBem3dRules *out);
+
+/**
+ * Single- and double-layer coefficients of one panel (`vertices`: 9 doubles, three points
+ * counter-clockwise about its normal) at the point `x` (3 doubles): `out->slp[j]` =
+ * ∫ N_j/(4πR) dA [m], `out->dlp[j]` = ∫ N_j ∂(1/(4πR))/∂n_y dA, j the panel's vertex. `x_in_plane`
+ * (0/1) declares `x` a vertex of the panel (a collocation node on its own panel): then the double
+ * layer is 0 and the single layer the exact self integral. `rules` selects exact formulas or Gauss
+ * rules by distance (`undex_bem3d_rules_default`).
+ *
+ * # Safety
+ * `x` must point to 3 readable doubles, `vertices` to 9, `rules` to a readable `UndexBem3dRules`,
+ * `out` to a writable `UndexPanelInfluence`.
+ */
+UndexStatus undex_bem3d_panel_influence(const double *x,
+                                        const double *vertices,
+                                        uint32_t x_in_plane,
+                                        const struct UndexBem3dRules *rules,
+                                        struct UndexPanelInfluence *out);
+
+/**
+ * Influence block of every panel of a mesh on every point: `slp_out[(p·T + t)·3 + j]` and
+ * `dlp_out[...]` for point `p` (`points`: 3 doubles each), panel `t`, its vertex `j`; `out_len`
+ * must equal `3 · n_points · n_triangles`. A point that equals a vertex of a panel is treated as
+ * lying on it (self integral).
+ *
+ * # Safety
+ * `points` must point to `3 n_points` readable doubles, the mesh as in the module doc, `rules`
+ * readable, `slp_out` and `dlp_out` to `out_len` writable doubles each.
+ */
+UndexStatus undex_bem3d_influence_block(const double *points,
+                                        size_t n_points,
+                                        const double *vertices,
+                                        size_t n_nodes,
+                                        const uint32_t *triangles,
+                                        size_t n_triangles,
+                                        const struct UndexBem3dRules *rules,
+                                        double *slp_out,
+                                        double *dlp_out,
+                                        size_t out_len);
+
+/**
+ * Collocation rows `row0 .. row0 + n_rows` of the nodal single-layer matrix S and double-layer
+ * matrix K (row-major `n_rows × n_nodes`, `out_len = n_rows · n_nodes`); either output may be
+ * NULL (not assembled), not both. Rows are independent: a host may give row blocks to threads and
+ * gets bit-identical matrices for any split. The exterior free term is `c_i = 1 + Σ_j K_ij`.
+ *
+ * # Safety
+ * The mesh as in the module doc, `rules` readable, `slp_out` / `dlp_out` NULL or pointing to
+ * `out_len` writable doubles.
+ */
+UndexStatus undex_bem3d_assemble_rows(const double *vertices,
+                                      size_t n_nodes,
+                                      const uint32_t *triangles,
+                                      size_t n_triangles,
+                                      const struct UndexBem3dRules *rules,
+                                      size_t row0,
+                                      size_t n_rows,
+                                      double *slp_out,
+                                      double *dlp_out,
+                                      size_t out_len);
+
+/**
+ * Writes the workspace length (doubles) of [`undex_bem3d_neumann_from_dirichlet`] for `n_nodes`
+ * nodes (`n² + 2n`).
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem3d_solve_workspace_len(size_t n_nodes, size_t *out_len);
+
+/**
+ * Exterior Dirichlet → Neumann: from the full `n × n` matrices S and K (`undex_bem3d_assemble_rows`)
+ * and the potential `u` at the nodes, the normal derivative `q` (outward normal) of
+ * `S q = (K − diag c) u`, `c_i = 1 + Σ_j K_ij`, by dense LU with partial pivoting in `ws`
+ * (`undex_bem3d_solve_workspace_len`). `q` is written only on success and only when finite;
+ * `UNDEX_STATUS_SINGULAR_MATRIX` for a singular S.
+ *
+ * # Safety
+ * `slp` and `dlp` must point to `n_nodes²` readable doubles, `u` to `n_nodes`, `q_out` to
+ * `n_nodes` writable doubles, `ws` to `ws_len` writable doubles.
+ */
+UndexStatus undex_bem3d_neumann_from_dirichlet(const double *slp,
+                                               const double *dlp,
+                                               size_t n_nodes,
+                                               const double *u,
+                                               double *q_out,
+                                               double *ws,
+                                               size_t ws_len);
+
+/**
+ * Node and triangle counts of a sphere mesh (`base`: an `UndexSphereBase` code) with `k`
+ * divisions per base edge.
+ *
+ * # Safety
+ * `out_nodes`, `out_triangles` must be NULL or point to writable `size_t`.
+ */
+UndexStatus undex_bem3d_sphere_counts(uint32_t base, size_t k, size_t *out_nodes, size_t *out_triangles);
+
+/**
+ * Writes a sphere mesh of radius `radius` [m] about `centre` (3 doubles) [m]: `vertices_out`
+ * (3 n_nodes doubles) and `triangles_out` (3 n_triangles `uint32_t`), the counts from
+ * [`undex_bem3d_sphere_counts`].
+ *
+ * # Safety
+ * `centre` must point to 3 readable doubles, the outputs to the stated number of writable elements.
+ */
+UndexStatus undex_bem3d_sphere_mesh(uint32_t base,
+                                    size_t k,
+                                    double radius,
+                                    const double *centre,
+                                    double *vertices_out,
+                                    size_t n_nodes,
+                                    uint32_t *triangles_out,
+                                    size_t n_triangles);
 
 /**
  * Volume [m³] enclosed by the surface of revolution of the meridian (r, z) of `n` nodes, top pole

@@ -4,7 +4,7 @@
 //! subdivision (each triangle split into four until a degree-2 edge-midpoint rule on the parent and
 //! on its children agree to 1e-14), independent of the closed forms and Gauss rules under test.
 
-use undex::bem3d::{influence, influence_exact, PanelInfluence, Rules};
+use undex::bem3d::{influence, influence_exact, PanelInfluence, Bem3dRules};
 
 type P = [f64; 3];
 
@@ -178,7 +178,7 @@ fn self_panel_single_layer_is_exact_at_each_vertex() {
         println!("vertex {j}: slp {:?} rel err {e:.2e}", got.slp);
         assert!(e < 1e-9, "vertex {j}: {e:e}");
         // the auto-switching entry point takes the same path for the self panel
-        assert_eq!(influence(&x, &PANEL, true, &Rules::DEFAULT), got);
+        assert_eq!(influence(&x, &PANEL, true, &Bem3dRules::DEFAULT), got);
         // and the single layer is continuous as the point comes down onto the vertex (the double
         // layer jumps there by the vertex angle over 4π)
         let above = influence_exact(&offset(x, 1e-9), &PANEL, false);
@@ -189,7 +189,7 @@ fn self_panel_single_layer_is_exact_at_each_vertex() {
 
 #[test]
 fn default_rules_stay_within_their_documented_error() {
-    // over a shell of points from 1 to 30 panel sizes: the documented bound of Rules::DEFAULT is
+    // over a shell of points from 1 to 30 panel sizes: the documented bound of Bem3dRules::DEFAULT is
     // 5e-4 of a coefficient's size (the 3-point rule just beyond 6 panel sizes); its effect on a
     // solution is checked in bem3d_sphere (dudn with DEFAULT vs EXACT)
     let h = 1.3;
@@ -201,7 +201,7 @@ fn default_rules_stay_within_their_documented_error() {
         let d = h * (1.0 + 29.0 * ((k * 37) % 400) as f64 / 400.0);
         let x: P = core::array::from_fn(|m| c[m] + d * dir[m]);
         let ex = influence_exact(&x, &PANEL, false);
-        let q = influence(&x, &PANEL, false, &Rules::DEFAULT);
+        let q = influence(&x, &PANEL, false, &Bem3dRules::DEFAULT);
         let s_scale = ex.slp.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let d_scale = ex.slp.iter().fold(0.0f64, |m, v| m.max(v.abs())) / d; // |D| ≲ |S|/d
         for j in 0..3 {

@@ -9,7 +9,7 @@
 
 use undex::bem3d::{
     assemble_rows, exterior_free_term, neumann_from_dirichlet, solve_workspace_len, sphere_counts, sphere_mesh, Mesh,
-    Rules, SphereBase,
+    Bem3dRules, SphereBase,
 };
 
 struct Ops {
@@ -19,7 +19,7 @@ struct Ops {
     k: Vec<f64>,
 }
 
-fn ops(k: usize, rules: &Rules) -> Ops {
+fn ops(k: usize, rules: &Bem3dRules) -> Ops {
     let (nn, nt) = sphere_counts(SphereBase::Octahedron, k).unwrap();
     let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
     sphere_mesh(SphereBase::Octahedron, k, 1.0, [0.0; 3], &mut v, &mut t).unwrap();
@@ -72,7 +72,7 @@ fn eigen_errors(o: &Ops) -> Vec<[f64; 3]> {
 #[test]
 fn sphere_spectra_converge_at_the_expected_orders() {
     let levels = [4usize, 8, 16];
-    let errs: Vec<Vec<[f64; 3]>> = levels.iter().map(|&k| eigen_errors(&ops(k, &Rules::DEFAULT))).collect();
+    let errs: Vec<Vec<[f64; 3]>> = levels.iter().map(|&k| eigen_errors(&ops(k, &Bem3dRules::DEFAULT))).collect();
     // S: O(h²) (geometry). Bare K at a node: O(h), because the solid angle of a polyhedral vertex
     // differs from 2π by O(h) (the angles between neighbouring panels); K − c: O(h²), the vertex
     // error cancels. K − c on Y₀ is −1 by the rigid-mode construction of c, so it has no order.
@@ -129,7 +129,7 @@ fn vertex_free_term(v: &[f64], t: &[u32], node: u32) -> f64 {
 #[test]
 fn free_term_matches_the_solid_angle_of_each_vertex() {
     // the row sums of K (every panel of the closed surface, near and far) against the vertex cone
-    for (k, rules, tol) in [(4usize, Rules::EXACT, 1e-12), (8, Rules::EXACT, 1e-12), (8, Rules::DEFAULT, 1e-5)] {
+    for (k, rules, tol) in [(4usize, Bem3dRules::EXACT, 1e-12), (8, Bem3dRules::EXACT, 1e-12), (8, Bem3dRules::DEFAULT, 1e-5)] {
         let (nn, nt) = sphere_counts(SphereBase::Octahedron, k).unwrap();
         let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
         sphere_mesh(SphereBase::Octahedron, k, 1.0, [0.0; 3], &mut v, &mut t).unwrap();
@@ -148,7 +148,7 @@ fn free_term_matches_the_solid_angle_of_each_vertex() {
 }
 
 /// Relative rms error of ∂u/∂n for the exterior problem of a point source at `x0`.
-fn dudn_rel_error(k: usize, rules: &Rules, x0: [f64; 3]) -> f64 {
+fn dudn_rel_error(k: usize, rules: &Bem3dRules, x0: [f64; 3]) -> f64 {
     let o = ops(k, rules);
     let n = o.n;
     let mut u = vec![0.0; n];
@@ -170,8 +170,8 @@ fn dudn_rel_error(k: usize, rules: &Rules, x0: [f64; 3]) -> f64 {
 #[test]
 fn exterior_dirichlet_to_neumann_converges() {
     let x0 = [0.2, -0.1, 0.3];
-    let e: Vec<f64> = [4usize, 8, 16].iter().map(|&k| dudn_rel_error(k, &Rules::DEFAULT, x0)).collect();
-    let exact16 = dudn_rel_error(16, &Rules::EXACT, x0);
+    let e: Vec<f64> = [4usize, 8, 16].iter().map(|&k| dudn_rel_error(k, &Bem3dRules::DEFAULT, x0)).collect();
+    let exact16 = dudn_rel_error(16, &Bem3dRules::EXACT, x0);
     println!("dudn_rel_error (128, 512, 2048 triangles): {e:?}; 2048 all-exact integrals: {exact16:.3e}");
     let order = (e[1] / e[2]).log2();
     println!("observed order {order:.2}");

@@ -9,9 +9,13 @@
 //! `c_i = 1 + Σ_j K_ij`, which is the solid angle at the node over 4π and makes the discrete
 //! operator exact for constants.
 
-use super::panel::{influence_geom, PanelGeom, Rules};
+use super::panel::{influence_geom, PanelGeom, Bem3dRules};
 use crate::bem::linalg::{lu_factor, lu_solve};
 use crate::error::{Error, Result};
+
+/// Smallest accepted ratio of a triangle's area to its longest edge squared (an equilateral one has
+/// √3/4 ≈ 0.43): slivers below it make the shape-function gradients meaningless.
+pub const MIN_ASPECT: f64 = 1e-12;
 
 /// A closed or open surface of flat triangles: `vertices` 3 f64 per node [m], `triangles` 3 node
 /// indices per triangle (counter-clockwise about the outward normal).
@@ -22,8 +26,9 @@ pub struct Mesh<'a> {
 }
 
 impl<'a> Mesh<'a> {
-    /// Checks the lengths (multiples of 3), the coordinates (finite) and the indices (in range, three
-    /// different nodes per triangle).
+    /// Checks the lengths (multiples of 3), the coordinates (finite), the indices (in range, three
+    /// different nodes per triangle) and the shapes (area above [`MIN_ASPECT`] times the longest
+    /// edge squared).
     pub fn new(vertices: &'a [f64], triangles: &'a [u32]) -> Result<Mesh<'a>> {
         if vertices.len() % 3 != 0 || vertices.is_empty() {
             return Err(Error::LengthMismatch {
@@ -55,7 +60,16 @@ impl<'a> Mesh<'a> {
                 });
             }
         }
-        Ok(Mesh { vertices, triangles })
+        let mesh = Mesh { vertices, triangles };
+        for t in 0..mesh.n_triangles() {
+            let g = PanelGeom::new(&mesh.panel(t));
+            if !(g.area > MIN_ASPECT * g.h2) {
+                return Err(Error::InvalidParameter {
+                    what: "degenerate triangle (area below 1e-12 of its longest edge squared)",
+                });
+            }
+        }
+        Ok(mesh)
     }
 
     /// Number of nodes.
@@ -106,7 +120,7 @@ fn check_len(what: &'static str, got: usize, expected: usize) -> Result<()> {
 /// panel `t`, `slp[(p·T + t)·3 + j]` and `dlp[(p·T + t)·3 + j]` hold `S_{t,j}(x_p)`, `D_{t,j}(x_p)`
 /// of the panel's vertex `j` (see [`super::panel`]). A point that is a vertex of a panel is treated
 /// as lying in its plane. Lengths: `points` 3·P, `slp` and `dlp` 3·P·T; nothing written on error.
-pub fn influence_block(points: &[f64], mesh: &Mesh<'_>, rules: &Rules, slp: &mut [f64], dlp: &mut [f64]) -> Result<()> {
+pub fn influence_block(points: &[f64], mesh: &Mesh<'_>, rules: &Bem3dRules, slp: &mut [f64], dlp: &mut [f64]) -> Result<()> {
     rules.validate()?;
     if points.len() % 3 != 0 {
         return Err(Error::LengthMismatch {
@@ -149,7 +163,7 @@ const ROW_BLOCK: usize = 16;
 /// and get bit-identical matrices for any split. Nothing written on error.
 pub fn assemble_rows(
     mesh: &Mesh<'_>,
-    rules: &Rules,
+    rules: &Bem3dRules,
     row0: usize,
     slp: Option<&mut [f64]>,
     dlp: Option<&mut [f64]>,

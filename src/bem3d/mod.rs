@@ -22,7 +22,7 @@
 //! sphere_mesh(SphereBase::Octahedron, 4, 1.0, [0.0; 3], &mut v, &mut t).unwrap();
 //! let mesh = Mesh::new(&v, &t).unwrap();
 //! let mut k = vec![0.0; nn * nn];
-//! assemble_rows(&mesh, &Rules::DEFAULT, 0, None, Some(&mut k)).unwrap();
+//! assemble_rows(&mesh, &Bem3dRules::DEFAULT, 0, None, Some(&mut k)).unwrap();
 //! let mut c = vec![0.0; nn];
 //! exterior_free_term(&k, nn, &mut c).unwrap();
 //! assert!(c.iter().all(|ci| (ci - 0.5).abs() < 0.05)); // ½ at a smooth point
@@ -36,7 +36,7 @@ pub mod mesh;
 pub mod panel;
 
 pub use assemble::{
-    assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh,
+    assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh, MIN_ASPECT,
 };
 pub use mesh::{sphere_counts, sphere_mesh, SphereBase, MAX_DIVISIONS};
-pub use panel::{influence, influence_exact, influence_geom, normal_area, solid_angle, PanelGeom, PanelInfluence, Rules};
+pub use panel::{influence, influence_exact, influence_geom, normal_area, solid_angle, PanelGeom, PanelInfluence, Bem3dRules};

@@ -24,7 +24,7 @@
 //! (a point at 1 % of a panel size) costs the same as any other.
 //!
 //! [`influence`] uses Gauss rules on the triangle (Strang & Fix 1973 / Radon 7-point, degree 5;
-//! 3-point, degree 2) beyond [`Rules`]' distance ratios and the exact formulas inside them.
+//! 3-point, degree 2) beyond [`Bem3dRules`]' distance ratios and the exact formulas inside them.
 
 use crate::math::{abs, atan2, ln, sqrt};
 
@@ -32,7 +32,7 @@ use crate::math::{abs, atan2, ln, sqrt};
 const INV_4PI: f64 = 1.0 / (4.0 * crate::math::PI);
 
 /// Single- and double-layer coefficients of a panel's three vertex shape functions at a point
-/// (dimensionless length units: `slp` [m], `dlp` [1]).
+/// (`slp` [m], `dlp` [1]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[repr(C)]
 pub struct PanelInfluence {
@@ -47,24 +47,21 @@ pub struct PanelInfluence {
 /// the 7-point rule for `mid·h < d ≤ far·h`, the exact formulas for `d ≤ mid·h`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C)]
-pub struct Rules {
+pub struct Bem3dRules {
     /// Distance ratio beyond which the 7-point rule is used [1] (≥ 1).
     pub mid: f64,
     /// Distance ratio beyond which the 3-point rule is used [1] (≥ `mid`).
     pub far: f64,
 }
 
-impl Rules {
+impl Bem3dRules {
     /// Default: exact within 2 panel sizes, 7 points to 6, 3 points beyond. The quadrature error is
     /// below 5e-4 of a coefficient's size (largest just beyond 6 panel sizes, where the 3-point rule
     /// starts; tests/bem3d_panel.rs) and changes the sphere's Dirichlet → Neumann error by less
     /// than 1e-3 of itself (tests/bem3d_sphere.rs, docs/bem3d.md).
-    pub const DEFAULT: Rules = Rules { mid: 2.0, far: 6.0 };
-    /// Exact formulas for every panel (the reference).
-    pub const EXACT: Rules = Rules {
-        mid: f64::INFINITY,
-        far: f64::INFINITY,
-    };
+    pub const DEFAULT: Bem3dRules = Bem3dRules { mid: 2.0, far: 6.0 };
+    /// Exact formulas for every panel (the reference): the switch distances are beyond any mesh.
+    pub const EXACT: Bem3dRules = Bem3dRules { mid: 1e300, far: 1e300 };
 
     /// Checks `1 ≤ mid ≤ far` (infinite allowed).
     pub fn validate(&self) -> crate::Result<()> {
@@ -77,9 +74,9 @@ impl Rules {
     }
 }
 
-impl Default for Rules {
+impl Default for Bem3dRules {
     fn default() -> Self {
-        Rules::DEFAULT
+        Bem3dRules::DEFAULT
     }
 }
 
@@ -276,15 +273,15 @@ fn influence_rule<const Q: usize>(
 }
 
 /// Single- and double-layer coefficients of panel `a` at `x`: exact near the panel, Gauss rules
-/// farther away (see [`Rules`]); `x_in_plane` as for [`influence_exact`].
+/// farther away (see [`Bem3dRules`]); `x_in_plane` as for [`influence_exact`].
 #[inline]
-pub fn influence(x: &[f64; 3], a: &[[f64; 3]; 3], x_in_plane: bool, rules: &Rules) -> PanelInfluence {
+pub fn influence(x: &[f64; 3], a: &[[f64; 3]; 3], x_in_plane: bool, rules: &Bem3dRules) -> PanelInfluence {
     influence_geom(x, &PanelGeom::new(a), x_in_plane, rules)
 }
 
 /// [`influence`] with the panel's geometry precomputed.
 #[inline]
-pub fn influence_geom(x: &[f64; 3], g: &PanelGeom, x_in_plane: bool, rules: &Rules) -> PanelInfluence {
+pub fn influence_geom(x: &[f64; 3], g: &PanelGeom, x_in_plane: bool, rules: &Bem3dRules) -> PanelInfluence {
     let dc = sub(x, &g.c);
     let d2 = dot(&dc, &dc);
     if x_in_plane || d2 <= rules.mid * rules.mid * g.h2 {

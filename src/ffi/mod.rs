@@ -18,6 +18,7 @@
 #![allow(dead_code)] // the checked-view helpers below are used by the per-area files as they land
 
 pub mod bem;
+pub mod bem3d;
 pub mod coupling;
 pub mod detail;
 pub mod eos;

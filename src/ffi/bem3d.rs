@@ -1,0 +1,427 @@
+//! C ABI for the `bem3d` module: the panel integrals of a 3-D Laplace BEM on flat triangles with
+//! linear elements (a point against a panel, a points × panels block, collocation rows at the
+//! nodes), sphere meshes and the exterior Dirichlet → Neumann solve, for a host that builds its own
+//! BEM.
+//!
+//! A mesh crosses as `vertices` (3 doubles per node, x y z [m]) and `triangles` (3 `uint32_t` node
+//! indices per triangle, counter-clockwise about the outward normal). Matrices are row-major
+//! doubles. To keep every result finite the C ABI accepts coordinates of magnitude up to
+//! [`MAX_COORD`] and triangles whose longest edge is at least [`MIN_EDGE`]; the core also rejects
+//! slivers (area below `1e-12` of the longest edge squared).
+//!
+//! ```c
+//! UndexBem3dRules rules; undex_bem3d_rules_default(&rules);
+//! size_t nn, nt; undex_bem3d_sphere_counts(UNDEX_SPHERE_BASE_OCTAHEDRON, 16, &nn, &nt);
+//! undex_bem3d_sphere_mesh(UNDEX_SPHERE_BASE_OCTAHEDRON, 16, 1.0, centre, v, nn, t, nt);
+//! undex_bem3d_assemble_rows(v, nn, t, nt, &rules, 0, nn, S, K, nn * nn);   // or row blocks per thread
+//! undex_bem3d_neumann_from_dirichlet(S, K, nn, u, q, ws, ws_len);
+//! ```
+//!
+//! Every function checks its pointers, lengths and size products, refuses overlapping outputs
+//! (`UNDEX_STATUS_OVERLAP`), returns a status and writes its outputs only on success.
+
+use super::{disjoint, guard, in_ref, mul, out_mut, slice_mut, slice_ref, Buf};
+use crate::bem3d::{
+    assemble_rows, influence, influence_block, neumann_from_dirichlet, solve_workspace_len, sphere_counts, sphere_mesh,
+    Bem3dRules, Mesh, PanelInfluence, SphereBase,
+};
+use crate::error::{Error, Result};
+use crate::Status;
+
+/// Largest coordinate magnitude accepted [m] (keeps every product in the integrals finite).
+pub const MAX_COORD: f64 = 1e50;
+/// Shortest accepted longest edge of a triangle [m].
+pub const MIN_EDGE: f64 = 1e-50;
+/// Largest node or triangle count accepted (indices are `uint32_t`).
+const MAX_COUNT: usize = u32::MAX as usize;
+
+fn check_coords(v: &[f64], what: &'static str) -> Result<()> {
+    for &x in v {
+        if !x.is_finite() {
+            return Err(Error::NonFinite { what });
+        }
+        if !(crate::math::abs(x) <= MAX_COORD) {
+            return Err(Error::OutOfRange {
+                what,
+                value: x,
+                min: -MAX_COORD,
+                max: MAX_COORD,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn check_count(n: usize, what: &'static str) -> Result<()> {
+    if n == 0 || n > MAX_COUNT {
+        return Err(Error::OutOfRange {
+            what,
+            value: n as f64,
+            min: 1.0,
+            max: MAX_COUNT as f64,
+        });
+    }
+    Ok(())
+}
+
+/// The panel's longest edge must be at least [`MIN_EDGE`].
+fn check_panel(a: &[[f64; 3]; 3]) -> Result<()> {
+    let g = crate::bem3d::PanelGeom::new(a);
+    if !(g.h2 >= MIN_EDGE * MIN_EDGE) || !(g.area > crate::bem3d::MIN_ASPECT * g.h2) {
+        return Err(Error::InvalidParameter {
+            what: "degenerate panel (edge below MIN_EDGE or a sliver)",
+        });
+    }
+    Ok(())
+}
+
+/// Views and checks a mesh: counts, coordinates and every triangle.
+///
+/// # Safety
+/// `vertices` must point to `3 n_nodes` readable doubles, `triangles` to `3 n_triangles` readable
+/// `uint32_t`.
+unsafe fn mesh_view<'a>(vertices: *const f64, n_nodes: usize, triangles: *const u32, n_triangles: usize) -> Result<Mesh<'a>> {
+    check_count(n_nodes, "n_nodes")?;
+    check_count(n_triangles, "n_triangles")?;
+    // SAFETY: caller contract; lengths are checked products.
+    let v = unsafe { slice_ref(vertices, mul(3, n_nodes, "3 n_nodes")?, "vertices") }?;
+    let t = unsafe { slice_ref(triangles, mul(3, n_triangles, "3 n_triangles")?, "triangles") }?;
+    check_coords(v, "vertices")?;
+    let mesh = Mesh::new(v, t)?;
+    for j in 0..mesh.n_triangles() {
+        check_panel(&mesh.panel(j))?;
+    }
+    Ok(mesh)
+}
+
+fn all_finite(x: &[f64]) -> Result<()> {
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFinite { what: "bem3d result" })
+    }
+}
+
+/// Writes the default quadrature switch (exact integrals within 2 panel sizes, the 7-point rule to 6,
+/// the 3-point rule beyond).
+///
+/// # Safety
+/// `out` must be NULL or point to a writable `UndexBem3dRules`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_rules_default(out: *mut Bem3dRules) -> Status {
+    // SAFETY: caller contract.
+    guard(|| {
+        *unsafe { out_mut(out, "out") }? = Bem3dRules::DEFAULT;
+        Ok(())
+    })
+}
+
+/// Single- and double-layer coefficients of one panel (`vertices`: 9 doubles, three points
+/// counter-clockwise about its normal) at the point `x` (3 doubles): `out->slp[j]` =
+/// ∫ N_j/(4πR) dA [m], `out->dlp[j]` = ∫ N_j ∂(1/(4πR))/∂n_y dA, j the panel's vertex. `x_in_plane`
+/// (0/1) declares `x` a vertex of the panel (a collocation node on its own panel): then the double
+/// layer is 0 and the single layer the exact self integral. `rules` selects exact formulas or Gauss
+/// rules by distance (`undex_bem3d_rules_default`).
+///
+/// # Safety
+/// `x` must point to 3 readable doubles, `vertices` to 9, `rules` to a readable `UndexBem3dRules`,
+/// `out` to a writable `UndexPanelInfluence`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_panel_influence(
+    x: *const f64,
+    vertices: *const f64,
+    x_in_plane: u32,
+    rules: *const Bem3dRules,
+    out: *mut PanelInfluence,
+) -> Status {
+    guard(|| {
+        disjoint(
+            &[&[
+                Buf::of("x", x, 3),
+                Buf::of("vertices", vertices, 9),
+                Buf::of("rules", rules, 1),
+            ]],
+            &[&[Buf::of("out", out, 1)]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let xs = unsafe { slice_ref(x, 3, "x") }?;
+        let vs = unsafe { slice_ref(vertices, 9, "vertices") }?;
+        let rules = unsafe { in_ref(rules, "rules") }?;
+        let out = unsafe { out_mut(out, "out") }?;
+        if x_in_plane > 1 {
+            return Err(Error::InvalidParameter { what: "x_in_plane (0 or 1)" });
+        }
+        rules.validate()?;
+        check_coords(xs, "x")?;
+        check_coords(vs, "vertices")?;
+        let a = [[vs[0], vs[1], vs[2]], [vs[3], vs[4], vs[5]], [vs[6], vs[7], vs[8]]];
+        check_panel(&a)?;
+        let f = influence(&[xs[0], xs[1], xs[2]], &a, x_in_plane == 1, rules);
+        all_finite(&f.slp)?;
+        all_finite(&f.dlp)?;
+        *out = f;
+        Ok(())
+    })
+}
+
+/// Influence block of every panel of a mesh on every point: `slp_out[(p·T + t)·3 + j]` and
+/// `dlp_out[...]` for point `p` (`points`: 3 doubles each), panel `t`, its vertex `j`; `out_len`
+/// must equal `3 · n_points · n_triangles`. A point that equals a vertex of a panel is treated as
+/// lying on it (self integral).
+///
+/// # Safety
+/// `points` must point to `3 n_points` readable doubles, the mesh as in the module doc, `rules`
+/// readable, `slp_out` and `dlp_out` to `out_len` writable doubles each.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_influence_block(
+    points: *const f64,
+    n_points: usize,
+    vertices: *const f64,
+    n_nodes: usize,
+    triangles: *const u32,
+    n_triangles: usize,
+    rules: *const Bem3dRules,
+    slp_out: *mut f64,
+    dlp_out: *mut f64,
+    out_len: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_points, "n_points")?;
+        let np3 = mul(3, n_points, "3 n_points")?;
+        let want = mul(np3, n_triangles, "3 n_points n_triangles")?;
+        if out_len != want {
+            return Err(Error::LengthMismatch {
+                what: "out_len (3 n_points n_triangles)",
+                expected: want,
+                got: out_len,
+            });
+        }
+        disjoint(
+            &[&[
+                Buf::of("points", points, np3),
+                Buf::of("vertices", vertices, n_nodes.saturating_mul(3)),
+                Buf::of("triangles", triangles, n_triangles.saturating_mul(3)),
+                Buf::of("rules", rules, 1),
+            ]],
+            &[&[Buf::of("slp_out", slp_out, out_len), Buf::of("dlp_out", dlp_out, out_len)]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let mesh = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
+        let pts = unsafe { slice_ref(points, np3, "points") }?;
+        let rules = unsafe { in_ref(rules, "rules") }?;
+        check_coords(pts, "points")?;
+        let s = unsafe { slice_mut(slp_out, out_len, "slp_out") }?;
+        let d = unsafe { slice_mut(dlp_out, out_len, "dlp_out") }?;
+        // every input is checked before the first write, and bounded inputs give finite results
+        influence_block(pts, &mesh, rules, s, d)
+    })
+}
+
+/// Collocation rows `row0 .. row0 + n_rows` of the nodal single-layer matrix S and double-layer
+/// matrix K (row-major `n_rows × n_nodes`, `out_len = n_rows · n_nodes`); either output may be
+/// NULL (not assembled), not both. Rows are independent: a host may give row blocks to threads and
+/// gets bit-identical matrices for any split. The exterior free term is `c_i = 1 + Σ_j K_ij`.
+///
+/// # Safety
+/// The mesh as in the module doc, `rules` readable, `slp_out` / `dlp_out` NULL or pointing to
+/// `out_len` writable doubles.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_assemble_rows(
+    vertices: *const f64,
+    n_nodes: usize,
+    triangles: *const u32,
+    n_triangles: usize,
+    rules: *const Bem3dRules,
+    row0: usize,
+    n_rows: usize,
+    slp_out: *mut f64,
+    dlp_out: *mut f64,
+    out_len: usize,
+) -> Status {
+    guard(|| {
+        if slp_out.is_null() && dlp_out.is_null() {
+            return Err(Error::NullPointer {
+                what: "slp_out and dlp_out (one may be NULL, not both)",
+            });
+        }
+        if n_rows == 0 || row0 >= n_nodes || n_rows > n_nodes - row0 {
+            return Err(Error::OutOfRange {
+                what: "rows row0 .. row0 + n_rows within the nodes",
+                value: row0 as f64 + n_rows as f64,
+                min: 1.0,
+                max: n_nodes as f64,
+            });
+        }
+        let want = mul(n_rows, n_nodes, "n_rows n_nodes")?;
+        if out_len != want {
+            return Err(Error::LengthMismatch {
+                what: "out_len (n_rows n_nodes)",
+                expected: want,
+                got: out_len,
+            });
+        }
+        disjoint(
+            &[&[
+                Buf::of("vertices", vertices, n_nodes.saturating_mul(3)),
+                Buf::of("triangles", triangles, n_triangles.saturating_mul(3)),
+                Buf::of("rules", rules, 1),
+            ]],
+            &[&[Buf::of("slp_out", slp_out, out_len), Buf::of("dlp_out", dlp_out, out_len)]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let mesh = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
+        let rules = unsafe { in_ref(rules, "rules") }?;
+        let s = if slp_out.is_null() {
+            None
+        } else {
+            Some(unsafe { slice_mut(slp_out, out_len, "slp_out") }?)
+        };
+        let d = if dlp_out.is_null() {
+            None
+        } else {
+            Some(unsafe { slice_mut(dlp_out, out_len, "dlp_out") }?)
+        };
+        assemble_rows(&mesh, rules, row0, s, d)
+    })
+}
+
+/// Writes the workspace length (doubles) of [`undex_bem3d_neumann_from_dirichlet`] for `n_nodes`
+/// nodes (`n² + 2n`).
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_solve_workspace_len(n_nodes: usize, out_len: *mut usize) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        let nn = mul(n_nodes, n_nodes, "n_nodes²")?;
+        let len = super::add(nn, mul(2, n_nodes, "2 n_nodes")?, "workspace")?;
+        debug_assert_eq!(len, solve_workspace_len(n_nodes));
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out_len, "out_len") }? = len;
+        Ok(())
+    })
+}
+
+/// Exterior Dirichlet → Neumann: from the full `n × n` matrices S and K (`undex_bem3d_assemble_rows`)
+/// and the potential `u` at the nodes, the normal derivative `q` (outward normal) of
+/// `S q = (K − diag c) u`, `c_i = 1 + Σ_j K_ij`, by dense LU with partial pivoting in `ws`
+/// (`undex_bem3d_solve_workspace_len`). `q` is written only on success and only when finite;
+/// `UNDEX_STATUS_SINGULAR_MATRIX` for a singular S.
+///
+/// # Safety
+/// `slp` and `dlp` must point to `n_nodes²` readable doubles, `u` to `n_nodes`, `q_out` to
+/// `n_nodes` writable doubles, `ws` to `ws_len` writable doubles.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_neumann_from_dirichlet(
+    slp: *const f64,
+    dlp: *const f64,
+    n_nodes: usize,
+    u: *const f64,
+    q_out: *mut f64,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        let nn = mul(n_nodes, n_nodes, "n_nodes²")?;
+        disjoint(
+            &[&[Buf::of("slp", slp, nn), Buf::of("dlp", dlp, nn), Buf::of("u", u, n_nodes)]],
+            &[&[Buf::of("q_out", q_out, n_nodes), Buf::of("ws", ws, ws_len)]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let s = unsafe { slice_ref(slp, nn, "slp") }?;
+        let k = unsafe { slice_ref(dlp, nn, "dlp") }?;
+        let u = unsafe { slice_ref(u, n_nodes, "u") }?;
+        let q = unsafe { slice_mut(q_out, n_nodes, "q_out") }?;
+        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        all_finite(s)?;
+        all_finite(k)?;
+        neumann_from_dirichlet(s, k, n_nodes, u, q, ws)
+    })
+}
+
+fn sphere_base(base: u32) -> Result<SphereBase> {
+    match base {
+        0 => Ok(SphereBase::Icosahedron),
+        1 => Ok(SphereBase::Octahedron),
+        _ => Err(Error::InvalidParameter {
+            what: "sphere base (UNDEX_SPHERE_BASE_ICOSAHEDRON or _OCTAHEDRON)",
+        }),
+    }
+}
+
+/// Node and triangle counts of a sphere mesh (`base`: an `UndexSphereBase` code) with `k`
+/// divisions per base edge.
+///
+/// # Safety
+/// `out_nodes`, `out_triangles` must be NULL or point to writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_sphere_counts(
+    base: u32,
+    k: usize,
+    out_nodes: *mut usize,
+    out_triangles: *mut usize,
+) -> Status {
+    guard(|| {
+        disjoint(
+            &[],
+            &[&[Buf::of("out_nodes", out_nodes, 1), Buf::of("out_triangles", out_triangles, 1)]],
+        )?;
+        let (nn, nt) = sphere_counts(sphere_base(base)?, k)?;
+        // SAFETY: caller contract; checked disjoint above.
+        let a = unsafe { out_mut(out_nodes, "out_nodes") }?;
+        let b = unsafe { out_mut(out_triangles, "out_triangles") }?;
+        *a = nn;
+        *b = nt;
+        Ok(())
+    })
+}
+
+/// Writes a sphere mesh of radius `radius` [m] about `centre` (3 doubles) [m]: `vertices_out`
+/// (3 n_nodes doubles) and `triangles_out` (3 n_triangles `uint32_t`), the counts from
+/// [`undex_bem3d_sphere_counts`].
+///
+/// # Safety
+/// `centre` must point to 3 readable doubles, the outputs to the stated number of writable elements.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_sphere_mesh(
+    base: u32,
+    k: usize,
+    radius: f64,
+    centre: *const f64,
+    vertices_out: *mut f64,
+    n_nodes: usize,
+    triangles_out: *mut u32,
+    n_triangles: usize,
+) -> Status {
+    guard(|| {
+        let b = sphere_base(base)?;
+        let (nn, nt) = sphere_counts(b, k)?;
+        if n_nodes != nn || n_triangles != nt {
+            return Err(Error::LengthMismatch {
+                what: "n_nodes / n_triangles (undex_bem3d_sphere_counts)",
+                expected: nn,
+                got: n_nodes,
+            });
+        }
+        disjoint(
+            &[&[Buf::of("centre", centre, 3)]],
+            &[&[
+                Buf::of("vertices_out", vertices_out, 3 * nn),
+                Buf::of("triangles_out", triangles_out, 3 * nt),
+            ]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let c = unsafe { slice_ref(centre, 3, "centre") }?;
+        check_coords(c, "centre")?;
+        check_coords(&[radius], "radius")?;
+        let v = unsafe { slice_mut(vertices_out, 3 * nn, "vertices_out") }?;
+        let t = unsafe { slice_mut(triangles_out, 3 * nt, "triangles_out") }?;
+        sphere_mesh(b, k, radius, [c[0], c[1], c[2]], v, t)
+    })
+}
