@@ -780,3 +780,137 @@ fn fuzz_field(
         .collect();
     check("bem field pressure", case, st, &flat);
 }
+
+/// The 3-D BEM family: a small sphere mesh whose coordinates, indices and points are sometimes
+/// replaced by garbage, the panel call, the influence block, the collocation rows and the solve.
+#[test]
+fn bem3d_entry_points() {
+    use undex::bem3d::{Bem3dRules, PanelInfluence};
+    use undex::ffi::bem3d as b;
+    let mut rng = Rng(seed() ^ 14);
+    let total = (cases() / 100).max(4);
+    let (mut ok_block, mut ok_solve) = (0, 0);
+    for case in 0..total {
+        let base = rng.below(3) as u32; // 2: an invalid base
+        let k = rng.below(4) as usize; // 0: invalid
+        let (mut nn, mut nt) = (usize::MAX, usize::MAX);
+        // SAFETY: valid outputs.
+        let st = unsafe { b::undex_bem3d_sphere_counts(base, k, &mut nn, &mut nt) };
+        assert_ne!(st, Status::Panic);
+        if st != Status::Ok {
+            assert_eq!((nn, nt), (usize::MAX, usize::MAX), "sphere_counts wrote on failure, case {case}");
+            continue;
+        }
+        let (mut v, mut t) = (vec![SENTINEL; 3 * nn], vec![0u32; 3 * nt]);
+        let centre = [rng.near(0.1), 0.0, 0.0];
+        let radius = if rng.below(6) == 0 { rng.any() } else { 1.0 };
+        // SAFETY: buffers of the counted sizes.
+        let st = unsafe {
+            b::undex_bem3d_sphere_mesh(base, k, radius, centre.as_ptr(), v.as_mut_ptr(), nn, t.as_mut_ptr(), nt)
+        };
+        check("bem3d sphere_mesh", case, st, if st == Status::Ok { &v } else { &v[..1] });
+        if st != Status::Ok {
+            continue;
+        }
+        // garbage: a coordinate, an index
+        if rng.below(6) == 0 {
+            let i = rng.below(v.len() as u64) as usize;
+            v[i] = rng.any();
+        }
+        if rng.below(10) == 0 {
+            let i = rng.below(t.len() as u64) as usize;
+            t[i] = rng.below(nn as u64 + 2) as u32;
+        }
+        let rules = if rng.below(8) == 0 {
+            Bem3dRules {
+                mid: rng.any(),
+                far: rng.any(),
+            }
+        } else {
+            Bem3dRules::DEFAULT
+        };
+        // one point against one panel
+        let x: [f64; 3] = core::array::from_fn(|_| if rng.below(5) == 0 { rng.any() } else { rng.near(0.7) });
+        let tri = rng.below(nt as u64) as usize;
+        let pv: Vec<f64> = (0..9).map(|m| v[3 * (t[3 * tri + m / 3] as usize % nn) + m % 3]).collect();
+        let mut f = PanelInfluence {
+            slp: [SENTINEL; 3],
+            dlp: [SENTINEL; 3],
+        };
+        let flag = rng.below(3) as u32;
+        // SAFETY: valid pointers of the stated sizes.
+        let st = unsafe { b::undex_bem3d_panel_influence(x.as_ptr(), pv.as_ptr(), flag, &rules, &mut f) };
+        check("bem3d panel_influence", case, st, &[f.slp, f.dlp].concat());
+        // the block
+        let np = 1 + rng.below(4) as usize;
+        let pts: Vec<f64> = (0..3 * np)
+            .map(|_| if rng.below(20) == 0 { rng.any() } else { rng.near(0.9) })
+            .collect();
+        let mut len = 3 * np * nt;
+        if rng.below(8) == 0 {
+            len = rng.below(2 * len as u64 + 2) as usize;
+        }
+        let (mut s, mut d) = (vec![SENTINEL; len], vec![SENTINEL; len]);
+        // SAFETY: valid pointers of the stated sizes (len is what the buffers hold).
+        let st = unsafe {
+            b::undex_bem3d_influence_block(
+                pts.as_ptr(),
+                np,
+                v.as_ptr(),
+                nn,
+                t.as_ptr(),
+                nt,
+                &rules,
+                s.as_mut_ptr(),
+                d.as_mut_ptr(),
+                len,
+            )
+        };
+        check("bem3d influence_block", case, st, &[s, d].concat());
+        ok_block += (st == Status::Ok) as usize;
+        // the full matrices and the solve
+        let (mut sm, mut km) = (vec![SENTINEL; nn * nn], vec![SENTINEL; nn * nn]);
+        // SAFETY: valid pointers of the stated sizes.
+        let st = unsafe {
+            b::undex_bem3d_assemble_rows(
+                v.as_ptr(),
+                nn,
+                t.as_ptr(),
+                nt,
+                &rules,
+                0,
+                nn,
+                sm.as_mut_ptr(),
+                km.as_mut_ptr(),
+                nn * nn,
+            )
+        };
+        check("bem3d assemble_rows", case, st, &[sm.clone(), km.clone()].concat());
+        if st != Status::Ok {
+            continue;
+        }
+        let u: Vec<f64> = (0..nn).map(|_| if rng.below(30) == 0 { rng.any() } else { rng.near(1.0) }).collect();
+        let mut ws_len = 0;
+        // SAFETY: valid output.
+        assert_eq!(unsafe { b::undex_bem3d_solve_workspace_len(nn, &mut ws_len) }, Status::Ok);
+        let ws_len = if rng.below(10) == 0 { rng.below(ws_len as u64) as usize } else { ws_len };
+        let mut ws = vec![0.0; ws_len];
+        let mut q = vec![SENTINEL; nn];
+        // SAFETY: valid pointers of the stated sizes.
+        let st = unsafe {
+            b::undex_bem3d_neumann_from_dirichlet(
+                sm.as_ptr(),
+                km.as_ptr(),
+                nn,
+                u.as_ptr(),
+                q.as_mut_ptr(),
+                ws.as_mut_ptr(),
+                ws_len,
+            )
+        };
+        check("bem3d neumann_from_dirichlet", case, st, &q);
+        ok_solve += (st == Status::Ok) as usize;
+    }
+    println!("bem3d: {total} cases, {ok_block} blocks and {ok_solve} solves OK");
+    assert!(ok_block > 0 && ok_solve > 0, "the fuzzer never reached a successful call");
+}
