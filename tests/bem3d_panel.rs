@@ -4,7 +4,10 @@
 //! subdivision (each triangle split into four until a degree-2 edge-midpoint rule on the parent and
 //! on its children agree to 1e-14), independent of the closed forms and Gauss rules under test.
 
-use undex::bem3d::{influence, influence_exact, PanelInfluence, Bem3dRules};
+// Index loops mirror the formulas (vertex j, node i).
+#![allow(clippy::needless_range_loop)]
+
+use undex::bem3d::{influence, influence_exact, Bem3dRules, PanelInfluence};
 
 type P = [f64; 3];
 
@@ -15,14 +18,22 @@ fn lerp3(a: &[P; 3], l: [f64; 3]) -> P {
 fn area(a: &[P; 3]) -> f64 {
     let u: P = core::array::from_fn(|d| a[1][d] - a[0][d]);
     let v: P = core::array::from_fn(|d| a[2][d] - a[0][d]);
-    let c = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    let c = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
     0.5 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()
 }
 
 fn normal(a: &[P; 3]) -> P {
     let u: P = core::array::from_fn(|d| a[1][d] - a[0][d]);
     let v: P = core::array::from_fn(|d| a[2][d] - a[0][d]);
-    let c = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    let c = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
     let m = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
     [c[0] / m, c[1] / m, c[2] / m]
 }
@@ -33,11 +44,18 @@ fn integrand(x: &P, big: &[P; 3], n: &P, l: [f64; 3]) -> [f64; 6] {
     let r = ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2) + (x[2] - y[2]).powi(2)).sqrt();
     let w = (x[0] - y[0]) * n[0] + (x[1] - y[1]) * n[1] + (x[2] - y[2]) * n[2];
     let g = 1.0 / (4.0 * std::f64::consts::PI * r);
-    [l[0] * g, l[1] * g, l[2] * g, l[0] * g * w / (r * r), l[1] * g * w / (r * r), l[2] * g * w / (r * r)]
+    [
+        l[0] * g,
+        l[1] * g,
+        l[2] * g,
+        l[0] * g * w / (r * r),
+        l[1] * g * w / (r * r),
+        l[2] * g * w / (r * r),
+    ]
 }
 
 /// Edge-midpoint rule on the sub-triangle with barycentric corners `sub` (of `big`).
-fn rule(x: &P, big: &[P; 3], n: &P, sub: &[[f64; 3]; 3], area_big: f64) -> [f64; 6] {
+fn rule(x: &P, big: &[P; 3], n: &P, sub: &[[f64; 3]; 3]) -> [f64; 6] {
     let a_sub = area(&[lerp3(big, sub[0]), lerp3(big, sub[1]), lerp3(big, sub[2])]);
     let mut s = [0.0; 6];
     for (p, q) in [(0, 1), (1, 2), (2, 0)] {
@@ -47,7 +65,6 @@ fn rule(x: &P, big: &[P; 3], n: &P, sub: &[[f64; 3]; 3], area_big: f64) -> [f64;
             s[k] += f[k] * a_sub / 3.0;
         }
     }
-    let _ = area_big;
     s
 }
 
@@ -60,13 +77,12 @@ fn children(s: &[[f64; 3]; 3]) -> [[[f64; 3]; 3]; 4] {
 /// Adaptive reference: the six integrals to about 1e-13 absolute.
 fn reference(x: &P, big: &[P; 3]) -> PanelInfluence {
     let n = normal(big);
-    let ab = area(big);
     let root = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     let mut total = [0.0; 6];
-    let mut stack = vec![(root, rule(x, big, &n, &root, ab), 0u32)];
+    let mut stack = vec![(root, rule(x, big, &n, &root), 0u32)];
     while let Some((s, coarse, depth)) = stack.pop() {
         let kids = children(&s);
-        let vals: Vec<[f64; 6]> = kids.iter().map(|k| rule(x, big, &n, k, ab)).collect();
+        let vals: Vec<[f64; 6]> = kids.iter().map(|k| rule(x, big, &n, k)).collect();
         let mut fine = [0.0; 6];
         for v in &vals {
             for k in 0..6 {
@@ -151,7 +167,11 @@ fn self_reference(i: usize) -> [f64; 3] {
         let t = (k as f64 + 0.5) / n as f64;
         let d: P = core::array::from_fn(|m| a[p][m] + t * (a[q][m] - a[p][m]) - a[i][m]);
         let dp: P = core::array::from_fn(|m| a[q][m] - a[p][m]);
-        let c = [d[1] * dp[2] - d[2] * dp[1], d[2] * dp[0] - d[0] * dp[2], d[0] * dp[1] - d[1] * dp[0]];
+        let c = [
+            d[1] * dp[2] - d[2] * dp[1],
+            d[2] * dp[0] - d[0] * dp[2],
+            d[0] * dp[1] - d[1] * dp[0],
+        ];
         let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         let dth = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt() / dd / n as f64;
         let r = dd.sqrt();
@@ -174,7 +194,9 @@ fn self_panel_single_layer_is_exact_at_each_vertex() {
         let got = influence_exact(&x, &PANEL, true);
         let want = self_reference(j);
         assert_eq!(got.dlp, [0.0; 3]);
-        let e = (0..3).map(|m| (got.slp[m] - want[m]).abs() / want[m]).fold(0.0, f64::max);
+        let e = (0..3)
+            .map(|m| (got.slp[m] - want[m]).abs() / want[m])
+            .fold(0.0, f64::max);
         println!("vertex {j}: slp {:?} rel err {e:.2e}", got.slp);
         assert!(e < 1e-9, "vertex {j}: {e:e}");
         // the auto-switching entry point takes the same path for the self panel
@@ -182,7 +204,9 @@ fn self_panel_single_layer_is_exact_at_each_vertex() {
         // and the single layer is continuous as the point comes down onto the vertex (the double
         // layer jumps there by the vertex angle over 4π)
         let above = influence_exact(&offset(x, 1e-9), &PANEL, false);
-        let e_cont = (0..3).map(|m| (above.slp[m] - got.slp[m]).abs() / got.slp[m]).fold(0.0, f64::max);
+        let e_cont = (0..3)
+            .map(|m| (above.slp[m] - got.slp[m]).abs() / got.slp[m])
+            .fold(0.0, f64::max);
         assert!(e_cont < 1e-7, "{e_cont:e}");
     }
 }

@@ -7,9 +7,12 @@
 //! harmonic outside with `∂u/∂n = −(x − x₀)·n/|x − x₀|³`. Flat triangles carry an O(h²) geometry
 //! error, so the errors must fall by about 4 per halving of h.
 
+// Index loops mirror the formulas (vertex j, node i).
+#![allow(clippy::needless_range_loop)]
+
 use undex::bem3d::{
-    assemble_rows, exterior_free_term, neumann_from_dirichlet, solve_workspace_len, sphere_counts, sphere_mesh, Mesh,
-    Bem3dRules, SphereBase,
+    assemble_rows, exterior_free_term, neumann_from_dirichlet, solve_workspace_len, sphere_counts, sphere_mesh,
+    Bem3dRules, Mesh, SphereBase,
 };
 
 struct Ops {
@@ -56,7 +59,9 @@ fn eigen_errors(o: &Ops) -> Vec<[f64; 3]> {
     HARMONICS
         .iter()
         .map(|&(l, _, y)| {
-            let u: Vec<f64> = (0..o.n).map(|i| y(o.v[3 * i], o.v[3 * i + 1], o.v[3 * i + 2])).collect();
+            let u: Vec<f64> = (0..o.n)
+                .map(|i| y(o.v[3 * i], o.v[3 * i + 1], o.v[3 * i + 2]))
+                .collect();
             let ls = 1.0 / (2.0 * l as f64 + 1.0);
             let su = apply(&o.s, o.n, &u);
             let ku = apply(&o.k, o.n, &u);
@@ -72,7 +77,10 @@ fn eigen_errors(o: &Ops) -> Vec<[f64; 3]> {
 #[test]
 fn sphere_spectra_converge_at_the_expected_orders() {
     let levels = [4usize, 8, 16];
-    let errs: Vec<Vec<[f64; 3]>> = levels.iter().map(|&k| eigen_errors(&ops(k, &Bem3dRules::DEFAULT))).collect();
+    let errs: Vec<Vec<[f64; 3]>> = levels
+        .iter()
+        .map(|&k| eigen_errors(&ops(k, &Bem3dRules::DEFAULT)))
+        .collect();
     // S: O(h²) (geometry). Bare K at a node: O(h), because the solid angle of a polyhedral vertex
     // differs from 2π by O(h) (the angles between neighbouring panels); K − c: O(h²), the vertex
     // error cancels. K − c on Y₀ is −1 by the rigid-mode construction of c, so it has no order.
@@ -92,7 +100,10 @@ fn sphere_spectra_converge_at_the_expected_orders() {
                 continue;
             }
             let order = (e(1) / e(2)).log2();
-            println!("  {op}: observed order {order:.2} (512 → 2048 triangles), expected {}", expected[which]);
+            println!(
+                "  {op}: observed order {order:.2} (512 → 2048 triangles), expected {}",
+                expected[which]
+            );
             assert!(e(0) > e(1) && e(1) > e(2), "{op} l={l} {name}: not decreasing");
             assert!(order > expected[which] - 0.2, "{op} l={l} {name}: order {order}");
         }
@@ -105,10 +116,17 @@ fn sphere_spectra_converge_at_the_expected_orders() {
 /// c = 1 − Ω_int/4π = ½ + Σ_e acos(n₁·n₂)/4π.
 fn vertex_free_term(v: &[f64], t: &[u32], node: u32) -> f64 {
     let normal = |f: &[u32]| -> [f64; 3] {
-        let p: Vec<[f64; 3]> = f.iter().map(|&i| [v[3 * i as usize], v[3 * i as usize + 1], v[3 * i as usize + 2]]).collect();
+        let p: Vec<[f64; 3]> = f
+            .iter()
+            .map(|&i| [v[3 * i as usize], v[3 * i as usize + 1], v[3 * i as usize + 2]])
+            .collect();
         let a = [p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]];
         let b = [p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]];
-        let c = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+        let c = [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ];
         let m = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
         [c[0] / m, c[1] / m, c[2] / m]
     };
@@ -129,7 +147,11 @@ fn vertex_free_term(v: &[f64], t: &[u32], node: u32) -> f64 {
 #[test]
 fn free_term_matches_the_solid_angle_of_each_vertex() {
     // the row sums of K (every panel of the closed surface, near and far) against the vertex cone
-    for (k, rules, tol) in [(4usize, Bem3dRules::EXACT, 1e-12), (8, Bem3dRules::EXACT, 1e-12), (8, Bem3dRules::DEFAULT, 1e-5)] {
+    for (k, rules, tol) in [
+        (4usize, Bem3dRules::EXACT, 1e-12),
+        (8, Bem3dRules::EXACT, 1e-12),
+        (8, Bem3dRules::DEFAULT, 1e-5),
+    ] {
         let (nn, nt) = sphere_counts(SphereBase::Octahedron, k).unwrap();
         let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
         sphere_mesh(SphereBase::Octahedron, k, 1.0, [0.0; 3], &mut v, &mut t).unwrap();
@@ -142,7 +164,10 @@ fn free_term_matches_the_solid_angle_of_each_vertex() {
             worst = worst.max((c[i] - vertex_free_term(&v, &t, i as u32)).abs());
             dev = dev.max((c[i] - 0.5).abs());
         }
-        println!("triangles {:4} {rules:?}: max |c − c_vertex| = {worst:.2e}, max |c − ½| = {dev:.3e}", nt);
+        println!(
+            "triangles {:4} {rules:?}: max |c − c_vertex| = {worst:.2e}, max |c − ½| = {dev:.3e}",
+            nt
+        );
         assert!(worst < tol, "{worst:e}");
     }
 }
@@ -170,7 +195,10 @@ fn dudn_rel_error(k: usize, rules: &Bem3dRules, x0: [f64; 3]) -> f64 {
 #[test]
 fn exterior_dirichlet_to_neumann_converges() {
     let x0 = [0.2, -0.1, 0.3];
-    let e: Vec<f64> = [4usize, 8, 16].iter().map(|&k| dudn_rel_error(k, &Bem3dRules::DEFAULT, x0)).collect();
+    let e: Vec<f64> = [4usize, 8, 16]
+        .iter()
+        .map(|&k| dudn_rel_error(k, &Bem3dRules::DEFAULT, x0))
+        .collect();
     let exact16 = dudn_rel_error(16, &Bem3dRules::EXACT, x0);
     println!("dudn_rel_error (128, 512, 2048 triangles): {e:?}; 2048 all-exact integrals: {exact16:.3e}");
     let order = (e[1] / e[2]).log2();

@@ -798,7 +798,11 @@ fn bem3d_entry_points() {
         let st = unsafe { b::undex_bem3d_sphere_counts(base, k, &mut nn, &mut nt) };
         assert_ne!(st, Status::Panic);
         if st != Status::Ok {
-            assert_eq!((nn, nt), (usize::MAX, usize::MAX), "sphere_counts wrote on failure, case {case}");
+            assert_eq!(
+                (nn, nt),
+                (usize::MAX, usize::MAX),
+                "sphere_counts wrote on failure, case {case}"
+            );
             continue;
         }
         let (mut v, mut t) = (vec![SENTINEL; 3 * nn], vec![0u32; 3 * nt]);
@@ -808,7 +812,12 @@ fn bem3d_entry_points() {
         let st = unsafe {
             b::undex_bem3d_sphere_mesh(base, k, radius, centre.as_ptr(), v.as_mut_ptr(), nn, t.as_mut_ptr(), nt)
         };
-        check("bem3d sphere_mesh", case, st, if st == Status::Ok { &v } else { &v[..1] });
+        check(
+            "bem3d sphere_mesh",
+            case,
+            st,
+            if st == Status::Ok { &v } else { &v[..1] },
+        );
         if st != Status::Ok {
             continue;
         }
@@ -832,7 +841,9 @@ fn bem3d_entry_points() {
         // one point against one panel
         let x: [f64; 3] = core::array::from_fn(|_| if rng.below(5) == 0 { rng.any() } else { rng.near(0.7) });
         let tri = rng.below(nt as u64) as usize;
-        let pv: Vec<f64> = (0..9).map(|m| v[3 * (t[3 * tri + m / 3] as usize % nn) + m % 3]).collect();
+        let pv: Vec<f64> = (0..9)
+            .map(|m| v[3 * (t[3 * tri + m / 3] as usize % nn) + m % 3])
+            .collect();
         let mut f = PanelInfluence {
             slp: [SENTINEL; 3],
             dlp: [SENTINEL; 3],
@@ -889,11 +900,20 @@ fn bem3d_entry_points() {
         if st != Status::Ok {
             continue;
         }
-        let u: Vec<f64> = (0..nn).map(|_| if rng.below(30) == 0 { rng.any() } else { rng.near(1.0) }).collect();
+        let u: Vec<f64> = (0..nn)
+            .map(|_| if rng.below(30) == 0 { rng.any() } else { rng.near(1.0) })
+            .collect();
         let mut ws_len = 0;
         // SAFETY: valid output.
-        assert_eq!(unsafe { b::undex_bem3d_solve_workspace_len(nn, &mut ws_len) }, Status::Ok);
-        let ws_len = if rng.below(10) == 0 { rng.below(ws_len as u64) as usize } else { ws_len };
+        assert_eq!(
+            unsafe { b::undex_bem3d_solve_workspace_len(nn, &mut ws_len) },
+            Status::Ok
+        );
+        let ws_len = if rng.below(10) == 0 {
+            rng.below(ws_len as u64) as usize
+        } else {
+            ws_len
+        };
         let mut ws = vec![0.0; ws_len];
         let mut q = vec![SENTINEL; nn];
         // SAFETY: valid pointers of the stated sizes.
@@ -912,5 +932,8 @@ fn bem3d_entry_points() {
         ok_solve += (st == Status::Ok) as usize;
     }
     println!("bem3d: {total} cases, {ok_block} blocks and {ok_solve} solves OK");
-    assert!(ok_block > 0 && ok_solve > 0, "the fuzzer never reached a successful call");
+    assert!(
+        ok_block > 0 && ok_solve > 0,
+        "the fuzzer never reached a successful call"
+    );
 }

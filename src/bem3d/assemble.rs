@@ -9,7 +9,7 @@
 //! `c_i = 1 + Σ_j K_ij`, which is the solid angle at the node over 4π and makes the discrete
 //! operator exact for constants.
 
-use super::panel::{influence_geom, PanelGeom, Bem3dRules};
+use super::panel::{influence_geom, Bem3dRules, PanelGeom};
 use crate::bem::linalg::{lu_factor, lu_solve};
 use crate::error::{Error, Result};
 
@@ -120,7 +120,13 @@ fn check_len(what: &'static str, got: usize, expected: usize) -> Result<()> {
 /// panel `t`, `slp[(p·T + t)·3 + j]` and `dlp[(p·T + t)·3 + j]` hold `S_{t,j}(x_p)`, `D_{t,j}(x_p)`
 /// of the panel's vertex `j` (see [`super::panel`]). A point that is a vertex of a panel is treated
 /// as lying in its plane. Lengths: `points` 3·P, `slp` and `dlp` 3·P·T; nothing written on error.
-pub fn influence_block(points: &[f64], mesh: &Mesh<'_>, rules: &Bem3dRules, slp: &mut [f64], dlp: &mut [f64]) -> Result<()> {
+pub fn influence_block(
+    points: &[f64],
+    mesh: &Mesh<'_>,
+    rules: &Bem3dRules,
+    slp: &mut [f64],
+    dlp: &mut [f64],
+) -> Result<()> {
     rules.validate()?;
     if points.len() % 3 != 0 {
         return Err(Error::LengthMismatch {
@@ -133,12 +139,15 @@ pub fn influence_block(points: &[f64], mesh: &Mesh<'_>, rules: &Bem3dRules, slp:
         return Err(Error::NonFinite { what: "points" });
     }
     let (np, nt) = (points.len() / 3, mesh.n_triangles());
-    let len = np.checked_mul(nt).and_then(|v| v.checked_mul(3)).ok_or(Error::OutOfRange {
-        what: "points × panels",
-        value: np as f64 * nt as f64,
-        min: 0.0,
-        max: usize::MAX as f64,
-    })?;
+    let len = np
+        .checked_mul(nt)
+        .and_then(|v| v.checked_mul(3))
+        .ok_or(Error::OutOfRange {
+            what: "points × panels",
+            value: np as f64 * nt as f64,
+            min: 0.0,
+            max: usize::MAX as f64,
+        })?;
     check_len("slp block", slp.len(), len)?;
     check_len("dlp block", dlp.len(), len)?;
     for t in 0..nt {
@@ -237,7 +246,14 @@ pub const fn solve_workspace_len(n: usize) -> usize {
 /// by dense LU with partial pivoting ([`crate::bem::linalg`]). `slp` and `dlp` are the full `N × N`
 /// matrices from [`assemble_rows`] (not modified); `ws` has [`solve_workspace_len`]`(N)` f64.
 /// `q` is written only on success and only when finite.
-pub fn neumann_from_dirichlet(slp: &[f64], dlp: &[f64], n: usize, u: &[f64], q: &mut [f64], ws: &mut [f64]) -> Result<()> {
+pub fn neumann_from_dirichlet(
+    slp: &[f64],
+    dlp: &[f64],
+    n: usize,
+    u: &[f64],
+    q: &mut [f64],
+    ws: &mut [f64],
+) -> Result<()> {
     check_len("slp matrix", slp.len(), n * n)?;
     check_len("dlp matrix", dlp.len(), n * n)?;
     check_len("u", u.len(), n)?;

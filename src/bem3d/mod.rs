@@ -39,4 +39,6 @@ pub use assemble::{
     assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh, MIN_ASPECT,
 };
 pub use mesh::{sphere_counts, sphere_mesh, SphereBase, MAX_DIVISIONS};
-pub use panel::{influence, influence_exact, influence_geom, normal_area, solid_angle, PanelGeom, PanelInfluence, Bem3dRules};
+pub use panel::{
+    influence, influence_exact, influence_geom, normal_area, solid_angle, Bem3dRules, PanelGeom, PanelInfluence,
+};

@@ -115,7 +115,11 @@ pub fn normal_area(a: &[[f64; 3]; 3]) -> ([f64; 3], f64) {
 #[inline]
 pub fn solid_angle(x: &[f64; 3], a: &[[f64; 3]; 3]) -> f64 {
     let r = [sub(&a[0], x), sub(&a[1], x), sub(&a[2], x)];
-    let m = [sqrt(dot(&r[0], &r[0])), sqrt(dot(&r[1], &r[1])), sqrt(dot(&r[2], &r[2]))];
+    let m = [
+        sqrt(dot(&r[0], &r[0])),
+        sqrt(dot(&r[1], &r[1])),
+        sqrt(dot(&r[2], &r[2])),
+    ];
     let triple = dot(&r[0], &cross(&r[1], &r[2]));
     let den = m[0] * m[1] * m[2] + dot(&r[0], &r[1]) * m[2] + dot(&r[0], &r[2]) * m[1] + dot(&r[1], &r[2]) * m[0];
     // triple = −2A·w, so the angle seen from the side the normal points to is −2·atan2(triple, den)
@@ -134,7 +138,11 @@ pub fn influence_exact(x: &[f64; 3], a: &[[f64; 3]; 3], x_in_plane: bool) -> Pan
     let w = if x_in_plane { 0.0 } else { dot(&sub(x, &a[0]), &n) };
     let aw = abs(w);
     let dv = [sub(&a[0], x), sub(&a[1], x), sub(&a[2], x)];
-    let rv = [sqrt(dot(&dv[0], &dv[0])), sqrt(dot(&dv[1], &dv[1])), sqrt(dot(&dv[2], &dv[2]))];
+    let rv = [
+        sqrt(dot(&dv[0], &dv[0])),
+        sqrt(dot(&dv[1], &dv[1])),
+        sqrt(dot(&dv[2], &dv[2])),
+    ];
     let mut i1 = 0.0; // ∫ 1/R
     let mut irho = [0.0; 3]; // ∫ (ρ − ρ₀)/R
     let mut irho3 = [0.0; 3]; // ∫ (ρ − ρ₀)/R³, times w
@@ -235,7 +243,8 @@ impl PanelGeom {
             let e = sub(&a[(k + 1) % 3], &a[k]);
             h2 = h2.max(dot(&e, &e));
         }
-        let at = |l: &[f64; 3]| -> [f64; 3] { core::array::from_fn(|d| l[0] * a[0][d] + l[1] * a[1][d] + l[2] * a[2][d]) };
+        let at =
+            |l: &[f64; 3]| -> [f64; 3] { core::array::from_fn(|d| l[0] * a[0][d] + l[1] * a[1][d] + l[2] * a[2][d]) };
         let (n, area) = normal_area(a);
         PanelGeom {
             a: *a,

@@ -20,6 +20,9 @@
 //! Every function checks its pointers, lengths and size products, refuses overlapping outputs
 //! (`UNDEX_STATUS_OVERLAP`), returns a status and writes its outputs only on success.
 
+// `!(x > y)` is deliberate: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use super::{disjoint, guard, in_ref, mul, out_mut, slice_mut, slice_ref, Buf};
 use crate::bem3d::{
     assemble_rows, influence, influence_block, neumann_from_dirichlet, solve_workspace_len, sphere_counts, sphere_mesh,
@@ -80,7 +83,12 @@ fn check_panel(a: &[[f64; 3]; 3]) -> Result<()> {
 /// # Safety
 /// `vertices` must point to `3 n_nodes` readable doubles, `triangles` to `3 n_triangles` readable
 /// `uint32_t`.
-unsafe fn mesh_view<'a>(vertices: *const f64, n_nodes: usize, triangles: *const u32, n_triangles: usize) -> Result<Mesh<'a>> {
+unsafe fn mesh_view<'a>(
+    vertices: *const f64,
+    n_nodes: usize,
+    triangles: *const u32,
+    n_triangles: usize,
+) -> Result<Mesh<'a>> {
     check_count(n_nodes, "n_nodes")?;
     check_count(n_triangles, "n_triangles")?;
     // SAFETY: caller contract; lengths are checked products.
@@ -149,7 +157,9 @@ pub unsafe extern "C" fn undex_bem3d_panel_influence(
         let rules = unsafe { in_ref(rules, "rules") }?;
         let out = unsafe { out_mut(out, "out") }?;
         if x_in_plane > 1 {
-            return Err(Error::InvalidParameter { what: "x_in_plane (0 or 1)" });
+            return Err(Error::InvalidParameter {
+                what: "x_in_plane (0 or 1)",
+            });
         }
         rules.validate()?;
         check_coords(xs, "x")?;
@@ -204,7 +214,10 @@ pub unsafe extern "C" fn undex_bem3d_influence_block(
                 Buf::of("triangles", triangles, n_triangles.saturating_mul(3)),
                 Buf::of("rules", rules, 1),
             ]],
-            &[&[Buf::of("slp_out", slp_out, out_len), Buf::of("dlp_out", dlp_out, out_len)]],
+            &[&[
+                Buf::of("slp_out", slp_out, out_len),
+                Buf::of("dlp_out", dlp_out, out_len),
+            ]],
         )?;
         // SAFETY: caller contract; checked disjoint above.
         let mesh = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
@@ -268,7 +281,10 @@ pub unsafe extern "C" fn undex_bem3d_assemble_rows(
                 Buf::of("triangles", triangles, n_triangles.saturating_mul(3)),
                 Buf::of("rules", rules, 1),
             ]],
-            &[&[Buf::of("slp_out", slp_out, out_len), Buf::of("dlp_out", dlp_out, out_len)]],
+            &[&[
+                Buf::of("slp_out", slp_out, out_len),
+                Buf::of("dlp_out", dlp_out, out_len),
+            ]],
         )?;
         // SAFETY: caller contract; checked disjoint above.
         let mesh = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
@@ -329,7 +345,11 @@ pub unsafe extern "C" fn undex_bem3d_neumann_from_dirichlet(
         check_count(n_nodes, "n_nodes")?;
         let nn = mul(n_nodes, n_nodes, "n_nodes²")?;
         disjoint(
-            &[&[Buf::of("slp", slp, nn), Buf::of("dlp", dlp, nn), Buf::of("u", u, n_nodes)]],
+            &[&[
+                Buf::of("slp", slp, nn),
+                Buf::of("dlp", dlp, nn),
+                Buf::of("u", u, n_nodes),
+            ]],
             &[&[Buf::of("q_out", q_out, n_nodes), Buf::of("ws", ws, ws_len)]],
         )?;
         // SAFETY: caller contract; checked disjoint above.
@@ -369,7 +389,10 @@ pub unsafe extern "C" fn undex_bem3d_sphere_counts(
     guard(|| {
         disjoint(
             &[],
-            &[&[Buf::of("out_nodes", out_nodes, 1), Buf::of("out_triangles", out_triangles, 1)]],
+            &[&[
+                Buf::of("out_nodes", out_nodes, 1),
+                Buf::of("out_triangles", out_triangles, 1),
+            ]],
         )?;
         let (nn, nt) = sphere_counts(sphere_base(base)?, k)?;
         // SAFETY: caller contract; checked disjoint above.
