@@ -4,7 +4,8 @@
 //! one-thread assembly), the dense LU solve of the exterior Dirichlet → Neumann problem of a point
 //! source inside, and its `dudn_rel_error` (relative rms at the nodes). Times are medians.
 //!
-//! Run: `cargo run --release --example bem3d_bench [-- --k 16,32 --repeats 3 --out FILE]`; writes
+//! Run: `cargo run --release --example bem3d_bench [-- --k 16,32 --repeats 3 --solve-repeats 3 --out FILE]`;
+//! writes
 //! `output/bench/bem3d.json`. `RAYON_NUM_THREADS` sets the thread count.
 //! `-- --write-mesh DIR --k 16,32` writes the meshes (`sphere_<T>.txt`: node count, triangle count,
 //! nodes, triangles) for benches/bempp/run.sh and exits.
@@ -80,7 +81,7 @@ fn dudn_error(s: &Sphere, q: &[f64]) -> f64 {
     (num / den).sqrt()
 }
 
-fn case(k: usize, repeats: usize) -> String {
+fn case(k: usize, repeats: usize, solve_repeats: usize) -> String {
     let s = sphere(k);
     let mesh = Mesh::new(&s.v, &s.t).unwrap();
     let (n, nt) = (mesh.n_nodes(), mesh.n_triangles());
@@ -106,7 +107,7 @@ fn case(k: usize, repeats: usize) -> String {
         .collect();
     let mut q = vec![0.0; n];
     let mut ws = vec![0.0; solve_workspace_len(n)];
-    let t_solve = timed(repeats, || {
+    let t_solve = timed(solve_repeats, || {
         neumann_from_dirichlet(&slp, &dlp, n, &u, &mut q, &mut ws).expect("solve")
     });
     let err = dudn_error(&s, &q);
@@ -116,7 +117,7 @@ fn case(k: usize, repeats: usize) -> String {
     );
     assert!(identical, "assembly differs between thread counts");
     format!(
-        "  {{\"triangles\": {nt}, \"nodes\": {n}, \"threads\": {threads}, \"repeats\": {repeats}, \
+        "  {{\"triangles\": {nt}, \"nodes\": {n}, \"threads\": {threads}, \"repeats\": {repeats}, \"solve_repeats\": {solve_repeats}, \
          \"assemble_slp_s\": {t_slp:.6}, \"assemble_dlp_s\": {t_dlp:.6}, \"solve_s\": {t_solve:.6}, \
          \"dudn_rel_error\": {err:.6e}, \"bit_identical_1_thread\": {identical}}}"
     )
@@ -151,8 +152,9 @@ fn main() -> std::io::Result<()> {
         return Ok(());
     }
     let repeats: usize = arg("--repeats").map_or(3, |s| s.parse().expect("--repeats"));
+    let solve_repeats: usize = arg("--solve-repeats").map_or(repeats, |s| s.parse().expect("--solve-repeats"));
     let out = arg("--out").unwrap_or_else(|| "output/bench/bem3d.json".into());
-    let records: Vec<String> = ks.iter().map(|&k| case(k, repeats)).collect();
+    let records: Vec<String> = ks.iter().map(|&k| case(k, repeats, solve_repeats)).collect();
     if let Some(dir) = std::path::Path::new(&out).parent() {
         std::fs::create_dir_all(dir)?;
     }

@@ -15,18 +15,8 @@ fn lerp3(a: &[P; 3], l: [f64; 3]) -> P {
     core::array::from_fn(|d| l[0] * a[0][d] + l[1] * a[1][d] + l[2] * a[2][d])
 }
 
-fn area(a: &[P; 3]) -> f64 {
-    let u: P = core::array::from_fn(|d| a[1][d] - a[0][d]);
-    let v: P = core::array::from_fn(|d| a[2][d] - a[0][d]);
-    let c = [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ];
-    0.5 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()
-}
-
-fn normal(a: &[P; 3]) -> P {
+/// Area and unit normal of a triangle.
+fn area_normal(a: &[P; 3]) -> (f64, P) {
     let u: P = core::array::from_fn(|d| a[1][d] - a[0][d]);
     let v: P = core::array::from_fn(|d| a[2][d] - a[0][d]);
     let c = [
@@ -35,7 +25,15 @@ fn normal(a: &[P; 3]) -> P {
         u[0] * v[1] - u[1] * v[0],
     ];
     let m = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-    [c[0] / m, c[1] / m, c[2] / m]
+    (0.5 * m, [c[0] / m, c[1] / m, c[2] / m])
+}
+
+fn area(a: &[P; 3]) -> f64 {
+    area_normal(a).0
+}
+
+fn normal(a: &[P; 3]) -> P {
+    area_normal(a).1
 }
 
 /// The six integrands at barycentric point `l` of the big panel `big`.

@@ -4,7 +4,11 @@
 # count, in one run; medians of REPEATS timings each. Writes output/bench/bem3d.json (undex),
 # output/bench/bem3d_bempp.json (bempp-cl) and prints a table.
 #
-#   THREADS=2 REPEATS=3 K=16,32 bash benches/bempp/run.sh
+#   THREADS=2 REPEATS=3 K=16,32 K_EQUAL=18,35 bash benches/bempp/run.sh
+#
+# K_EQUAL: undex-only meshes (octahedral, 8 k^2 triangles) for the equal-accuracy comparison (undex's
+# collocation needs about 1.2x bempp-cl's triangles for the same dudn_rel_error); their solve is
+# timed once. Written to output/bench/bem3d_equal_accuracy.json.
 #
 # Setup (once): a venv under target/bempp-venv with bempp-cl, pyopencl, numba and scipy from PyPI,
 # and Debian's pocl-opencl-icd (apt-get, as root) for bempp-cl's OpenCL CPU backend; without an
@@ -14,6 +18,7 @@ cd "$(dirname "$0")/../.."
 THREADS=${THREADS:-2}
 REPEATS=${REPEATS:-3}
 K=${K:-16,32}
+K_EQUAL=${K_EQUAL:-18,35}
 VENV=target/bempp-venv
 
 if [ ! -x "$VENV/bin/python" ]; then
@@ -37,6 +42,8 @@ rm -rf "$mesh"
 ./target/release/examples/bem3d_bench --write-mesh "$mesh" --k "$K"
 mkdir -p output/bench
 ./target/release/examples/bem3d_bench --k "$K" --repeats "$REPEATS" --out output/bench/bem3d.json
+./target/release/examples/bem3d_bench --k "$K_EQUAL" --repeats "$REPEATS" --solve-repeats 1 \
+  --out output/bench/bem3d_equal_accuracy.json
 args=()
 for f in $(ls "$mesh"/sphere_*.txt | sort -t_ -k2 -n); do
   args+=(--mesh "$f")
@@ -54,4 +61,14 @@ for t in sorted(set(u) & set(b)):
     print(f"{t:9d} {x['threads']:7d} | {x['assemble_slp_s']:9.3f} {y['assemble_slp_s']:9.3f} {y['assemble_slp_s']/x['assemble_slp_s']:5.1f} |"
           f" {x['assemble_dlp_s']:9.3f} {y['assemble_dlp_s']:9.3f} {y['assemble_dlp_s']/x['assemble_dlp_s']:5.1f} |"
           f" {x['solve_s']:11.3f} {y['solve_s']:11.3f} | {x['dudn_rel_error']:9.2e} {y['dudn_rel_error']:9.2e}")
+eq = sorted(json.load(open("output/bench/bem3d_equal_accuracy.json")) + list(u.values()), key=lambda r: r["triangles"])
+print("equal or better accuracy: the smallest undex mesh whose dudn_rel_error <= bempp-cl's")
+for t in sorted(b):
+    y = b[t]
+    x = next((r for r in eq if r["dudn_rel_error"] <= y["dudn_rel_error"]), None)
+    if x is None:
+        print(f"  bempp {t}: no undex mesh reached {y['dudn_rel_error']:.2e}")
+        continue
+    print(f"  bempp {t} ({y['dudn_rel_error']:.2e}) vs undex {x['triangles']} ({x['dudn_rel_error']:.2e}):"
+          f" SLP {y['assemble_slp_s']/x['assemble_slp_s']:.1f}x, DLP {y['assemble_dlp_s']/x['assemble_dlp_s']:.1f}x faster")
 PY

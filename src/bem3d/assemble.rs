@@ -183,7 +183,7 @@ pub fn assemble_rows(
     if len % n != 0 || row0 > n || len / n > n - row0 {
         return Err(Error::LengthMismatch {
             what: "matrix rows (a multiple of n_nodes, within the node count)",
-            expected: (n - row0.min(n)) * n,
+            expected: (n - row0.min(n)).saturating_mul(n),
             got: len,
         });
     }
@@ -227,7 +227,7 @@ pub fn assemble_rows(
 /// Exterior free term `c_i = 1 + Σ_j K_ij` from the full `N × N` double-layer matrix (the rigid-mode
 /// identity; ½ at a smooth point, the exterior solid angle over 4π at a vertex) into `c` (length N).
 pub fn exterior_free_term(dlp: &[f64], n: usize, c: &mut [f64]) -> Result<()> {
-    check_len("dlp matrix", dlp.len(), n * n)?;
+    check_len("dlp matrix", dlp.len(), square(n)?)?;
     check_len("free term", c.len(), n)?;
     for i in 0..n {
         c[i] = 1.0 + dlp[i * n..(i + 1) * n].iter().sum::<f64>();
@@ -238,7 +238,17 @@ pub fn exterior_free_term(dlp: &[f64], n: usize, c: &mut [f64]) -> Result<()> {
 /// Workspace (f64) of [`neumann_from_dirichlet`] for `n` nodes: the factored matrix, the pivots and
 /// the right-hand side.
 pub const fn solve_workspace_len(n: usize) -> usize {
-    n * n + 2 * n
+    n.saturating_mul(n).saturating_add(n.saturating_mul(2))
+}
+
+/// `n²`, refused when it overflows.
+fn square(n: usize) -> Result<usize> {
+    n.checked_mul(n).ok_or(Error::OutOfRange {
+        what: "n_nodes²",
+        value: n as f64 * n as f64,
+        min: 0.0,
+        max: usize::MAX as f64,
+    })
 }
 
 /// Solves the exterior Dirichlet problem: given the potential `u` at the nodes, the normal derivative
@@ -254,8 +264,9 @@ pub fn neumann_from_dirichlet(
     q: &mut [f64],
     ws: &mut [f64],
 ) -> Result<()> {
-    check_len("slp matrix", slp.len(), n * n)?;
-    check_len("dlp matrix", dlp.len(), n * n)?;
+    let nn = square(n)?;
+    check_len("slp matrix", slp.len(), nn)?;
+    check_len("dlp matrix", dlp.len(), nn)?;
     check_len("u", u.len(), n)?;
     check_len("q", q.len(), n)?;
     if ws.len() < solve_workspace_len(n) {
@@ -267,7 +278,7 @@ pub fn neumann_from_dirichlet(
     if u.iter().any(|v| !v.is_finite()) {
         return Err(Error::NonFinite { what: "u" });
     }
-    let (a, rest) = ws.split_at_mut(n * n);
+    let (a, rest) = ws.split_at_mut(nn);
     let (piv, rest) = rest.split_at_mut(n);
     let b = &mut rest[..n];
     for i in 0..n {

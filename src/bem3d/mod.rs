@@ -17,15 +17,16 @@
 //!
 //! ```
 //! use undex::bem3d::*;
-//! let (nn, nt) = sphere_counts(SphereBase::Octahedron, 4).unwrap();
+//! let (nn, nt) = sphere_counts(SphereBase::Octahedron, 8).unwrap();
 //! let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
-//! sphere_mesh(SphereBase::Octahedron, 4, 1.0, [0.0; 3], &mut v, &mut t).unwrap();
+//! sphere_mesh(SphereBase::Octahedron, 8, 1.0, [0.0; 3], &mut v, &mut t).unwrap();
 //! let mesh = Mesh::new(&v, &t).unwrap();
 //! let mut k = vec![0.0; nn * nn];
 //! assemble_rows(&mesh, &Bem3dRules::DEFAULT, 0, None, Some(&mut k)).unwrap();
 //! let mut c = vec![0.0; nn];
 //! exterior_free_term(&k, nn, &mut c).unwrap();
-//! assert!(c.iter().all(|ci| (ci - 0.5).abs() < 0.05)); // ½ at a smooth point
+//! // ½ on a smooth surface; a convex polyhedral vertex sees a little more of the exterior, O(h)
+//! assert!(c.iter().all(|&ci| ci > 0.5 && ci < 0.6));
 //! ```
 
 // Index loops mirror the formulas; `!(x > 0)` also rejects NaN.

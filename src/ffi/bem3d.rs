@@ -102,6 +102,46 @@ unsafe fn mesh_view<'a>(
     Ok(mesh)
 }
 
+/// The checks every mesh call shares: the output length (`outs`: the two output pointers, their
+/// length, the length the call needs and its description), the outputs overlap neither each other
+/// nor the mesh, the rules or the `extra` input; then the mesh (see [`mesh_view`]) and the rules are
+/// viewed.
+///
+/// # Safety
+/// As [`mesh_view`]; `rules` must be NULL or point to a readable `UndexBem3dRules`.
+unsafe fn mesh_call<'a>(
+    mesh: (*const f64, usize, *const u32, usize),
+    rules: *const Bem3dRules,
+    extra: Buf,
+    outs: (*mut f64, *mut f64, usize, usize, &'static str),
+) -> Result<(Mesh<'a>, &'a Bem3dRules)> {
+    let (vertices, n_nodes, triangles, n_triangles) = mesh;
+    let (slp_out, dlp_out, out_len, want, what) = outs;
+    if out_len != want {
+        return Err(Error::LengthMismatch {
+            what,
+            expected: want,
+            got: out_len,
+        });
+    }
+    disjoint(
+        &[&[
+            extra,
+            Buf::of("vertices", vertices, n_nodes.saturating_mul(3)),
+            Buf::of("triangles", triangles, n_triangles.saturating_mul(3)),
+            Buf::of("rules", rules, 1),
+        ]],
+        &[&[
+            Buf::of("slp_out", slp_out, out_len),
+            Buf::of("dlp_out", dlp_out, out_len),
+        ]],
+    )?;
+    // SAFETY: caller contract.
+    let m = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
+    let r = unsafe { in_ref(rules, "rules") }?;
+    Ok((m, r))
+}
+
 fn all_finite(x: &[f64]) -> Result<()> {
     if x.iter().all(|v| v.is_finite()) {
         Ok(())
@@ -200,29 +240,18 @@ pub unsafe extern "C" fn undex_bem3d_influence_block(
         check_count(n_points, "n_points")?;
         let np3 = mul(3, n_points, "3 n_points")?;
         let want = mul(np3, n_triangles, "3 n_points n_triangles")?;
-        if out_len != want {
-            return Err(Error::LengthMismatch {
-                what: "out_len (3 n_points n_triangles)",
-                expected: want,
-                got: out_len,
-            });
-        }
-        disjoint(
-            &[&[
+        let outs = (slp_out, dlp_out, out_len, want, "out_len (3 n_points n_triangles)");
+        // SAFETY: caller contract.
+        let (mesh, rules) = unsafe {
+            mesh_call(
+                (vertices, n_nodes, triangles, n_triangles),
+                rules,
                 Buf::of("points", points, np3),
-                Buf::of("vertices", vertices, n_nodes.saturating_mul(3)),
-                Buf::of("triangles", triangles, n_triangles.saturating_mul(3)),
-                Buf::of("rules", rules, 1),
-            ]],
-            &[&[
-                Buf::of("slp_out", slp_out, out_len),
-                Buf::of("dlp_out", dlp_out, out_len),
-            ]],
-        )?;
-        // SAFETY: caller contract; checked disjoint above.
-        let mesh = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
+                outs,
+            )
+        }?;
+        // SAFETY: caller contract; checked disjoint from the outputs by mesh_call.
         let pts = unsafe { slice_ref(points, np3, "points") }?;
-        let rules = unsafe { in_ref(rules, "rules") }?;
         check_coords(pts, "points")?;
         let s = unsafe { slice_mut(slp_out, out_len, "slp_out") }?;
         let d = unsafe { slice_mut(dlp_out, out_len, "dlp_out") }?;
@@ -268,27 +297,17 @@ pub unsafe extern "C" fn undex_bem3d_assemble_rows(
             });
         }
         let want = mul(n_rows, n_nodes, "n_rows n_nodes")?;
-        if out_len != want {
-            return Err(Error::LengthMismatch {
-                what: "out_len (n_rows n_nodes)",
-                expected: want,
-                got: out_len,
-            });
-        }
-        disjoint(
-            &[&[
-                Buf::of("vertices", vertices, n_nodes.saturating_mul(3)),
-                Buf::of("triangles", triangles, n_triangles.saturating_mul(3)),
-                Buf::of("rules", rules, 1),
-            ]],
-            &[&[
-                Buf::of("slp_out", slp_out, out_len),
-                Buf::of("dlp_out", dlp_out, out_len),
-            ]],
-        )?;
-        // SAFETY: caller contract; checked disjoint above.
-        let mesh = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
-        let rules = unsafe { in_ref(rules, "rules") }?;
+        let outs = (slp_out, dlp_out, out_len, want, "out_len (n_rows n_nodes)");
+        // SAFETY: caller contract.
+        let (mesh, rules) = unsafe {
+            mesh_call(
+                (vertices, n_nodes, triangles, n_triangles),
+                rules,
+                Buf::of("none", core::ptr::null::<f64>(), 0),
+                outs,
+            )
+        }?;
+        // SAFETY: caller contract; the outputs are checked disjoint from the inputs by mesh_call.
         let s = if slp_out.is_null() {
             None
         } else {
