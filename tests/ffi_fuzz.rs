@@ -932,8 +932,12 @@ fn bem3d_entry_points() {
         ok_solve += (st == Status::Ok) as usize;
     }
     println!("bem3d: {total} cases, {ok_block} blocks and {ok_solve} solves OK");
-    assert!(
-        ok_block > 0 && ok_solve > 0,
-        "the fuzzer never reached a successful call"
-    );
+    // a third of the cases have an invalid base or k = 0 on purpose: a handful (Miri) may not reach
+    // a successful call, a hundred must
+    if total >= 100 {
+        assert!(
+            ok_block > 0 && ok_solve > 0,
+            "the fuzzer never reached a successful call"
+        );
+    }
 }
