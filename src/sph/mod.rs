@@ -11,6 +11,7 @@
 //! * [`viscosity`], [`rates`] — the pair terms of seed eqs. (1)–(3).
 //! * [`burn`] — programmed burn (lighting times, burn-fraction ramp).
 //! * [`walls`] — dummy-particle wall pressure and density (seed eqs. 8–9), wall lattices.
+//! * [`lattice`] — graded (multi-resolution) particle lattices.
 //! * [`integrate`] — predictor–corrector (midpoint) step with CFL, viscous and force limits.
 //! * [`gauges`] — Shepard-normalised pressure gauges, mass/momentum/energy totals.
 //! * [`exec`] — the per-particle loop abstraction: [`exec::Serial`] here, a rayon executor in the
@@ -32,6 +33,7 @@ pub mod exec;
 pub mod gauges;
 pub mod geometry;
 pub mod integrate;
+pub mod lattice;
 pub mod neighbours;
 pub mod rates;
 pub mod viscosity;
