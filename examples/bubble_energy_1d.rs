@@ -6,7 +6,9 @@
 //! state, at each cell's density) and its heat m (e − e_s(ρ)) near the bubble (within 2 R_eq) and
 //! beyond, for comparison with the stage-1 SPH budget that `examples/detonation.rs` prints.
 //!
-//! Run: `cargo run --release --example bubble_energy_1d [-- --per-rc 25,50,100]`.
+//! Run: `cargo run --release --example bubble_energy_1d [-- --per-rc 25,50,100] [--t-end-ms T]`
+//! (default T = 0.267 ms, the hand-off time; an earlier T compares with a stage-1 run stopped there,
+//! `examples/detonation.rs --t-end-ms T`).
 
 use undex::driver::cases::CaseConfig;
 use undex::driver::cases::Resolution;
@@ -30,8 +32,13 @@ fn main() {
     let e_w = water.energy_from_density_pressure(rho_w, p_inf).unwrap();
     let w = case.charge.mass;
     let rc = (3.0 * w / (4.0 * std::f64::consts::PI * jwl.params().rho0)).cbrt();
-    let t_end = 0.267e-3;
-    let r_out = 0.8; // the shock is at ≈ 0.45 m at 0.267 ms
+    let t_end = args
+        .iter()
+        .position(|a| a == "--t-end-ms")
+        .and_then(|k| args.get(k + 1))
+        .map_or(0.267e-3, |s| 1e-3 * s.parse::<f64>().expect("--t-end-ms T"));
+    // The shock is at ≈ 0.45 m at 0.267 ms: the water reaches well beyond it.
+    let r_out = (0.05 + 3000.0 * t_end).min(0.8);
     println!(
         "{w:.4} kg PETN sphere, R_c = {:.3} mm, p_inf = {p_inf:.0} Pa, to {t_end:.3e} s, water to {r_out} m",
         rc * 1e3
@@ -86,6 +93,13 @@ fn main() {
             v = v0 + (prod + afterflow - prod * (v0 / v).powf(0.25)) / p_inf;
         }
         let r_max = (3.0 * v / (4.0 * std::f64::consts::PI)).cbrt();
+        println!(
+            "{n:4} per R_c at {:.3} ms: V0 = {v0:.4e} m³, p0 (products, mass-weighted) = {:.3} MPa",
+            t_end * 1e3,
+            (0..n).map(|j| s.masses()[j] * s.pressure()[j]).sum::<f64>()
+                / (0..n).map(|j| s.masses()[j]).sum::<f64>()
+                / 1e6
+        );
         println!(
             "{n:4} per R_c: source strength R² Ṙ = {:.4} m³/s, afterflow 2πρR³Ṙ² = {afterflow:.0} J, products + afterflow = {:.0} J, \
              energy-balance R_max = {r_max:.4} m",

@@ -1,7 +1,9 @@
 //! Stage 1 alone: the seed's charge detonated in water (free field or 0.19 m above the plate), then
 //! the SPH → BEM hand-off state extracted from the particles.
 //!
-//! Run: `cargo run --release --example detonation [-- --near-wall] [--fine]`. Writes
+//! Run: `cargo run --release --example detonation [-- --near-wall] [--fine | --per-rc N] [--t-end-ms T]`; with
+//! `--per-rc N` the stage-1 lattice is graded, N particles per charge column radius near the charge
+//! (`Resolution::graded`). Writes
 //! `output/detonation_<case>/` (particle frames for ParaView, gauge CSV, log).
 
 use undex::driver::cases::{CaseConfig, Resolution};
@@ -15,11 +17,28 @@ use undex::sph::FLUID;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let res = if args.iter().any(|a| a == "--fine") {
-        Resolution::fine()
-    } else {
-        Resolution::default_run()
+    let per_rc = args
+        .iter()
+        .position(|a| a == "--per-rc")
+        .map(|k| {
+            args.get(k + 1)
+                .and_then(|s| s.parse::<usize>().ok())
+                .ok_or("--per-rc N")
+        })
+        .transpose()?;
+    let res = match per_rc {
+        Some(n) => Resolution::graded(n),
+        None if args.iter().any(|a| a == "--fine") => Resolution::fine(),
+        None => Resolution::default_run(),
     };
+    let mut res = res;
+    if let Some(k) = args.iter().position(|a| a == "--t-end-ms") {
+        res.t_handoff = 1e-3
+            * args
+                .get(k + 1)
+                .and_then(|s| s.parse::<f64>().ok())
+                .ok_or("--t-end-ms T")?;
+    }
     let case = if args.iter().any(|a| a == "--near-wall") {
         CaseConfig::near_wall(res)
     } else {
@@ -74,6 +93,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         s.p0 * s.v0 / 0.25,
         det.steps,
         det.wall_time
+    );
+    let r_eq = (3.0 * s.v0 / (4.0 * std::f64::consts::PI)).cbrt();
+    println!(
+        "hand-off summary ({}, {} particles): V0 = {:.4e} m³, p0 = {:.3} MPa, products internal energy {:.0} J, \
+         R² Ṙ = {:.4} m³/s",
+        case.resolution.name,
+        det.sys.len(),
+        s.v0,
+        s.p0 / 1e6,
+        h.products_internal_energy,
+        r_eq * r_eq * s.mean_normal_speed
     );
     water_energy_budget(
         &det.sys,

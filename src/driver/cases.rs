@@ -118,6 +118,11 @@ impl Ambient {
 pub struct Resolution {
     /// Stage-1 particle spacing [m].
     pub sph1_dx: f64,
+    /// Stage-1 graded lattice: particles per charge column radius d/2 near the charge (None: the
+    /// uniform lattice of `sph1_dx`). With it the spacing is (d/2)/N in and around the charge out to
+    /// the box max(r, |z|) < d, grows by at most [`crate::sph::lattice::GRADING_RATIO`] per layer, and
+    /// is `sph1_dx` (snapped to the standoff) beyond ([`crate::driver::sph_stage`]).
+    pub sph1_fine_per_radius: Option<usize>,
     /// Stage-1 domain: radius and half-height above the charge [m] (the wall bounds it below in the
     /// near-wall case).
     pub sph1_extent: f64,
@@ -140,6 +145,7 @@ impl Resolution {
     pub fn default_run() -> Self {
         Resolution {
             sph1_dx: 2.0e-3,
+            sph1_fine_per_radius: None,
             sph1_extent: 0.25,
             t_handoff: 0.267e-3,
             bem_nodes: 65,
@@ -162,10 +168,21 @@ impl Resolution {
         }
     }
 
+    /// The default with a graded stage-1 lattice of `n` particles per charge column radius near the
+    /// charge ([`Self::sph1_fine_per_radius`]; the convergence study of the README).
+    pub fn graded(n: usize) -> Self {
+        Resolution {
+            sph1_fine_per_radius: Some(n),
+            name: "graded",
+            ..Self::default_run()
+        }
+    }
+
     /// A coarse resolution for the end-to-end tests (minutes in debug-optimised builds).
     pub fn coarse_test() -> Self {
         Resolution {
             sph1_dx: 4.0e-3,
+            sph1_fine_per_radius: None,
             sph1_extent: 0.12,
             t_handoff: 0.1e-3,
             bem_nodes: 33,

@@ -32,6 +32,7 @@ use crate::driver::output::{CaseDir, CsvWriter, FrameSeries, RunLog, StageProgre
 use crate::driver::sph_par::SphSystem;
 use crate::driver::wall_load::{PlateGauges, Transducer};
 use crate::eos::{Eos, Jwl, Material, MieGruneisen};
+use crate::sph::lattice::{GradedAxis, MeridianLattice, GRADING_RATIO};
 use crate::sph::walls::WallPlane;
 use crate::sph::{Geometry, SphParams, WallDensity, FLUID};
 
@@ -71,16 +72,149 @@ pub struct DetonationResult {
     pub wall_time: f64,
 }
 
+/// The stage-1 lattice spacings: fine (in and near the charge) and coarse (far out) [m], equal for
+/// the uniform lattice, and the graded axis when graded.
+struct Spacing {
+    fine: f64,
+    coarse: f64,
+    graded: Option<GradedAxis>,
+}
+
+impl Spacing {
+    /// Uniform: `sph1_dx` snapped so that the charge radius is a whole number of spacings (the
+    /// lattice charge then has exactly the charge's volume and mass; a staircase would add up to
+    /// 40 % at 4 particles per radius). Graded: (d/2)/N in the box max(r, |z|) < d, the geometric
+    /// grading of [`GRADING_RATIO`], then `sph1_dx`, snapped to the standoff in the near-wall case
+    /// so that the plate lies on the coarse lattice ([`MeridianLattice`]).
+    fn of(case: &CaseConfig) -> RunResult<Spacing> {
+        let res = &case.resolution;
+        let half_d = 0.5 * case.charge.diameter();
+        match res.sph1_fine_per_radius {
+            None => {
+                let dx = half_d / (half_d / res.sph1_dx).round().max(1.0);
+                Ok(Spacing {
+                    fine: dx,
+                    coarse: dx,
+                    graded: None,
+                })
+            }
+            Some(n) => {
+                let fine = half_d / n.max(1) as f64;
+                let coarse = match case.wall_standoff {
+                    Some(s) => s / (s / res.sph1_dx).round().max(1.0),
+                    None => res.sph1_dx,
+                }
+                .max(fine);
+                let axis = GradedAxis::new(fine, 2.0 * half_d, coarse, GRADING_RATIO).in_stage(STAGE)?;
+                Ok(Spacing {
+                    fine,
+                    coarse,
+                    graded: Some(axis),
+                })
+            }
+        }
+    }
+}
+
+/// The stage-1 solver parameters for the lattice `sp` (module docs).
+fn stage_params(case: &CaseConfig, sp: &Spacing, z_lo: f64) -> SphParams {
+    let big_r = case.resolution.sph1_extent;
+    let margin = 0.3 * big_r;
+    let mut params = SphParams::new(
+        Geometry::Axisymmetric,
+        [
+            0.0,
+            z_lo - 8.0 * sp.coarse - margin * (case.wall_standoff.is_none() as u8 as f64),
+            0.0,
+        ],
+        [big_r + margin, big_r + margin, 0.0],
+    );
+    params.alpha = 1.0;
+    params.beta = 10.0;
+    params.h_factor = 1.3;
+    params.cfl = 0.3;
+    params.burn_width = 2.0 * sp.fine;
+    params.wall_density = WallDensity::MaterialInverse;
+    params.wall_p_default = case.ambient.p_inf();
+    // Products–water contact by the acoustic Riemann problem (Parshikov & Medin 2002): without it the
+    // first water row next to the products cavitates and the products do not fill the bubble.
+    params.contact_riemann = true;
+    // Viscosity on the reconstructed velocity jumps: shock fronts about two particles wide, smooth
+    // compression undamped (`tests/sph_reconstruct.rs`, `examples/shock_similitude.rs`).
+    params.visc_reconstruct = true;
+    params
+}
+
+/// The initial state of a particle at `x`: charge (products at ρ0, e0) or water (ρ_w, e_w).
+struct Fill {
+    half_d: f64,
+    half_l: f64,
+    jwl: Jwl,
+    rho_w: f64,
+    e_w: f64,
+}
+
+impl Fill {
+    /// Adds the particle of centre `x`, ring volume `vol` [m³] and spacing `dx` [m].
+    fn add(&self, sys: &mut SphSystem<2>, x: [f64; 2], vol: f64, dx: f64) {
+        let charge = x[0] < self.half_d && x[1].abs() < self.half_l;
+        let (rho, e, mat) = if charge {
+            (self.jwl.params().rho0, self.jwl.params().e0, PRODUCTS)
+        } else {
+            (self.rho_w, self.e_w, WATER)
+        };
+        sys.add_fluid(x, [0.0, 0.0], rho, e, rho * vol, 1.3 * dx, mat);
+    }
+}
+
+/// Fills the uniform lattice of spacing `dx` (the water a ball of radius R in the free field, the
+/// box r < R, z_lo < z < R near the wall); returns its outer radius [m].
+fn fill_uniform(sys: &mut SphSystem<2>, f: &Fill, dx: f64, big_r: f64, z_lo: f64, ball: bool) -> f64 {
+    let ni = (big_r / dx).round() as i64;
+    let nj_lo = (z_lo / dx).round() as i64;
+    let nj_hi = (big_r / dx).round() as i64;
+    for i in 0..ni {
+        for j in nj_lo..nj_hi {
+            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
+            if ball && x[0] * x[0] + x[1] * x[1] > big_r * big_r {
+                continue;
+            }
+            let vol = sys.lattice_mass(&x, 1.0, dx);
+            f.add(sys, x, vol, dx);
+        }
+    }
+    ni as f64 * dx
+}
+
+/// Fills the graded lattice of `axis` over the same region ([`MeridianLattice`], masses from the
+/// cells' ring volumes); returns its outer radius [m].
+fn fill_graded(
+    sys: &mut SphSystem<2>,
+    f: &Fill,
+    axis: GradedAxis,
+    big_r: f64,
+    z_lo: f64,
+    ball: bool,
+) -> RunResult<f64> {
+    let dxc = axis.dx_coarse();
+    let r_max = (big_r / dxc).round() * dxc;
+    let lat = MeridianLattice {
+        axis,
+        r_max,
+        z_min: (z_lo / dxc).round() * dxc,
+        z_max: (big_r / dxc).round() * dxc,
+        ball: ball.then_some(big_r),
+    };
+    lat.for_each(&mut |c| f.add(sys, c.centre(), c.ring_volume(), c.spacing()))
+        .in_stage(STAGE)?;
+    Ok(r_max)
+}
+
 /// Builds the stage-1 particle set (no stepping); returns it with the gauge names and the particle
-/// spacing actually used [m].
+/// spacing in the charge [m].
 pub fn build_detonation(case: &CaseConfig) -> RunResult<(SphSystem<2>, Vec<String>, f64, PlateGauges)> {
     let res = &case.resolution;
-    let (half_d, half_l) = (0.5 * case.charge.diameter(), 0.5 * case.charge.length());
-    // Snap the spacing so that the charge radius is a whole number of spacings: the lattice charge
-    // then has exactly the charge's volume and mass (a staircase would add up to 40 % at 4 particles
-    // per radius).
-    let n_half = (half_d / res.sph1_dx).round().max(1.0);
-    let dx = half_d / n_half;
+    let sp = Spacing::of(case)?;
     let big_r = res.sph1_extent;
     let jwl = Jwl::new(case.charge.explosive).in_stage(STAGE)?;
     let water = MieGruneisen::water();
@@ -90,61 +224,33 @@ pub fn build_detonation(case: &CaseConfig) -> RunResult<(SphSystem<2>, Vec<Strin
         .in_stage(STAGE)?;
     let rho_w = water.params().rho0;
     let z_lo = case.wall_standoff.map_or(-big_r, |s| -s);
-    let margin = 0.3 * big_r;
-    let mut params = SphParams::new(
-        Geometry::Axisymmetric,
-        [
-            0.0,
-            z_lo - 8.0 * dx - margin * (case.wall_standoff.is_none() as u8 as f64),
-            0.0,
-        ],
-        [big_r + margin, big_r + margin, 0.0],
-    );
-    params.alpha = 1.0;
-    params.beta = 10.0;
-    params.h_factor = 1.3;
-    params.cfl = 0.3;
-    params.burn_width = 2.0 * dx;
-    params.wall_density = WallDensity::MaterialInverse;
-    params.wall_p_default = p_inf;
-    // Products–water contact by the acoustic Riemann problem (Parshikov & Medin 2002): without it the
-    // first water row next to the products cavitates and the products do not fill the bubble.
-    params.contact_riemann = true;
-    // Viscosity on the reconstructed velocity jumps: shock fronts about two particles wide, smooth
-    // compression undamped (`tests/sph_reconstruct.rs`, `examples/shock_similitude.rs`).
-    params.visc_reconstruct = true;
+    let params = stage_params(case, &sp, z_lo);
     let mut sys = SphSystem::<2>::new(params, std::vec![Material::Jwl(jwl), Material::MieGruneisen(water)]);
-    let ni = (big_r / dx).round() as i64;
-    let nj_lo = (z_lo / dx).round() as i64;
-    let nj_hi = (big_r / dx).round() as i64;
-    let h = 1.3 * dx;
-    for i in 0..ni {
-        for j in nj_lo..nj_hi {
-            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
-            if x[0] * x[0] + x[1] * x[1] > big_r * big_r && case.wall_standoff.is_none() {
-                continue;
-            }
-            let charge = x[0] < half_d && x[1].abs() < half_l;
-            let (rho, e, mat) = if charge {
-                (jwl.params().rho0, jwl.params().e0, PRODUCTS)
-            } else {
-                (rho_w, e_w, WATER)
-            };
-            let m = sys.lattice_mass(&x, rho, dx);
-            sys.add_fluid(x, [0.0, 0.0], rho, e, m, h, mat);
-        }
-    }
+    let fill = Fill {
+        half_d: 0.5 * case.charge.diameter(),
+        half_l: 0.5 * case.charge.length(),
+        jwl,
+        rho_w,
+        e_w,
+    };
+    let ball = case.wall_standoff.is_none();
+    let r_end = match sp.graded {
+        None => fill_uniform(&mut sys, &fill, sp.fine, big_r, z_lo, ball),
+        Some(axis) => fill_graded(&mut sys, &fill, axis, big_r, z_lo, ball)?,
+    };
+    let dx = sp.coarse;
     if case.wall_standoff.is_some() {
         let plane = WallPlane::<2> {
             axis: 1,
             side: 1.0,
             position: z_lo,
             lo: [0.0, 0.0],
-            hi: [ni as f64 * dx, 0.0],
+            hi: [r_end, 0.0],
             dx,
             layers: 4,
         };
-        sys.add_wall_plane(&plane, rho_w, e_w, h, WATER).in_stage(STAGE)?;
+        sys.add_wall_plane(&plane, rho_w, e_w, 1.3 * dx, WATER)
+            .in_stage(STAGE)?;
     }
     sys.ignite(&[[0.0, 0.0]], &[0.0]).in_stage(STAGE)?;
     // Gauges: on the equator at 5, 10, 15 and 20 cm (shock vs Cole's law), and the plate stations.
@@ -156,7 +262,7 @@ pub fn build_detonation(case: &CaseConfig) -> RunResult<(SphSystem<2>, Vec<Strin
         }
     }
     let plate = PlateGauges::install(&mut sys, &mut names, case, dx, Transducer::default())?;
-    Ok((sys, names, dx, plate))
+    Ok((sys, names, sp.fine, plate))
 }
 
 /// One VTK frame of an axisymmetric particle set: (r, z) → (x, y), arrays pressure [Pa], density

@@ -30,6 +30,10 @@
 use crate::error::{positive, Error, Result};
 use crate::math::{ln, powi, PI};
 
+/// The grading ratio the driver uses: neighbouring layers differ in spacing by at most 5 %
+/// (docs/sph_multiresolution.md gives the measurements behind the choice).
+pub const GRADING_RATIO: f64 = 1.05;
+
 /// An axis-aligned rectangular cell of a lattice, (r, z) in the meridian plane or (x, y).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cell {
@@ -184,7 +188,10 @@ impl GradedAxis {
             return (lo, hi);
         }
         let c = (j - self.n_graded) as f64;
-        (self.graded_end + c * self.dx_coarse, self.graded_end + (c + 1.0) * self.dx_coarse)
+        (
+            self.graded_end + c * self.dx_coarse,
+            self.graded_end + (c + 1.0) * self.dx_coarse,
+        )
     }
 
     /// Number of layers whose centre lies below `s` [m].
@@ -210,9 +217,15 @@ pub fn strip_cells(axis: &GradedAxis, layers: usize, height: f64, mirror: bool, 
         let dy = height / n as f64;
         for j in 0..n {
             let (y0, y1) = (j as f64 * dy, if j + 1 == n { height } else { (j + 1) as f64 * dy });
-            f(&Cell { lo: [lo, y0], hi: [hi, y1] });
+            f(&Cell {
+                lo: [lo, y0],
+                hi: [hi, y1],
+            });
             if mirror {
-                f(&Cell { lo: [-hi, y0], hi: [-lo, y1] });
+                f(&Cell {
+                    lo: [-hi, y0],
+                    hi: [-lo, y1],
+                });
             }
         }
     }
@@ -276,22 +289,37 @@ impl MeridianLattice {
             for j in 0..n_side {
                 let z0 = -a + j as f64 * dz;
                 let z1 = if j + 1 == n_side { a } else { z0 + dz };
-                f(&Cell { lo: [a, z0], hi: [b, z1] });
+                f(&Cell {
+                    lo: [a, z0],
+                    hi: [b, z1],
+                });
             }
             let n_top = libm::round(a / t).max(1.0) as usize;
             let dr = a / n_top as f64;
             for i in 0..n_top {
                 let r0 = i as f64 * dr;
                 let r1 = if i + 1 == n_top { a } else { r0 + dr };
-                f(&Cell { lo: [r0, a], hi: [r1, b] });
-                f(&Cell { lo: [r0, -b], hi: [r1, -a] });
+                f(&Cell {
+                    lo: [r0, a],
+                    hi: [r1, b],
+                });
+                f(&Cell {
+                    lo: [r0, -b],
+                    hi: [r1, -a],
+                });
             }
             f(&Cell { lo: [a, a], hi: [b, b] });
-            f(&Cell { lo: [a, -b], hi: [b, -a] });
+            f(&Cell {
+                lo: [a, -b],
+                hi: [b, -a],
+            });
         }
         let (dxc, ag) = (ax.dx_coarse(), ax.graded_end());
         let ni = libm::ceil(self.r_max / dxc) as i64;
-        let (j0, j1) = (libm::floor(self.z_min / dxc) as i64, libm::ceil(self.z_max / dxc) as i64);
+        let (j0, j1) = (
+            libm::floor(self.z_min / dxc) as i64,
+            libm::ceil(self.z_max / dxc) as i64,
+        );
         for i in 0..ni {
             for j in j0..j1 {
                 let c = Cell {
@@ -376,7 +404,10 @@ mod tests {
         assert!((area / (40.0 * 70.0) - 1.0).abs() < 1e-12, "area {area}");
         assert!((vol / (PI * 40.0 * 40.0 * 70.0) - 1.0).abs() < 1e-12, "volume {vol}");
         let n = lat.count().unwrap();
-        let mut short = [Cell { lo: [0.0; 2], hi: [0.0; 2] }; 4];
+        let mut short = [Cell {
+            lo: [0.0; 2],
+            hi: [0.0; 2],
+        }; 4];
         assert!(matches!(lat.fill(&mut short), Err(Error::WorkspaceTooSmall { .. })));
         assert_eq!(short[0].hi, [0.0; 2]);
         assert!(n > 100);
