@@ -260,10 +260,10 @@ fn planar_shock_crosses_2_to_1_and_4_to_1_gradings_in_1d() {
 fn planar_shock_crosses_2_to_1_and_4_to_1_gradings_in_2d() {
     for ratio in [2.0, 4.0] {
         let ax = axis(ratio);
-        // The strip is 48 fine rows high (2:1) or 64 (4:1): the number of rows of a column is the
-        // whole number nearest to height/Δ, so it falls in jumps of 1/rows through the grading
-        // (with 12 fine rows the jumps alone reflect 2 %).
-        let height = if ratio == 2.0 { 24.0 } else { 16.0 } * ax.dx_coarse();
+        // The strip is 24 coarse rows high: the number of rows of a column is the whole number
+        // nearest to height/Δ, so it falls in jumps of 1/rows through the grading, and the jumps
+        // reflect on their own (2:1: 2 % with 6 coarse rows, 1 % with 12; 4:1: 1.2 % with 16).
+        let height = 24.0 * ax.dx_coarse();
         let half = ax.graded_end() + 32.0 * ax.dx_coarse();
         check(
             &format!("2-D {ratio}:1 fine -> coarse"),
@@ -317,8 +317,8 @@ fn unequal_smoothing_lengths_conserve_momentum_and_energy_to_round_off() {
         let (mut f, mut fs, mut pw, mut pws) = ([0.0f64; 2], 0.0, 0.0, 0.0);
         for i in 0..sys.len() {
             let (m, r) = (sys.m[i], sys.rates()[i]);
-            for a in 0..2 {
-                f[a] += m * r.dv[a];
+            for (a, fa) in f.iter_mut().enumerate() {
+                *fa += m * r.dv[a];
                 fs += (m * r.dv[a]).abs();
                 pw += m * sys.v[i][a] * r.dv[a];
                 pws += (m * sys.v[i][a] * r.dv[a]).abs();

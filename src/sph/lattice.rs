@@ -28,7 +28,7 @@
 //! [`MeridianLattice::count`] and [`MeridianLattice::fill`] count them and write them into a slice.
 
 use crate::error::{positive, Error, Result};
-use crate::math::{ln, powi, PI};
+use crate::math::{abs, ln, powi, PI};
 
 /// The grading ratio the driver uses: neighbouring layers differ in spacing by at most 5 %
 /// (docs/sph_multiresolution.md gives the measurements behind the choice).
@@ -119,8 +119,8 @@ impl GradedAxis {
             let m = libm::round((a0 + sum) / dx_coarse).max(libm::floor(a0 / dx_coarse) + 1.0);
             let end = m * dx_coarse;
             let scale = (end - a0) / sum;
-            if (scale - 1.0).abs() < best.0 {
-                best = ((scale - 1.0).abs(), n, scale, end);
+            if abs(scale - 1.0) < best.0 {
+                best = (abs(scale - 1.0), n, scale, end);
             }
         }
         let (_, n_fine, scale, graded_end) = best;
@@ -327,7 +327,7 @@ impl MeridianLattice {
                     hi: [(i + 1) as f64 * dxc, (j + 1) as f64 * dxc],
                 };
                 let [r, z] = c.centre();
-                if (r < ag && z.abs() < ag) || !self.inside(&c) {
+                if (r < ag && abs(z) < ag) || !self.inside(&c) {
                     continue;
                 }
                 f(&c);
