@@ -53,11 +53,14 @@ pub enum Status {
     Overlap = 17,
     /// A fluid particle crossed the surface of a rigid wall during a step.
     WallPenetrated = 18,
+    /// The BEM run lost energy conservation beyond the caller's tolerance or its time step fell
+    /// below the caller's floor (too few nodes for the collapse).
+    BemUnresolved = 19,
 }
 
 impl Status {
     /// Every status code, in numeric order.
-    pub const ALL: [Status; 19] = [
+    pub const ALL: [Status; 20] = [
         Status::Ok,
         Status::NullPointer,
         Status::LengthMismatch,
@@ -77,6 +80,7 @@ impl Status {
         Status::InvalidState,
         Status::Overlap,
         Status::WallPenetrated,
+        Status::BemUnresolved,
     ];
 
     /// The status with number `code`, if there is one.
@@ -108,6 +112,9 @@ impl Status {
             Status::InvalidState => c"the operation is not valid in the object's current state",
             Status::Overlap => c"an output buffer overlaps an input or another output of the call",
             Status::WallPenetrated => c"a fluid particle crossed the surface of a rigid wall",
+            Status::BemUnresolved => {
+                c"the BEM run lost energy conservation beyond the tolerance or its time step fell below the floor"
+            }
         }
     }
 
@@ -235,6 +242,20 @@ pub enum Error {
         /// How far behind the surface it is [m].
         depth: f64,
     },
+    /// A BEM step's new state lost energy conservation beyond the tolerance, or its time step fell
+    /// below the floor (`bem::BemParams::energy_tol`, `dt_min`): the surface is under-resolved.
+    BemUnresolved {
+        /// Relative energy error |E − E_ref|/|E_ref| of the state [-].
+        energy_error: f64,
+        /// The tolerance (0: not checked) [-].
+        energy_tol: f64,
+        /// The time step [-] (nondimensional).
+        dt: f64,
+        /// The floor (0: not checked) [-].
+        dt_min: f64,
+        /// Time of the state [-] (nondimensional).
+        t: f64,
+    },
 }
 
 impl Error {
@@ -258,6 +279,7 @@ impl Error {
             Error::InvalidState { .. } => Status::InvalidState,
             Error::Overlap { .. } => Status::Overlap,
             Error::WallPenetrated { .. } => Status::WallPenetrated,
+            Error::BemUnresolved { .. } => Status::BemUnresolved,
         }
     }
 }
@@ -308,6 +330,17 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "fluid particle {particle} crossed a rigid wall: at {position:?} m, {depth:.3e} m behind its surface"
+            ),
+            Error::BemUnresolved {
+                energy_error,
+                energy_tol,
+                dt,
+                dt_min,
+                t,
+            } => write!(
+                f,
+                "BEM under-resolved at t = {t:.6} (nondimensional): energy error {energy_error:.3e} \
+                 (tolerance {energy_tol:.3e}), time step {dt:.3e} (floor {dt_min:.3e})"
             ),
         }
     }

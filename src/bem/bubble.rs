@@ -69,6 +69,14 @@ pub struct BemParams {
     pub redistribute_every: u32,
     /// Reserved, set to 0.
     pub reserved: u32,
+    /// Largest admissible relative energy error |E − E_ref|/|E_ref| of a step's new state (E the
+    /// total energy of [`BemDiagnostics::e_total`], E_ref its value at the start state; exact
+    /// potential flow conserves it); beyond it the step fails with [`Error::BemUnresolved`] [-].
+    /// 0: no check.
+    pub energy_tol: f64,
+    /// Smallest admissible time step; a step whose Δt (from the Δφ rule) falls below it fails with
+    /// [`Error::BemUnresolved`] [-]. 0: no check.
+    pub dt_min: f64,
 }
 
 impl BemParams {
@@ -91,6 +99,8 @@ impl BemParams {
             smooth_every: 5,
             redistribute_every: 5,
             reserved: 0,
+            energy_tol: 0.0,
+            dt_min: 0.0,
         }
     }
 
@@ -143,6 +153,12 @@ impl BemParams {
         positive(self.dt_max, "dt_max")?;
         positive(self.jet_distance, "jet_distance")?;
         finite(self.film_gap, "film_gap")?;
+        for (x, what) in [(self.energy_tol, "energy_tol"), (self.dt_min, "dt_min")] {
+            finite(x, what)?;
+            if x < 0.0 {
+                return Err(Error::NonPositive { what, value: x });
+            }
+        }
         Ok(())
     }
 
@@ -237,6 +253,12 @@ pub struct BubbleState {
     pub jet_direction: i32,
     /// Reserved, 0.
     pub reserved: u32,
+    /// Total energy E_ref of the start state (set by every solve while `steps` is 0: by
+    /// [`start_sphere`], [`refresh`] or the first [`step`]) [units Δp R_max³].
+    pub e_ref: f64,
+    /// Relative energy error |E − E_ref|/|E_ref| of the current state [-] (checked against
+    /// [`BemParams::energy_tol`]).
+    pub energy_error: f64,
 }
 
 impl BubbleState {
@@ -645,6 +667,10 @@ fn solve_state(p: &BemParams, st: &mut BubbleState, r: &[f64], z: &[f64], phi: &
     }
     st.velocity_valid = 1;
     diagnostics(p, st, r, z, phi, w, w.k, e);
+    if st.steps == 0 {
+        st.e_ref = st.diag.e_total;
+    }
+    st.energy_error = abs(st.diag.e_total - st.e_ref) / abs(st.e_ref);
     let d = &st.diag;
     let all = [
         d.t,
@@ -665,7 +691,7 @@ fn solve_state(p: &BemParams, st: &mut BubbleState, r: &[f64], z: &[f64], phi: &
         d.max_speed,
     ];
     // (the wall gap is +∞ in free field)
-    if !all.iter().all(|x| x.is_finite()) || d.wall_gap.is_nan() {
+    if !all.iter().all(|x| x.is_finite()) || d.wall_gap.is_nan() || !st.energy_error.is_finite() {
         return Err(Error::NonFinite {
             what: "BEM diagnostics (gas pressure or energy)",
         });
@@ -745,6 +771,7 @@ pub fn step(
             value: dt,
         });
     }
+    check_resolution(p, &s, dt)?;
     rk_stages(p, r, z, phi, &mut w, dt)?;
     s.t += dt;
     s.dt = dt;
@@ -753,8 +780,27 @@ pub fn step(
         regularise(p, &s, yr, yz, yp, w)?;
         solve_state(p, &mut s, yr, yz, yp, w)
     })?;
+    check_resolution(p, &s, dt)?;
     commit_nodes(&mut w, r, z, phi);
     *st = s;
+    Ok(())
+}
+
+/// The guard against an under-resolved run (a collapse with too few nodes loses energy
+/// conservation while the Δφ rule shrinks the step toward zero): [`Error::BemUnresolved`] when the
+/// state's energy error exceeds [`BemParams::energy_tol`] or the step `dt` is below
+/// [`BemParams::dt_min`] (each check off at 0).
+fn check_resolution(p: &BemParams, s: &BubbleState, dt: f64) -> Result<()> {
+    let energy = p.energy_tol > 0.0 && s.energy_error > p.energy_tol;
+    if energy || dt < p.dt_min {
+        return Err(Error::BemUnresolved {
+            energy_error: s.energy_error,
+            energy_tol: p.energy_tol,
+            dt,
+            dt_min: p.dt_min,
+            t: s.t,
+        });
+    }
     Ok(())
 }
 

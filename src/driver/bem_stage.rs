@@ -126,6 +126,11 @@ pub struct BemStageConfig {
     pub jet_distance: f64,
     /// Smallest admissible node–wall gap [-] (in units of R_max; below it the run stops).
     pub film_gap: f64,
+    /// Largest admissible relative energy error of the run [-] ([`BemParams::energy_tol`]; 0: no
+    /// check); beyond it the run stops with [`Error::BemUnresolved`].
+    pub energy_tol: f64,
+    /// Smallest admissible time step [-] (nondimensional, [`BemParams::dt_min`]; 0: no check).
+    pub dt_min: f64,
     /// Lines drawn on the plots.
     pub references: BemReferences,
     /// Meridian points (r, z) [m] where the water pressure p = p∞ − ρ (φ_t + ½|∇φ|² + g z) is
@@ -137,7 +142,8 @@ pub struct BemStageConfig {
 impl BemStageConfig {
     /// Defaults for the seed's bubble: λ = 1.25, t_max = 0.1 s, 40 frames, 48 segments, Δφ = 0.01,
     /// Δt ≤ 0.005, smoothing every 2 and redistribution every 4 steps, jet distance 0.05, film gap
-    /// 10⁻⁴ (the numerics of `examples/bubble.rs`, with which the seed's near-wall bubble reaches
+    /// 10⁻⁴, energy tolerance 0.1 and time-step floor 10⁻⁷ (a resolved seed bubble keeps its energy
+    /// error near 10⁻² and its step above 10⁻⁵ after the first steps; tests/bem_unresolved.rs) (the numerics of `examples/bubble.rs`, with which the seed's near-wall bubble reaches
     /// the jet at 65 and 97 nodes).
     pub fn new(ambient: Ambient, wall_standoff: Option<f64>, n_nodes: usize) -> Self {
         BemStageConfig {
@@ -154,6 +160,8 @@ impl BemStageConfig {
             redistribute_every: 4,
             jet_distance: 0.05,
             film_gap: 1e-4,
+            energy_tol: 0.1,
+            dt_min: 1e-7,
             references: BemReferences::default(),
             field_points: Vec::new(),
         }
@@ -523,8 +531,13 @@ struct Outputs<'a> {
     n_theta: usize,
 }
 
+/// The SI state of the nodes: (r, z, φ) [m, m, m²/s], outward normal velocity [m/s], node
+/// velocity [m/s].
+type SiNodes = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<[f64; 2]>);
+
 impl Outputs<'_> {
-    fn frame(&mut self, t: f64, r: &[f64], z: &[f64], phi: &[f64], un: &[f64], vel: &[[f64; 2]]) -> RunResult<()> {
+    fn frame(&mut self, t: f64, nodes: &SiNodes) -> RunResult<()> {
+        let (r, z, phi, un, vel) = (&nodes.0, &nodes.1, &nodes.2, &nodes.3, &nodes.4);
         let rz: Vec<[f64; 2]> = r.iter().zip(z).map(|(&a, &b)| [a, b]).collect();
         self.meridian.write_vtp(
             t,
@@ -548,15 +561,7 @@ impl Outputs<'_> {
 
 /// The SI state of the current nodes: (r, z, φ) [m, m, m²/s], outward normal velocity [m/s] and
 /// node velocity [m/s].
-#[allow(clippy::type_complexity)]
-fn si_nodes(
-    sc: &BemScaling,
-    st: &BubbleState,
-    ws: &[f64],
-    r: &[f64],
-    z: &[f64],
-    phi: &[f64],
-) -> RunResult<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<[f64; 2]>)> {
+fn si_nodes(sc: &BemScaling, st: &BubbleState, ws: &[f64], r: &[f64], z: &[f64], phi: &[f64]) -> RunResult<SiNodes> {
     let n = r.len();
     let mut q = vec![0.0; n];
     node_normal_derivative(st, ws, &mut q).in_stage(STAGE)?;
@@ -623,17 +628,18 @@ fn sample(sc: &BemScaling, t0: f64, st: &BubbleState) -> BemSample {
     }
 }
 
-/// Runs stage 2 from `start` (see the [module documentation](self) for the set-up and the output).
-/// Set-up errors (bad start surface, parameters) are returned as errors; a failure during the run
-/// (e.g. the film between bubble and plate closing) ends it early with the last good state, the
-/// reason in [`BemStageResult::end_reason`] and the error in [`BemStageResult::error`]. A `t_max` at
-/// or before `t0` takes no step (the result then describes the start state).
-pub fn run_bem_stage(
-    cfg: &BemStageConfig,
-    start: &BemStart,
-    out: Option<(&CaseDir, &RunLog)>,
-) -> RunResult<BemStageResult> {
-    let wall_clock = std::time::Instant::now();
+/// The nondimensional problem of a stage-2 run: parameters, scales, start nodes.
+struct NdStart {
+    p: BemParams,
+    sc: BemScaling,
+    r: Vec<f64>,
+    z: Vec<f64>,
+    phi: Vec<f64>,
+    v0: f64,
+    r_init: f64,
+}
+
+fn check_start(cfg: &BemStageConfig, start: &BemStart) -> RunResult<()> {
     check_meridian(&start.r, &start.z).in_stage(STAGE)?;
     if start.phi.len() != start.r.len() {
         return Err(RunError::Physics {
@@ -653,8 +659,14 @@ pub fn run_bem_stage(
             source: Error::NonFinite { what: "start phi" },
         });
     }
-    let n = cfg.n_nodes;
-    let (r_si, z_si, phi_si) = resample_meridian(&start.r, &start.z, &start.phi, n).in_stage(STAGE)?;
+    Ok(())
+}
+
+/// Resamples the start surface, makes the nondimensional problem ([`setup_si`]) and applies the
+/// numerics of `cfg`.
+fn nd_start(cfg: &BemStageConfig, start: &BemStart) -> RunResult<NdStart> {
+    check_start(cfg, start)?;
+    let (r_si, z_si, phi_si) = resample_meridian(&start.r, &start.z, &start.phi, cfg.n_nodes).in_stage(STAGE)?;
     let v0 = meridian_volume(&r_si, &z_si).in_stage(STAGE)?;
     crate::error::positive(v0, "start volume").in_stage(STAGE)?;
     let r_init = (3.0 * v0 / (4.0 * PI)).cbrt();
@@ -683,144 +695,199 @@ pub fn run_bem_stage(
     p.redistribute_every = cfg.redistribute_every;
     p.jet_distance = cfg.jet_distance;
     p.film_gap = cfg.film_gap;
+    p.energy_tol = cfg.energy_tol;
+    p.dt_min = cfg.dt_min;
     p.validate().in_stage(STAGE)?;
     let l = sc.length;
-    let mut r: Vec<f64> = r_si.iter().map(|v| v / l).collect();
-    let mut z: Vec<f64> = z_si.iter().map(|v| v / l).collect();
-    let mut phi: Vec<f64> = phi_si.iter().map(|v| v / sc.potential()).collect();
-    let mut st = BubbleState::new(n);
-    let mut ws = vec![0.0; workspace_len(n)];
-    refresh(&p, &mut st, &r, &z, &phi, &mut ws).in_stage(STAGE)?;
+    Ok(NdStart {
+        p,
+        sc,
+        r: r_si.iter().map(|v| v / l).collect(),
+        z: z_si.iter().map(|v| v / l).collect(),
+        phi: phi_si.iter().map(|v| v / sc.potential()).collect(),
+        v0,
+        r_init,
+    })
+}
 
-    let mut outs = match out {
-        Some((case, log)) => {
-            log.log(
-                STAGE,
-                format_args!(
-                    "start t = {:.4} ms: {} nodes (from {}), V0 = {:.4e} m³ (R_eq {:.4} m), p_gas = {:.4e} Pa, \
-                     scales R_max = {:.4} m, T = {:.4} ms, eps = {:.2}, lambda = {}, delta = {:.4}, gamma = {}",
-                    start.t0 * 1e3,
-                    n,
-                    start.r.len(),
-                    v0,
-                    r_init,
-                    start.p_gas,
-                    l,
-                    sc.time * 1e3,
-                    p.epsilon,
-                    p.lambda,
-                    p.delta,
-                    cfg.wall_standoff
-                        .map_or("free field".to_string(), |d| format!("{:.4}", d / l)),
-                ),
-            )?;
-            Some(Outputs {
-                log,
-                meridian: FrameSeries::with_prefix(case.path(), "2_bem_pulsation", "meridian")?,
-                surface: FrameSeries::with_prefix(case.path(), "2_bem_pulsation", "surface")?,
-                history: History::create(
-                    case.file("bem_history.csv"),
-                    &[
-                        "t_ms",
-                        "r_eq_m",
-                        "z_top_m",
-                        "z_bottom_m",
-                        "w_top_mps",
-                        "w_bottom_mps",
-                        "z_centroid_m",
-                        "p_gas_pa",
-                        "wall_gap_m",
-                        "e_total_j",
-                    ],
-                )?,
-                progress: StageProgress::new("BEM pulsation", cfg.t_max),
-                n_theta: cfg.n_theta.max(3),
-            })
+impl<'a> Outputs<'a> {
+    /// Logs the start and opens the frame series and the history of a run.
+    fn open(cfg: &BemStageConfig, start: &BemStart, nd: &NdStart, case: &CaseDir, log: &'a RunLog) -> RunResult<Self> {
+        let (p, sc) = (&nd.p, &nd.sc);
+        log.log(
+            STAGE,
+            format_args!(
+                "start t = {:.4} ms: {} nodes (from {}), V0 = {:.4e} m³ (R_eq {:.4} m), p_gas = {:.4e} Pa, \
+                 scales R_max = {:.4} m, T = {:.4} ms, eps = {:.2}, lambda = {}, delta = {:.4}, gamma = {}",
+                start.t0 * 1e3,
+                cfg.n_nodes,
+                start.r.len(),
+                nd.v0,
+                nd.r_init,
+                start.p_gas,
+                sc.length,
+                sc.time * 1e3,
+                p.epsilon,
+                p.lambda,
+                p.delta,
+                cfg.wall_standoff
+                    .map_or("free field".to_string(), |d| format!("{:.4}", d / sc.length)),
+            ),
+        )?;
+        Ok(Outputs {
+            log,
+            meridian: FrameSeries::with_prefix(case.path(), "2_bem_pulsation", "meridian")?,
+            surface: FrameSeries::with_prefix(case.path(), "2_bem_pulsation", "surface")?,
+            history: History::create(
+                case.file("bem_history.csv"),
+                &[
+                    "t_ms",
+                    "r_eq_m",
+                    "z_top_m",
+                    "z_bottom_m",
+                    "w_top_mps",
+                    "w_bottom_mps",
+                    "z_centroid_m",
+                    "p_gas_pa",
+                    "wall_gap_m",
+                    "e_total_j",
+                ],
+            )?,
+            progress: StageProgress::new("BEM pulsation", cfg.t_max),
+            n_theta: cfg.n_theta.max(3),
+        })
+    }
+
+    /// Records one sample: the history row, a frame when due (or `last`), the progress bar.
+    fn record(&mut self, s: &BemSample, frame: Option<&SiNodes>) -> RunResult<()> {
+        self.history.push(&[
+            s.t * 1e3,
+            s.r_eq,
+            s.z_top,
+            s.z_bottom,
+            s.w_top,
+            s.w_bottom,
+            s.z_centroid,
+            s.p_gas,
+            s.wall_gap,
+            s.e_total,
+        ])?;
+        if let Some(f) = frame {
+            self.frame(s.t, f)?;
         }
-        None => None,
-    };
+        self.progress
+            .update(s.t, format_args!("R_eq {:.4} m, gap {:.2e} m", s.r_eq, s.wall_gap));
+        Ok(())
+    }
+}
 
-    let frame_dt = if cfg.frames > 0 && cfg.t_max > start.t0 {
-        (cfg.t_max - start.t0) / cfg.frames as f64
+/// The nondimensional run: parameters, scales, state, nodes and workspace.
+struct Marcher {
+    p: BemParams,
+    sc: BemScaling,
+    st: BubbleState,
+    r: Vec<f64>,
+    z: Vec<f64>,
+    phi: Vec<f64>,
+    ws: Vec<f64>,
+    t0: f64,
+}
+
+impl Marcher {
+    fn si_nodes(&self) -> RunResult<SiNodes> {
+        si_nodes(&self.sc, &self.st, &self.ws, &self.r, &self.z, &self.phi)
+    }
+
+    fn sample(&self) -> BemSample {
+        sample(&self.sc, self.t0, &self.st)
+    }
+}
+
+/// What the time loop of a run gathered.
+struct March {
+    history: Vec<BemSample>,
+    r_max: f64,
+    t_r_max: f64,
+    min_gap: f64,
+    end_reason: String,
+    error: Option<Error>,
+    field_pressure: Vec<Vec<f64>>,
+}
+
+/// The time loop: a sample (history, field pressures, frames) per step until the jet, `t_max` or
+/// a failed step (whose error ends the run with the last good state, solved again).
+fn march(cfg: &BemStageConfig, m: &mut Marcher, outs: &mut Option<Outputs<'_>>) -> RunResult<March> {
+    let frame_dt = if cfg.frames > 0 && cfg.t_max > m.t0 {
+        (cfg.t_max - m.t0) / cfg.frames as f64
     } else {
         f64::INFINITY
     };
-    let mut next_frame = start.t0;
-    let mut history = Vec::new();
-    let (mut r_max, mut t_r_max) = (0.0, start.t0);
-    let mut min_gap = f64::NAN;
-    let mut end_reason = String::from("time limit");
-    let mut error = None;
-    let mut field_pressure = Vec::new();
-    let mut flow_ws = vec![
-        0.0;
-        if cfg.field_points.is_empty() {
-            0
-        } else {
-            flow_workspace_len(n)
-        }
-    ];
+    let mut next_frame = m.t0;
+    let mut res = March {
+        history: Vec::new(),
+        r_max: 0.0,
+        t_r_max: m.t0,
+        min_gap: f64::NAN,
+        end_reason: String::from("time limit"),
+        error: None,
+        field_pressure: Vec::new(),
+    };
+    let n = cfg.n_nodes;
+    let mut flow_ws = vec![0.0; if cfg.field_points.is_empty() { 0 } else { flow_workspace_len(n) }];
     loop {
-        let s = sample(&sc, start.t0, &st);
+        let s = m.sample();
         if !cfg.field_points.is_empty() {
-            field_pressure.push(pressures_at(&p, &sc, &r, &z, &phi, &cfg.field_points, &mut flow_ws));
+            res.field_pressure
+                .push(pressures_at(&m.p, &m.sc, &m.r, &m.z, &m.phi, &cfg.field_points, &mut flow_ws));
         }
-        if s.r_eq > r_max {
-            (r_max, t_r_max) = (s.r_eq, s.t);
+        if s.r_eq > res.r_max {
+            (res.r_max, res.t_r_max) = (s.r_eq, s.t);
         }
-        min_gap = min_gap.min(s.wall_gap);
+        res.min_gap = res.min_gap.min(s.wall_gap);
         if let Some(o) = outs.as_mut() {
-            o.history.push(&[
-                s.t * 1e3,
-                s.r_eq,
-                s.z_top,
-                s.z_bottom,
-                s.w_top,
-                s.w_bottom,
-                s.z_centroid,
-                s.p_gas,
-                s.wall_gap,
-                s.e_total,
-            ])?;
-            let last = st.jet_fired != 0 || s.t >= cfg.t_max;
-            if s.t >= next_frame || last {
-                let (fr, fz, fp, fun, fv) = si_nodes(&sc, &st, &ws, &r, &z, &phi)?;
-                o.frame(s.t, &fr, &fz, &fp, &fun, &fv)?;
+            let last = m.st.jet_fired != 0 || s.t >= cfg.t_max;
+            let frame = if s.t >= next_frame || last {
                 while next_frame <= s.t {
                     next_frame += frame_dt;
                 }
-            }
-            o.progress
-                .update(s.t, format_args!("R_eq {:.4} m, gap {:.2e} m", s.r_eq, s.wall_gap));
+                Some(m.si_nodes()?)
+            } else {
+                None
+            };
+            o.record(&s, frame.as_ref())?;
         }
-        history.push(s);
-        if st.jet_fired != 0 {
-            end_reason = String::from("jet detector fired");
+        res.history.push(s);
+        if m.st.jet_fired != 0 {
+            res.end_reason = String::from("jet detector fired");
             break;
         }
         if s.t >= cfg.t_max {
             break;
         }
-        if let Err(e) = step(&p, &mut st, &mut r, &mut z, &mut phi, &mut ws) {
-            end_reason = format!("stopped: {e}");
-            error = Some(e);
+        if let Err(e) = step(&m.p, &mut m.st, &mut m.r, &mut m.z, &mut m.phi, &mut m.ws) {
+            res.end_reason = format!("stopped: {e}");
+            res.error = Some(e);
             // the nodes are those before the failed step; solve them again for the final state
-            refresh(&p, &mut st, &r, &z, &phi, &mut ws).in_stage(STAGE)?;
+            refresh(&m.p, &mut m.st, &m.r, &m.z, &m.phi, &mut m.ws).in_stage(STAGE)?;
             if let Some(o) = outs.as_mut() {
-                let (fr, fz, fp, fun, fv) = si_nodes(&sc, &st, &ws, &r, &z, &phi)?;
-                o.frame(sample(&sc, start.t0, &st).t, &fr, &fz, &fp, &fun, &fv)?;
+                o.frame(m.sample().t, &m.si_nodes()?)?;
             }
             break;
         }
     }
+    Ok(res)
+}
 
-    // final state: both boundary problems
-    let (fr, fz, fp, fun, fv) = si_nodes(&sc, &st, &ws, &r, &z, &phi)?;
+/// The last state with both boundary problems (φ and φ_t), in SI and nondimensional.
+fn final_state(m: &mut Marcher) -> RunResult<BemFinal> {
+    let n = m.r.len();
+    let (fr, fz, fp, fun, fv) = m.si_nodes()?;
     let (mut q, mut phit, mut qt) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    phi_t_boundary(&p, &st, &r, &z, &phi, &mut ws, &mut q, &mut phit, &mut qt).in_stage(STAGE)?;
+    phi_t_boundary(&m.p, &m.st, &m.r, &m.z, &m.phi, &mut m.ws, &mut q, &mut phit, &mut qt).in_stage(STAGE)?;
+    let (sc, l) = (m.sc, m.sc.length);
     let vs = sc.velocity;
-    let final_state = BemFinal {
-        t: start.t0 + st.t * sc.time,
+    Ok(BemFinal {
+        t: m.t0 + m.st.t * sc.time,
         r: fr,
         z: fz,
         phi: fp,
@@ -828,63 +895,103 @@ pub fn run_bem_stage(
         phi_t: phit.iter().map(|v| v * vs * vs).collect(),
         dphi_t_dn: qt.iter().map(|v| v * vs * vs / l).collect(),
         velocity: fv,
-        volume: st.diag.volume * l * l * l,
-        p_gas: st.diag.p_gas * sc.pressure,
-        params: p,
+        volume: m.st.diag.volume * l * l * l,
+        p_gas: m.st.diag.p_gas * sc.pressure,
+        params: m.p,
         scaling: sc,
         nd: NdState {
-            r: r.clone(),
-            z: z.clone(),
-            phi: phi.clone(),
+            r: m.r.clone(),
+            z: m.z.clone(),
+            phi: m.phi.clone(),
             q,
             phit,
             qt,
         },
+    })
+}
+
+/// The log line at the end of a run.
+fn end_message(res: &BemStageResult) -> String {
+    format!(
+        "{} at t = {:.3} ms after {} steps: R_max = {:.4} m at {:.2} ms, jet {}, min gap {}",
+        res.end_reason,
+        res.final_state.t * 1e3,
+        res.steps,
+        res.r_max,
+        res.t_r_max * 1e3,
+        match (res.t_jet, res.jet_speed) {
+            (Some(t), Some(u)) => format!(
+                "at {:.3} ms, {:.1} m/s, {}",
+                t * 1e3,
+                u,
+                if res.jet_direction < 0 { "downward" } else { "upward" }
+            ),
+            _ => "none".to_string(),
+        },
+        if res.min_wall_gap.is_finite() {
+            format!("{:.3e} m", res.min_wall_gap)
+        } else {
+            "- (free field)".to_string()
+        }
+    )
+}
+
+/// Runs stage 2 from `start` (see the [module documentation](self) for the set-up and the output).
+/// Set-up errors (bad start surface, parameters) are returned as errors; a failure during the run
+/// (e.g. the film between bubble and plate closing, or [`Error::BemUnresolved`] when the energy
+/// error passes [`BemStageConfig::energy_tol`] or the step falls below [`BemStageConfig::dt_min`])
+/// ends it early with the last good state, the reason in [`BemStageResult::end_reason`] and the
+/// error in [`BemStageResult::error`]. A `t_max` at or before `t0` takes no step (the result then
+/// describes the start state).
+pub fn run_bem_stage(
+    cfg: &BemStageConfig,
+    start: &BemStart,
+    out: Option<(&CaseDir, &RunLog)>,
+) -> RunResult<BemStageResult> {
+    let wall_clock = std::time::Instant::now();
+    let nd = nd_start(cfg, start)?;
+    let mut outs = match out {
+        Some((case, log)) => Some(Outputs::open(cfg, start, &nd, case, log)?),
+        None => None,
     };
+    let n = cfg.n_nodes;
+    let mut m = Marcher {
+        p: nd.p,
+        sc: nd.sc,
+        st: BubbleState::new(n),
+        r: nd.r,
+        z: nd.z,
+        phi: nd.phi,
+        ws: vec![0.0; workspace_len(n)],
+        t0: start.t0,
+    };
+    refresh(&m.p, &mut m.st, &m.r, &m.z, &m.phi, &mut m.ws).in_stage(STAGE)?;
+    let run = march(cfg, &mut m, &mut outs)?;
+    let final_state = final_state(&mut m)?;
+    let (st, vs) = (m.st, m.sc.velocity);
     let jet = st.jet_fired != 0;
     let result = BemStageResult {
-        r_max,
-        t_r_max,
-        t_jet: jet.then_some(start.t0 + st.t_jet * sc.time),
+        r_max: run.r_max,
+        t_r_max: run.t_r_max,
+        t_jet: jet.then_some(start.t0 + st.t_jet * m.sc.time),
         jet_speed: jet.then_some(st.jet_speed * vs),
         jet_direction: if jet { st.jet_direction } else { 0 },
         peak_pole_speed: st.peak_pole_speed * vs,
-        min_wall_gap: min_gap,
-        end_reason,
-        error,
+        min_wall_gap: run.min_gap,
+        end_reason: run.end_reason,
+        error: run.error,
         steps: st.steps,
         wall_time: wall_clock.elapsed().as_secs_f64(),
         final_state,
-        history,
-        field_pressure,
+        history: run.history,
+        field_pressure: run.field_pressure,
     };
-    if let Some(mut o) = outs {
+    if let (Some(mut o), Some((case, _))) = (outs, out) {
         o.history.flush()?;
-        let msg = format!(
-            "{} at t = {:.3} ms after {} steps: R_max = {:.4} m at {:.2} ms, jet {}, min gap {}",
-            result.end_reason,
-            result.final_state.t * 1e3,
-            result.steps,
-            result.r_max,
-            result.t_r_max * 1e3,
-            match (result.t_jet, result.jet_speed) {
-                (Some(t), Some(u)) => format!(
-                    "at {:.3} ms, {:.1} m/s, {}",
-                    t * 1e3,
-                    u,
-                    if result.jet_direction < 0 { "downward" } else { "upward" }
-                ),
-                _ => "none".to_string(),
-            },
-            if result.min_wall_gap.is_finite() {
-                format!("{:.3e} m", result.min_wall_gap)
-            } else {
-                "- (free field)".to_string()
-            }
-        );
+        let msg = end_message(&result);
         o.progress.finish(&msg);
         o.log.log(STAGE, &msg)?;
-        write_plots(cfg, &result, out.map(|x| x.0).expect("output given"))?;
+        write_plots(cfg, &result, case)?;
     }
     Ok(result)
 }

@@ -49,11 +49,14 @@ pub struct ErrorDetail {
     /// Capacity or length supplied (same units as `needed`); 0 when none.
     pub got: usize,
     /// Offending value (`NON_POSITIVE`, `OUT_OF_RANGE`: the value; `COMPRESSION_LIMIT`: μ;
-    /// `FILM_CLOSED`: the gap); NaN when none.
+    /// `FILM_CLOSED`: the gap; `BEM_UNRESOLVED`: the energy error or the time step, as `field`
+    /// says); NaN when none.
     pub value: f64,
-    /// Lower end of the admissible range (`OUT_OF_RANGE`); NaN when none.
+    /// Lower end of the admissible range (`OUT_OF_RANGE`; `BEM_UNRESOLVED`: the time-step floor);
+    /// NaN when none.
     pub min: f64,
-    /// Upper end of the admissible range (`OUT_OF_RANGE`; `COMPRESSION_LIMIT`: μ_max); NaN when none.
+    /// Upper end of the admissible range (`OUT_OF_RANGE`; `COMPRESSION_LIMIT`: μ_max;
+    /// `BEM_UNRESOLVED`: the energy tolerance); NaN when none.
     pub max: f64,
     /// The argument, array or quantity concerned, NUL-terminated (truncated to 31 bytes); empty when
     /// none. For `OVERLAP`, the output buffer that overlaps another.
@@ -134,6 +137,21 @@ impl ErrorDetail {
             Error::WallPenetrated { particle, depth, .. } => {
                 (d.index, d.value) = (particle, depth);
                 "wall penetration depth"
+            }
+            Error::BemUnresolved {
+                energy_error,
+                energy_tol,
+                dt,
+                dt_min,
+                ..
+            } => {
+                if energy_tol > 0.0 && energy_error > energy_tol {
+                    (d.value, d.max) = (energy_error, energy_tol);
+                    "BEM energy error"
+                } else {
+                    (d.value, d.min) = (dt, dt_min);
+                    "BEM time step"
+                }
             }
         };
         for (o, b) in d.field.iter_mut().zip(what.bytes().take(FIELD_LEN - 1)) {
