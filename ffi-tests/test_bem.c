@@ -14,10 +14,12 @@
 
 #include "undex.h"
 
-_Static_assert(sizeof(UndexBemParams) == 10 * sizeof(double) + 4 * sizeof(uint32_t), "UndexBemParams size");
+_Static_assert(sizeof(UndexBemParams) == 12 * sizeof(double) + 4 * sizeof(uint32_t), "UndexBemParams size");
+_Static_assert(offsetof(UndexBemParams, energy_tol) == 10 * sizeof(double) + 4 * sizeof(uint32_t),
+               "UndexBemParams layout (energy_tol, dt_min appended)");
 _Static_assert(offsetof(UndexBemParams, has_wall) == 10 * sizeof(double), "UndexBemParams layout");
 _Static_assert(sizeof(UndexBemDiagnostics) == 17 * sizeof(double), "UndexBemDiagnostics size");
-_Static_assert(sizeof(UndexBubbleState) == sizeof(size_t) + sizeof(uint64_t) + 5 * sizeof(double) +
+_Static_assert(sizeof(UndexBubbleState) == sizeof(size_t) + sizeof(uint64_t) + 7 * sizeof(double) +
                                                sizeof(UndexBemDiagnostics) + 4 * sizeof(uint32_t),
                "UndexBubbleState size");
 _Static_assert(sizeof(UndexSiBubbleParams) == 9 * sizeof(double) + 2 * sizeof(uint32_t), "UndexSiBubbleParams size");
@@ -369,6 +371,47 @@ static void test_handoff_lattice_sphere(void) {
     free(ws);
 }
 
+/* The energy guard (issue 12): a free-field bubble conserves its energy to ~1e-4 per step, so a
+ * tolerance of 1e-12 must refuse the first step with UNDEX_STATUS_BEM_UNRESOLVED, leave the state
+ * as it was and describe the failure in undex_last_error (the energy error beside the tolerance);
+ * a floor above the first step's Δt is refused the same way, with the step beside the floor. */
+static void test_unresolved(void) {
+    const size_t n = 17;
+    const double r0 = 0.1651;
+    size_t len = 0;
+    EXPECT_STATUS(undex_bem_workspace_len(n, &len), UNDEX_STATUS_OK);
+    double *ws = calloc(len, sizeof *ws);
+    double r[17], z[17], phi[17];
+    UndexBemParams p;
+    EXPECT_STATUS(undex_bem_params_benchmark(100.0, 1.4, r0, &p), UNDEX_STATUS_OK);
+    EXPECT(p.energy_tol == 0.0 && p.dt_min == 0.0); /* off by default */
+    UndexBubbleState st;
+    EXPECT_STATUS(undex_bem_init_sphere(&p, r0, 0.0, 0.0, n, r, z, phi, ws, len, &st), UNDEX_STATUS_OK);
+    EXPECT(st.e_ref == st.diag.e_total && st.energy_error == 0.0);
+    p.energy_tol = 1e-12;
+    const UndexBubbleState keep = st;
+    const double z0 = z[0];
+    undex_clear_last_error();
+    EXPECT_STATUS(undex_bem_step(&p, &st, n, r, z, phi, ws, len), UNDEX_STATUS_BEM_UNRESOLVED);
+    EXPECT(memcmp(&keep, &st, sizeof st) == 0 && z[0] == z0);
+    UndexErrorDetail d;
+    EXPECT_STATUS(undex_last_error(&d), UNDEX_STATUS_OK);
+    EXPECT(d.status == UNDEX_STATUS_BEM_UNRESOLVED && strcmp(d.field, "BEM energy error") == 0);
+    EXPECT(d.value > d.max && d.max == 1e-12);
+    printf("    C: energy error after one step %.3e (tolerance %.0e)\n", d.value, d.max);
+    p.energy_tol = 0.0;
+    p.dt_min = 1.0;
+    EXPECT_STATUS(undex_bem_step(&p, &st, n, r, z, phi, ws, len), UNDEX_STATUS_BEM_UNRESOLVED);
+    EXPECT_STATUS(undex_last_error(&d), UNDEX_STATUS_OK);
+    EXPECT(strcmp(d.field, "BEM time step") == 0 && d.value < d.min && d.min == 1.0);
+    p.dt_min = -1.0;
+    EXPECT_STATUS(undex_bem_step(&p, &st, n, r, z, phi, ws, len), UNDEX_STATUS_NON_POSITIVE);
+    p.dt_min = 0.0;
+    EXPECT_STATUS(undex_bem_step(&p, &st, n, r, z, phi, ws, len), UNDEX_STATUS_OK);
+    EXPECT(st.energy_error > 0.0 && st.energy_error < 1e-2);
+    free(ws);
+}
+
 int main(void) {
     printf("test_bem: free-field cycle\n");
     test_free_field_cycle();
@@ -378,6 +421,8 @@ int main(void) {
     test_field_pressure_sphere();
     printf("test_bem: hand-off lattice\n");
     test_handoff_lattice_sphere();
+    printf("test_bem: energy and time-step guard\n");
+    test_unresolved();
     printf("test_bem: %s (%d failed checks)\n", failures ? "FAILED" : "ok", failures);
     return failures ? 1 : 0;
 }

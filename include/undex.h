@@ -111,6 +111,11 @@ enum UndexStatus
      * A fluid particle crossed the surface of a rigid wall during a step.
      */
     UNDEX_STATUS_WALL_PENETRATED = 18,
+    /**
+     * The BEM run lost energy conservation beyond the caller's tolerance or its time step fell
+     * below the caller's floor (too few nodes for the collapse).
+     */
+    UNDEX_STATUS_BEM_UNRESOLVED = 19,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -315,6 +320,18 @@ typedef struct UndexBemParams {
      * Reserved, set to 0.
      */
     uint32_t reserved;
+    /**
+     * Largest admissible relative energy error |E − E_ref|/|E_ref| of a step's new state (E the
+     * total energy of [`BemDiagnostics::e_total`], E_ref its value at the start state; exact
+     * potential flow conserves it); beyond it the step fails with [`Error::BemUnresolved`] [-].
+     * 0: no check.
+     */
+    double energy_tol;
+    /**
+     * Smallest admissible time step; a step whose Δt (from the Δφ rule) falls below it fails with
+     * [`Error::BemUnresolved`] [-]. 0: no check.
+     */
+    double dt_min;
 } UndexBemParams;
 
 /**
@@ -529,6 +546,16 @@ typedef struct UndexBubbleState {
      * Reserved, 0.
      */
     uint32_t reserved;
+    /**
+     * Total energy E_ref of the start state (set by every solve while `steps` is 0: by
+     * [`start_sphere`], [`refresh`] or the first [`step`]) [units Δp R_max³].
+     */
+    double e_ref;
+    /**
+     * Relative energy error |E − E_ref|/|E_ref| of the current state [-] (checked against
+     * [`BemParams::energy_tol`]).
+     */
+    double energy_error;
 } UndexBubbleState;
 
 /**
@@ -689,15 +716,18 @@ typedef struct UndexErrorDetail {
     size_t got;
     /**
      * Offending value (`NON_POSITIVE`, `OUT_OF_RANGE`: the value; `COMPRESSION_LIMIT`: μ;
-     * `FILM_CLOSED`: the gap); NaN when none.
+     * `FILM_CLOSED`: the gap; `BEM_UNRESOLVED`: the energy error or the time step, as `field`
+     * says); NaN when none.
      */
     double value;
     /**
-     * Lower end of the admissible range (`OUT_OF_RANGE`); NaN when none.
+     * Lower end of the admissible range (`OUT_OF_RANGE`; `BEM_UNRESOLVED`: the time-step floor);
+     * NaN when none.
      */
     double min;
     /**
-     * Upper end of the admissible range (`OUT_OF_RANGE`; `COMPRESSION_LIMIT`: μ_max); NaN when none.
+     * Upper end of the admissible range (`OUT_OF_RANGE`; `COMPRESSION_LIMIT`: μ_max;
+     * `BEM_UNRESOLVED`: the energy tolerance); NaN when none.
      */
     double max;
     /**
