@@ -77,6 +77,14 @@ pub struct BemParams {
     /// Smallest admissible time step; a step whose Δt (from the Δφ rule) falls below it fails with
     /// [`Error::BemUnresolved`] [-]. 0: no check.
     pub dt_min: f64,
+    /// Height of the undisturbed free surface above the bubble when `has_surface` ≠ 0 [-]: the
+    /// linearised free surface φ = 0 on that plane, by a negative image ([`Wall::Tank`]). With
+    /// `has_wall` the rigid plane `wall_z` must lie below it (the tank's floor or the plate).
+    pub surface_z: f64,
+    /// 1: linearised free surface at `surface_z`; 0: none.
+    pub has_surface: u32,
+    /// Reserved, set to 0.
+    pub reserved_tank: u32,
 }
 
 impl BemParams {
@@ -101,6 +109,9 @@ impl BemParams {
             reserved: 0,
             energy_tol: 0.0,
             dt_min: 0.0,
+            surface_z: 0.0,
+            has_surface: 0,
+            reserved_tank: 0,
         }
     }
 
@@ -115,9 +126,14 @@ impl BemParams {
         }
     }
 
-    /// The wall as a [`Wall`].
+    /// The plane boundaries as a [`Wall`].
     pub fn wall(&self) -> Wall {
-        if self.has_wall != 0 {
+        if self.has_surface != 0 {
+            Wall::Tank {
+                rigid: (self.has_wall != 0).then_some(self.wall_z),
+                surface: self.surface_z,
+            }
+        } else if self.has_wall != 0 {
             Wall::Plane(self.wall_z)
         } else {
             Wall::None
@@ -153,6 +169,8 @@ impl BemParams {
         positive(self.dt_max, "dt_max")?;
         positive(self.jet_distance, "jet_distance")?;
         finite(self.film_gap, "film_gap")?;
+        finite(self.surface_z, "surface_z")?;
+        self.wall().validate()?;
         for (x, what) in [(self.energy_tol, "energy_tol"), (self.dt_min, "dt_min")] {
             finite(x, what)?;
             if x < 0.0 {
@@ -469,6 +487,14 @@ fn wall_gap(p: &BemParams, z: &[f64]) -> f64 {
     g
 }
 
+/// Smallest gap between a node and the plane of the linearised free surface (+∞ without one).
+fn surface_gap(p: &BemParams, z: &[f64]) -> f64 {
+    if p.has_surface == 0 {
+        return f64::INFINITY;
+    }
+    z.iter().fold(f64::INFINITY, |g, &zi| g.min(p.surface_z - zi))
+}
+
 /// Evaluates the velocities (u_r, u_z) and Dφ/Dt of the state (r, z, φ) into `kout` (3n).
 fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, kout: &mut [f64]) -> Result<Eval> {
     let n = r.len();
@@ -488,6 +514,11 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
     let gap = wall_gap(p, z);
     if gap < p.film_gap {
         return Err(Error::FilmClosed { gap });
+    }
+    let top_gap = surface_gap(p, z);
+    if top_gap < p.film_gap.max(0.0) {
+        // the bubble reached the plane of the linearised free surface: outside that model
+        return Err(Error::FilmClosed { gap: top_gap });
     }
     if z[0] - z[n - 1] <= 0.0 {
         return Err(Error::FilmClosed { gap: z[0] - z[n - 1] });

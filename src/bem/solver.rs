@@ -14,22 +14,112 @@ use super::surface::{build_surface, surface_scratch_len, Surface};
 use crate::error::{Error, Result};
 use crate::math::{abs, PI};
 
-/// A rigid plane wall z = `z` (normal along the axis), or none (free field).
+/// The plane boundaries of the liquid besides the bubble, all represented by images (no mesh):
+/// a rigid plane z = `z` (normal along the axis), or none (free field), or a linearised free
+/// surface above the bubble with an optional rigid plane below it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Wall {
     /// Unbounded fluid.
     None,
     /// Rigid plane at height z (nondimensional, or whatever unit the nodes use).
     Plane(f64),
+    /// A free surface linearised about its undisturbed plane z = `surface` (φ = 0 there: the
+    /// first-order, "negative image" free surface of Blake & Gibson 1981 §2 and Chahine 1977,
+    /// valid while the surface stays nearly flat), above the bubble, and a rigid plane z = `rigid`
+    /// below it (`None`: none). With both, the images form the infinite series of
+    /// [`TANK_IMAGE_PAIRS`].
+    Tank {
+        /// Height of the rigid plane below the bubble (None: no rigid plane).
+        rigid: Option<f64>,
+        /// Height of the undisturbed free surface above the bubble.
+        surface: f64,
+    },
+}
+
+/// Number of periods of the image series between a free surface and a rigid plane (k = −K … K in
+/// [`Wall::images`]); the outermost terms carry half weight (the mean of the partial sums to K − 1
+/// and K of an alternating series, whose error is then far below the next term: for the seed's
+/// tank, images 2(h − w) ≈ 15 R_max apart, the next term is < 10⁻² of the nearest image's).
+pub const TANK_IMAGE_PAIRS: i32 = 4;
+
+/// One image of the bubble: the kernels of the image panels, seen from the field point, times
+/// `sign`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Image {
+    /// Mirror image in the plane z = w (the panel routines' `Some(w)`).
+    Reflect(f64),
+    /// The bubble translated by c along the axis: the same kernels as the original panels seen
+    /// from the field point moved by −c.
+    Shift(f64),
 }
 
 impl Wall {
-    #[inline]
-    pub(crate) fn image(self) -> Option<f64> {
+    /// Calls `f(image, sign)` for every image of the bubble (none in free field). Images of a
+    /// rigid plane count +1 (∂φ/∂n = 0 on it), of the linearised free surface −1 (φ = 0 on it);
+    /// with both planes (rigid w below, surface h above) the group they generate: the
+    /// translations by 2k(h − w) with sign (−1)^k and the reflections in w + k(h − w) with sign
+    /// (−1)^k, k = −K … K ([`TANK_IMAGE_PAIRS`], outermost terms half weight).
+    pub(crate) fn images(self, mut f: impl FnMut(Image, f64)) {
         match self {
-            Wall::None => None,
-            Wall::Plane(z) => Some(z),
+            Wall::None => {}
+            Wall::Plane(w) => f(Image::Reflect(w), 1.0),
+            Wall::Tank { rigid: None, surface } => f(Image::Reflect(surface), -1.0),
+            Wall::Tank {
+                rigid: Some(w),
+                surface: h,
+            } => {
+                let k_max = TANK_IMAGE_PAIRS;
+                for k in -k_max..=k_max {
+                    let parity = if k % 2 == 0 { 1.0 } else { -1.0 };
+                    let weight = if k.abs() == k_max { 0.5 } else { 1.0 };
+                    let kf = k as f64;
+                    f(Image::Reflect(w + kf * (h - w)), parity * weight);
+                    if k != 0 {
+                        f(Image::Shift(2.0 * kf * (h - w)), parity * weight);
+                    }
+                }
+            }
         }
+    }
+
+    /// The admissible range of heights of points in the liquid, for a bubble at height `zb`.
+    pub(crate) fn liquid_range(self, zb: f64) -> (f64, f64) {
+        let below = |w: f64| if zb >= w { (w, f64::INFINITY) } else { (f64::NEG_INFINITY, w) };
+        match self {
+            Wall::None => (f64::NEG_INFINITY, f64::INFINITY),
+            Wall::Plane(w) => below(w),
+            Wall::Tank { rigid, surface } => (rigid.unwrap_or(f64::NEG_INFINITY), surface),
+        }
+    }
+
+    /// Validates the planes (finite; with both, the rigid one below the surface).
+    pub fn validate(self) -> Result<()> {
+        match self {
+            Wall::None => Ok(()),
+            Wall::Plane(w) => crate::error::finite(w, "wall height").map(|_| ()),
+            Wall::Tank { rigid, surface } => {
+                crate::error::finite(surface, "free surface height")?;
+                if let Some(w) = rigid {
+                    crate::error::finite(w, "rigid plane height")?;
+                    if !(w < surface) {
+                        return Err(Error::InvalidParameter {
+                            what: "the rigid plane must lie below the free surface",
+                        });
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Integrals of panel `j` of the image `img` seen from (r0, z0) (times nothing: the caller
+/// applies the sign).
+#[inline]
+pub(crate) fn image_panel(surf: &Surface<'_>, cache: &[f64], j: usize, r0: f64, z0: f64, img: Image) -> [f64; 4] {
+    match img {
+        Image::Reflect(w) => panel_integrals_cached(surf, cache, j, r0, z0, Some(w)),
+        Image::Shift(c) => panel_integrals_cached(surf, cache, j, r0, z0 - c, None),
     }
 }
 
@@ -38,7 +128,6 @@ impl Wall {
 /// `cache` (length [`panel_cache_len`]`(n)`) is scratch for the panels' quadrature points.
 pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], zeta: &mut [f64], cache: &mut [f64]) {
     let n = surf.len();
-    let img = wall.image();
     fill_panel_cache(surf, cache);
     let cache = &*cache;
     for i in 0..n {
@@ -70,15 +159,15 @@ pub fn assemble(surf: &Surface<'_>, wall: Wall, g: &mut [f64], h: &mut [f64], ze
         }
         let z: f64 = hrow.iter().sum();
         zeta[i] = z;
-        if img.is_some() {
+        wall.images(|img, sign| {
             for j in 0..n - 1 {
-                let o = panel_integrals_cached(surf, cache, j, r0, z0, img);
-                grow[j] += o[0];
-                grow[j + 1] += o[1];
-                hrow[j] += o[2];
-                hrow[j + 1] += o[3];
+                let o = image_panel(surf, cache, j, r0, z0, img);
+                grow[j] += sign * o[0];
+                grow[j + 1] += sign * o[1];
+                hrow[j] += sign * o[2];
+                hrow[j + 1] += sign * o[3];
             }
-        }
+        });
         hrow[i] += z;
     }
 }
@@ -308,12 +397,12 @@ impl<'a> FieldEvaluator<'a> {
             add(o, j, &mut acc);
             omega += o[2] + o[3];
         }
-        if let Some(w) = self.wall.image() {
+        self.wall.images(|img, sign| {
             for j in 0..n - 1 {
-                let o = panel_integrals_cached(&self.surf, self.cache, j, r0, z0, Some(w));
-                add(o, j, &mut acc);
+                let o = image_panel(&self.surf, self.cache, j, r0, z0, img);
+                add([sign * o[0], sign * o[1], sign * o[2], sign * o[3]], j, &mut acc);
             }
-        }
+        });
         for a in acc.iter_mut() {
             *a /= 4.0 * PI;
         }
@@ -335,16 +424,14 @@ impl<'a> FieldEvaluator<'a> {
                 value: r0,
             });
         }
-        if let Wall::Plane(w) = self.wall {
-            let side = self.surf.z[0] - w;
-            if (z0 - w) * side < 0.0 {
-                return Err(Error::OutOfRange {
-                    what: "field point beyond the wall",
-                    value: z0,
-                    min: if side > 0.0 { w } else { f64::NEG_INFINITY },
-                    max: if side > 0.0 { f64::INFINITY } else { w },
-                });
-            }
+        let (lo, hi) = self.wall.liquid_range(self.surf.z[0]);
+        if z0 < lo || z0 > hi {
+            return Err(Error::OutOfRange {
+                what: "field point beyond the wall",
+                value: z0,
+                min: lo,
+                max: hi,
+            });
         }
         Ok(())
     }

@@ -104,6 +104,12 @@ pub struct BemStageConfig {
     pub ambient: Ambient,
     /// Distance from the charge centre down to a rigid plate [m] (None: free field).
     pub wall_standoff: Option<f64>,
+    /// Height of the (linearised) free surface above the charge centre [m] (None: none;
+    /// [`crate::bem::Wall::Tank`]).
+    pub free_surface_height: Option<f64>,
+    /// Distance from the charge centre down to a rigid tank floor [m] (None: none; behind a
+    /// nearer plate it has no effect and is dropped).
+    pub floor_depth: Option<f64>,
     /// Polytropic exponent λ of the bubble gas [-] (seed eq. 15: 1.25).
     pub lambda: f64,
     /// Number of BEM nodes on the meridian (the start surface is resampled to it).
@@ -149,6 +155,8 @@ impl BemStageConfig {
         BemStageConfig {
             ambient,
             wall_standoff,
+            free_surface_height: None,
+            floor_depth: None,
             lambda: 1.25,
             n_nodes,
             t_max: 0.1,
@@ -167,7 +175,27 @@ impl BemStageConfig {
         }
     }
 
-    /// The configuration for one of the seed's cases: its ambient, plate, node count
+    /// Distance from the charge centre down to the rigid plane the BEM images: the plate, or the
+    /// tank floor where there is no nearer plate [m] (None: none).
+    pub fn rigid_depth(&self) -> Option<f64> {
+        match (self.wall_standoff, self.floor_depth) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    /// The planes of the run in SI (heights in m from the charge centre), for the hand-off's
+    /// Neumann problem ([`potential_from_normal_velocity_in`]).
+    pub fn wall_si(&self) -> Wall {
+        let rigid = self.rigid_depth().map(|d| -d);
+        match (self.free_surface_height, rigid) {
+            (Some(h), rigid) => Wall::Tank { rigid, surface: h },
+            (None, Some(w)) => Wall::Plane(w),
+            (None, None) => Wall::None,
+        }
+    }
+
+    /// The configuration for one of the seed's cases (with its tank, [`CaseConfig::tank`]): its ambient, plate, node count
     /// (`resolution.bem_nodes`) and frame count, and as plot references the experimental and the
     /// seed's R_max and the seed's jet window ([`CaseConfig::references`]); numerics as
     /// [`BemStageConfig::new`].
@@ -175,6 +203,10 @@ impl BemStageConfig {
         let refs = case.references;
         let mut cfg = Self::new(case.ambient, case.wall_standoff, case.resolution.bem_nodes);
         cfg.frames = case.resolution.frames;
+        if let Some(t) = case.tank {
+            cfg.free_surface_height = t.free_surface.then_some(case.ambient.depth);
+            cfg.floor_depth = t.floor_depth;
+        }
         cfg.references.radius = vec![
             (refs.r_max_exp, format!("experiment R_max = {} m", refs.r_max_exp)),
             (refs.r_max_seed, format!("seed BEM R_max = {} m", refs.r_max_seed)),
@@ -479,6 +511,16 @@ pub fn potential_from_normal_velocity(
     wall_standoff: Option<f64>,
     un_outward: &[f64],
 ) -> RunResult<Vec<f64>> {
+    let wall = match wall_standoff {
+        Some(d) => Wall::Plane(-d),
+        None => Wall::None,
+    };
+    potential_from_normal_velocity_in(r, z, wall, un_outward)
+}
+
+/// [`potential_from_normal_velocity`] with any planes `wall` in SI (e.g. the tank's,
+/// [`BemStageConfig::wall_si`]).
+pub fn potential_from_normal_velocity_in(r: &[f64], z: &[f64], wall: Wall, un_outward: &[f64]) -> RunResult<Vec<f64>> {
     const HANDOFF: &str = "potential from normal velocity";
     check_meridian(r, z).in_stage(HANDOFF)?;
     let n = r.len();
@@ -492,10 +534,6 @@ pub fn potential_from_normal_velocity(
             },
         });
     }
-    let wall = match wall_standoff {
-        Some(d) => Wall::Plane(-d),
-        None => Wall::None,
-    };
     let q: Vec<f64> = un_outward.iter().map(|u| -u).collect();
     let mut r0 = r.to_vec();
     r0[0] = 0.0;
@@ -680,13 +718,17 @@ fn nd_start(cfg: &BemStageConfig, start: &BemStart) -> RunResult<NdStart> {
         r_init,
         p_gas_init: start.p_gas,
         lambda: cfg.lambda,
-        wall_distance: cfg.wall_standoff.unwrap_or(0.0),
-        has_wall: cfg.wall_standoff.is_some() as u32,
+        wall_distance: cfg.rigid_depth().unwrap_or(0.0),
+        has_wall: cfg.rigid_depth().is_some() as u32,
         reserved: 0,
     };
     let setup = setup_si(&si).in_stage(STAGE)?;
     let sc = setup.scaling;
     let mut p = setup.params;
+    if let Some(h) = cfg.free_surface_height {
+        p.has_surface = 1;
+        p.surface_z = h / sc.length;
+    }
     // V_ref = the resampled start volume exactly (setup_si's sphere of radius r_init has it)
     p.v_ref = v0 / (sc.length * sc.length * sc.length);
     p.dphi = cfg.dphi;
@@ -718,7 +760,8 @@ impl<'a> Outputs<'a> {
             STAGE,
             format_args!(
                 "start t = {:.4} ms: {} nodes (from {}), V0 = {:.4e} m³ (R_eq {:.4} m), p_gas = {:.4e} Pa, \
-                 scales R_max = {:.4} m, T = {:.4} ms, eps = {:.2}, lambda = {}, delta = {:.4}, gamma = {}",
+                 scales R_max = {:.4} m, T = {:.4} ms, eps = {:.2}, lambda = {}, delta = {:.4}, gamma = {}, \
+                 planes {:?} (nondimensional)",
                 start.t0 * 1e3,
                 cfg.n_nodes,
                 start.r.len(),
@@ -732,6 +775,7 @@ impl<'a> Outputs<'a> {
                 p.delta,
                 cfg.wall_standoff
                     .map_or("free field".to_string(), |d| format!("{:.4}", d / sc.length)),
+                p.wall(),
             ),
         )?;
         Ok(Outputs {
@@ -1023,6 +1067,9 @@ fn write_plots(cfg: &BemStageConfig, res: &BemStageResult, case: &CaseDir) -> Ru
         .line("centroid", t_ms, col(|s| s.z_centroid));
     if let Some(d) = cfg.wall_standoff {
         plot = plot.hline(-d, &format!("plate z = {:.3} m", -d));
+    }
+    if let Some(h) = cfg.free_surface_height {
+        plot = plot.hline(h, &format!("free surface (linearised) z = {h:.3} m"));
     }
     for (t, label) in &cfg.references.times {
         plot = plot.vline(t * 1e3, label);

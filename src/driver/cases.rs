@@ -14,6 +14,8 @@
 //! * **Depth and ambient.** Not stated either; docs/physics.md §0 argues for about 1 atm at about 1 m
 //!   from the bubble size and period: H = 1.0 m, p_atm = 101325 Pa, so P∞ = p_atm + ρ g H.
 
+use std::vec::Vec;
+
 use crate::eos::JwlParams;
 use crate::math::{cbrt, PI};
 
@@ -197,6 +199,33 @@ pub struct References {
     pub jet_pressure_seed: f64,
 }
 
+/// The experiment's tank as the BEM sees it (docs/bem_tank.md): the seed's 2 m × 2 m × 2 m steel
+/// tank, the charge H = [`Ambient::depth`] below the free surface. Both planes by images: the free
+/// surface linearised about its undisturbed plane (φ = 0), the floor a rigid plane. The side walls
+/// are not modelled (see docs/bem_tank.md for their first-order estimate).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tank {
+    /// The free surface H above the charge centre (linearised): on or off.
+    pub free_surface: bool,
+    /// Distance from the charge centre down to the tank floor [m] (None: no floor). Behind the
+    /// plate of the near-wall case the floor is outside the liquid and has no effect.
+    pub floor_depth: Option<f64>,
+}
+
+impl Tank {
+    /// The seed's tank: 2 m deep, the charge at H = 1.0 m, so the floor is 1.0 m below it.
+    pub const TANK_DEPTH: f64 = 2.0;
+
+    /// Free surface and floor of the seed's tank for ambient `amb` (floor at 2 m − H below the
+    /// charge).
+    pub fn seed(amb: &Ambient) -> Self {
+        Tank {
+            free_surface: true,
+            floor_depth: Some(Self::TANK_DEPTH - amb.depth),
+        }
+    }
+}
+
 /// One of the seed's cases.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CaseConfig {
@@ -208,6 +237,9 @@ pub struct CaseConfig {
     pub ambient: Ambient,
     /// Distance from the charge centre down to a rigid plate [m] (None: free field).
     pub wall_standoff: Option<f64>,
+    /// The tank's free surface and floor in stage 2 (None: unbounded liquid; see
+    /// [`CaseConfig::unbounded`]).
+    pub tank: Option<Tank>,
     /// Resolution.
     pub resolution: Resolution,
     /// Published numbers to compare with.
@@ -222,6 +254,7 @@ impl CaseConfig {
             charge: Charge::seed(),
             ambient: Ambient::seed(),
             wall_standoff: None,
+            tank: Some(Tank::seed(&Ambient::seed())),
             resolution,
             references: References {
                 r_max_exp: 0.2705,
@@ -252,6 +285,30 @@ impl CaseConfig {
             ..Self::free_field(resolution)
         }
         .named("near_wall")
+    }
+
+    /// The same case in an unbounded liquid (no tank: no free surface, no floor; the plate stays).
+    pub fn unbounded(mut self) -> Self {
+        self.tank = None;
+        self
+    }
+
+    /// Names of the boundaries stage 2 models, for `summary.json` (`boundaries`): "plate",
+    /// "free_surface", "floor" (the floor only where no plate shadows it).
+    pub fn boundaries(&self) -> Vec<&'static str> {
+        let mut b = Vec::new();
+        if self.wall_standoff.is_some() {
+            b.push("plate");
+        }
+        if let Some(t) = self.tank {
+            if t.free_surface {
+                b.push("free_surface");
+            }
+            if t.floor_depth.is_some() && self.wall_standoff.is_none() {
+                b.push("floor");
+            }
+        }
+        b
     }
 
     fn named(mut self, name: &'static str) -> Self {

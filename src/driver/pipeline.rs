@@ -22,7 +22,7 @@
 use std::prelude::rust_2021::*;
 
 use crate::driver::bem_stage::{
-    potential_from_normal_velocity, run_bem_stage, BemStageConfig, BemStageResult, BemStart,
+    potential_from_normal_velocity_in, run_bem_stage, BemStageConfig, BemStageResult, BemStart,
 };
 use crate::driver::cases::CaseConfig;
 use crate::driver::error::RunResult;
@@ -107,7 +107,8 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
             h1.water_kinetic_energy
         ),
     )?;
-    let phi = potential_from_normal_velocity(&h1.r, &h1.z, case.wall_standoff, &h1.un_outward)?;
+    let mut bem_cfg = BemStageConfig::for_case(case);
+    let phi = potential_from_normal_velocity_in(&h1.r, &h1.z, bem_cfg.wall_si(), &h1.un_outward)?;
     let start = BemStart {
         t0: h1.t,
         r: h1.r.clone(),
@@ -117,7 +118,6 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     };
 
     // Stage 2.
-    let mut bem_cfg = BemStageConfig::for_case(case);
     bem_cfg.field_points = bem_points(case);
     let bem = run_bem_stage(&bem_cfg, &start, Some((&dir, &log)))?;
     log.log(
@@ -217,6 +217,7 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     let jet_peak = jet.gauges.iter().map(|g| g.peak).fold(f64::NEG_INFINITY, f64::max);
     summary.extra.insert("peak_stage3_gauge_pressure_mpa", jet_peak / 1e6);
     summary.extra.insert("bem_end", bem.end_reason.as_str());
+    summary.extra.insert("boundaries", case.boundaries());
     summary.extra.insert(
         "handoff_bem_to_sph_detail",
         JsonObject::new()
