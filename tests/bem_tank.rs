@@ -70,7 +70,12 @@ fn image_sum(w: Option<f64>, h: Option<f64>) -> f64 {
 #[test]
 fn collapse_time_against_first_order_image_theory() {
     // (rigid plane, free surface): far surface, far floor, the two together (symmetric and not)
-    let cases = [(None, Some(4.0)), (Some(-4.0), None), (Some(-4.0), Some(4.0)), (Some(-3.0), Some(5.0))];
+    let cases = [
+        (None, Some(4.0)),
+        (Some(-4.0), None),
+        (Some(-4.0), Some(4.0)),
+        (Some(-3.0), Some(5.0)),
+    ];
     for (w, h) in cases {
         let run = cavity(cavity_params(w, h), 25);
         assert_eq!(run.st.jet_fired, 1);
@@ -82,7 +87,10 @@ fn collapse_time_against_first_order_image_theory() {
         );
         // first order in 1/γ: the difference is O(γ⁻²) plus the BEM's own collapse-time error
         // (a few 10⁻³ at 25 nodes, bem_rayleigh_collapse.rs)
-        assert!((change - theory).abs() < 0.006 + 0.15 * theory.abs(), "{change} vs {theory}");
+        assert!(
+            (change - theory).abs() < 0.006 + 0.15 * theory.abs(),
+            "{change} vs {theory}"
+        );
     }
 }
 
@@ -110,9 +118,20 @@ fn cavity_below_a_free_surface_jets_away_and_conserves_energy() {
         run.st.jet_fired, run.st.t_jet, run.st.jet_direction, run.st.jet_speed, d.kelvin_z, d.z_centroid
     );
     assert_eq!(run.st.jet_fired, 1);
-    assert_eq!(run.st.jet_direction, -1, "the jet must point away from the free surface");
-    assert!(d.kelvin_z < 0.0, "Kelvin impulse must point away from the surface: {}", d.kelvin_z);
-    assert!(d.z_centroid < 0.0, "the cavity migrates away from the surface: {}", d.z_centroid);
+    assert_eq!(
+        run.st.jet_direction, -1,
+        "the jet must point away from the free surface"
+    );
+    assert!(
+        d.kelvin_z < 0.0,
+        "Kelvin impulse must point away from the surface: {}",
+        d.kelvin_z
+    );
+    assert!(
+        d.z_centroid < 0.0,
+        "the cavity migrates away from the surface: {}",
+        d.z_centroid
+    );
     // kinetic (½∮φ ∂φ/∂n over the bubble: φ = 0 on the surface plane) + work against p∞ is a
     // constant of the motion
     assert!(drift < 0.01, "energy drift {drift}");

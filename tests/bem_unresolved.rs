@@ -57,7 +57,10 @@ fn too_few_nodes_fail_the_energy_check_and_enough_nodes_pass_it() {
     let (mut p, r0) = seed_params();
     p.energy_tol = 0.3;
     let (run, err, worst) = run_to_end(p, 13, r0);
-    println!("13 nodes, tolerance 0.3: {err:?} at t = {:.4}, worst accepted error {worst:.3e}", run.st.t);
+    println!(
+        "13 nodes, tolerance 0.3: {err:?} at t = {:.4}, worst accepted error {worst:.3e}",
+        run.st.t
+    );
     match err {
         Some(Error::BemUnresolved {
             energy_error,
@@ -75,7 +78,10 @@ fn too_few_nodes_fail_the_energy_check_and_enough_nodes_pass_it() {
     // a tolerance of a tenth of that on the resolved bubble reaches the jet toward the wall
     p.energy_tol = 0.03;
     let (run, err, worst) = run_to_end(p, 41, r0);
-    println!("41 nodes, tolerance 0.03: {err:?}, jet {} at t = {:.4}, worst error {worst:.3e}", run.st.jet_fired, run.st.t_jet);
+    println!(
+        "41 nodes, tolerance 0.03: {err:?}, jet {} at t = {:.4}, worst error {worst:.3e}",
+        run.st.jet_fired, run.st.t_jet
+    );
     assert!(err.is_none(), "{err:?}");
     assert_eq!((run.st.jet_fired, run.st.jet_direction), (1, -1));
 }
@@ -102,7 +108,10 @@ fn run_with_floor(mut p: BemParams, n: usize, r0: f64, dt_min: f64) -> (Run, Opt
 fn too_few_nodes_fail_the_time_step_floor() {
     let (p, r0) = seed_params();
     let (run, err) = run_with_floor(p, 13, r0, 1e-5);
-    println!("13 nodes, floor 1e-5: {err:?} at t = {:.5}, energy error {:.3}", run.st.t, run.st.energy_error);
+    println!(
+        "13 nodes, floor 1e-5: {err:?} at t = {:.5}, energy error {:.3}",
+        run.st.t, run.st.energy_error
+    );
     match err {
         Some(Error::BemUnresolved { dt, dt_min, .. }) => assert!(dt < dt_min && dt_min == 1e-5, "{dt}"),
         other => panic!("expected BemUnresolved, got {other:?}"),

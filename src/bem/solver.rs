@@ -84,7 +84,13 @@ impl Wall {
 
     /// The admissible range of heights of points in the liquid, for a bubble at height `zb`.
     pub(crate) fn liquid_range(self, zb: f64) -> (f64, f64) {
-        let below = |w: f64| if zb >= w { (w, f64::INFINITY) } else { (f64::NEG_INFINITY, w) };
+        let below = |w: f64| {
+            if zb >= w {
+                (w, f64::INFINITY)
+            } else {
+                (f64::NEG_INFINITY, w)
+            }
+        };
         match self {
             Wall::None => (f64::NEG_INFINITY, f64::INFINITY),
             Wall::Plane(w) => below(w),

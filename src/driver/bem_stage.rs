@@ -877,12 +877,26 @@ fn march(cfg: &BemStageConfig, m: &mut Marcher, outs: &mut Option<Outputs<'_>>) 
         field_pressure: Vec::new(),
     };
     let n = cfg.n_nodes;
-    let mut flow_ws = vec![0.0; if cfg.field_points.is_empty() { 0 } else { flow_workspace_len(n) }];
+    let mut flow_ws = vec![
+        0.0;
+        if cfg.field_points.is_empty() {
+            0
+        } else {
+            flow_workspace_len(n)
+        }
+    ];
     loop {
         let s = m.sample();
         if !cfg.field_points.is_empty() {
-            res.field_pressure
-                .push(pressures_at(&m.p, &m.sc, &m.r, &m.z, &m.phi, &cfg.field_points, &mut flow_ws));
+            res.field_pressure.push(pressures_at(
+                &m.p,
+                &m.sc,
+                &m.r,
+                &m.z,
+                &m.phi,
+                &cfg.field_points,
+                &mut flow_ws,
+            ));
         }
         if s.r_eq > res.r_max {
             (res.r_max, res.t_r_max) = (s.r_eq, s.t);

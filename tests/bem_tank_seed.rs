@@ -1,0 +1,69 @@
+//! The seed's two bubbles in stage 2 with and without the tank (issue 12 item 3): the gas sphere
+//! of the 4 g PETN charge (seed eq. 15 pressure, at rest), 1 m deep, 41 nodes, as the README table
+//! reports: unbounded, + free surface (linearised, H = 1 m above), + floor (1 m below; behind the
+//! plate of the near-wall case it has no effect). Oracle for the direction and size of the
+//! changes: first-order image theory (Rattray 1951; tests/bem_tank.rs): T/T0 − 1 ≈ 0.41 Σ s_i
+//! R_max/D_i, the free surface's image −1 at 2H, the floor's +1 at 2 m.
+use undex::driver::bem_stage::{run_bem_stage, BemStageConfig, BemStageResult, BemStart};
+use undex::driver::cases::Ambient;
+
+fn run(standoff: Option<f64>, surface: Option<f64>, floor: Option<f64>) -> BemStageResult {
+    let v_charge = std::f64::consts::PI * 0.0075 * 0.0075 * 0.015;
+    let gas = undex::eos::AdiabaticGasParams::SEED_BUBBLE;
+    let p_gas = gas.k * (0.004 / v_charge).powf(gas.gamma);
+    let r0 = (3.0 * v_charge / (4.0 * std::f64::consts::PI)).cbrt();
+    let mut cfg = BemStageConfig::new(Ambient::seed(), standoff, 41);
+    cfg.frames = 0;
+    cfg.free_surface_height = surface;
+    cfg.floor_depth = floor;
+    let res = run_bem_stage(&cfg, &BemStart::sphere(r0, p_gas, 0.0, 41), None).unwrap();
+    println!(
+        "standoff {standoff:?}, surface {surface:?}, floor {floor:?}: {}; R_max {:.4} m at {:.2} ms, jet {:?} ms, direction {}, {} steps",
+        res.end_reason,
+        res.r_max,
+        res.t_r_max * 1e3,
+        res.t_jet.map(|t| (t * 1e5).round() / 1e2),
+        res.jet_direction,
+        res.steps
+    );
+    res
+}
+
+#[test]
+#[ignore = "slow: about 3 min for both on 2 cores; cargo test --test bem_tank_seed -- --ignored"]
+fn seed_free_field_bubble_in_the_tank() {
+    let h = 1.0;
+    let open = run(None, None, None);
+    let fs = run(None, Some(h), None);
+    let tank = run(None, Some(h), Some(1.0));
+    let r_max = open.r_max;
+    let t_open = open.t_r_max;
+    // the surface alone shortens the expansion by ≈ 0.41 R_max/(2H) (to first order)
+    let theory = -0.41 * r_max / (2.0 * h);
+    let change = fs.t_r_max / t_open - 1.0;
+    println!("t(R_max): surface {change:+.4} vs image theory {theory:+.4}");
+    assert!(change < 0.0 && (change - theory).abs() < 0.35 * theory.abs());
+    // the floor at the same distance compensates its image; the translations (−1 at 4 m, …) remain
+    let tank_change = tank.t_r_max / t_open - 1.0;
+    let theory_tank = -0.41 * r_max * 2.0 * std::f64::consts::LN_2 / 4.0;
+    println!("t(R_max): surface + floor {tank_change:+.4} vs image theory {theory_tank:+.4}");
+    assert!(tank_change < 0.0 && tank_change > change);
+    for r in [&open, &fs, &tank] {
+        assert!(r.error.is_none(), "{:?}", r.error);
+    }
+}
+
+#[test]
+#[ignore = "slow: about 3 min for both on 2 cores; cargo test --test bem_tank_seed -- --ignored"]
+fn seed_near_wall_bubble_in_the_tank() {
+    let open = run(Some(0.19), None, None);
+    let fs = run(Some(0.19), Some(1.0), None);
+    let tank = run(Some(0.19), Some(1.0), Some(1.0));
+    // the floor lies behind the plate: no effect at all
+    assert_eq!(fs.history.len(), tank.history.len());
+    assert_eq!(fs.r_max, tank.r_max);
+    // the surface shortens the expansion and the jet comes earlier, still toward the plate
+    assert!(fs.t_r_max < open.t_r_max);
+    assert_eq!((open.jet_direction, fs.jet_direction), (-1, -1));
+    assert!(fs.t_jet.unwrap() < open.t_jet.unwrap());
+}
