@@ -332,6 +332,20 @@ typedef struct UndexBemParams {
      * [`Error::BemUnresolved`] [-]. 0: no check.
      */
     double dt_min;
+    /**
+     * Height of the undisturbed free surface above the bubble when `has_surface` ≠ 0 [-]: the
+     * linearised free surface φ = 0 on that plane, by a negative image ([`Wall::Tank`]). With
+     * `has_wall` the rigid plane `wall_z` must lie below it (the tank's floor or the plate).
+     */
+    double surface_z;
+    /**
+     * 1: linearised free surface at `surface_z`; 0: none.
+     */
+    uint32_t has_surface;
+    /**
+     * Reserved, set to 0.
+     */
+    uint32_t reserved_tank;
 } UndexBemParams;
 
 /**

@@ -564,7 +564,7 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
 
 /// Fluid velocity ∇φ = (∂φ/∂s) t + (∂φ/∂n) n at node `i` (tangential part from the spline of φ
 /// with second derivatives `mphi`, normal part `q`; u_r = 0 on the axis).
-fn fluid_velocity(surf: &Surface<'_>, phi: &[f64], q: &[f64], mphi: &[f64], i: usize) -> (f64, f64) {
+pub(crate) fn fluid_velocity(surf: &Surface<'_>, phi: &[f64], q: &[f64], mphi: &[f64], i: usize) -> (f64, f64) {
     let n = surf.len();
     let (tr, tz) = surf.node_tangent(i);
     let (nr, nz) = (tz, -tr);
@@ -867,7 +867,15 @@ fn regularise(
         }
     }
     if p.redistribute_every > 0 && s.steps % p.redistribute_every as u64 == 0 {
-        redistribute(r, z, phi, w, film_guard(p, z))?;
+        let film = film_guard(p, z);
+        let mut spl = Spl {
+            s: &mut *w.s,
+            mr: &mut *w.mr,
+            mz: &mut *w.mz,
+            mphi: &mut *w.mphi,
+            scratch: &mut *w.scratch,
+        };
+        redistribute(r, z, phi, &mut spl, w.acc, film)?;
     }
     Ok(())
 }
@@ -941,6 +949,15 @@ pub fn smooth_lhc(r: &mut [f64], z: &mut [f64], phi: &mut [f64], tmp: &mut [f64]
     r[n - 1] = 0.0;
 }
 
+/// The spline buffers of one surface (arclength, second derivatives of r, z, φ, scratch).
+pub(crate) struct Spl<'a> {
+    pub(crate) s: &'a mut [f64],
+    pub(crate) mr: &'a mut [f64],
+    pub(crate) mz: &'a mut [f64],
+    pub(crate) mphi: &'a mut [f64],
+    pub(crate) scratch: &'a mut [f64],
+}
+
 /// The film limiter of the smoothing and the redistribution acts only where the wall gap of the
 /// nodes involved is below this [-] (in units of R_max; about a panel length at 65 nodes), i.e. in
 /// and next to a thin film, and leaves the rest of the surface to the plain operations.
@@ -955,18 +972,19 @@ fn film_guard(p: &BemParams, z: &[f64]) -> Option<(f64, f64)> {
 /// Moves the nodes to equal arclength along the current splines of r, z and φ. With `film`
 /// (wall height, side), a new node's wall gap is kept at least the smaller gap of the two old nodes
 /// around it: the cubic spline of z undershoots next to the rim of a thin film.
-fn redistribute(
+pub(crate) fn redistribute(
     r: &mut [f64],
     z: &mut [f64],
     phi: &mut [f64],
-    w: &mut Work<'_>,
+    w: &mut Spl<'_>,
+    acc: &mut [f64],
     film: Option<(f64, f64)>,
 ) -> Result<()> {
     let n = r.len();
     build_surface(r, z, w.s, w.mr, w.mz, w.scratch)?;
     spline_second_derivatives(w.s, phi, End::Clamped(0.0), End::Clamped(0.0), w.mphi, w.scratch)?;
     let total = w.s[n - 1];
-    let (nr, rest) = w.acc.split_at_mut(n);
+    let (nr, rest) = acc.split_at_mut(n);
     let (nz, np) = rest.split_at_mut(n);
     nr[0] = 0.0;
     nz[0] = z[0];

@@ -36,6 +36,7 @@
 
 pub mod bubble;
 pub mod field;
+pub mod free_surface;
 pub mod linalg;
 pub mod panel;
 pub mod quad;
@@ -49,6 +50,10 @@ pub use bubble::{
     start_sphere, step, workspace_len, BemDiagnostics, BemParams, BubbleState,
 };
 pub use field::{field_pressure, field_pressure_workspace_len, flow_workspace_len, BemFieldSample, WaterFlow};
+pub use free_surface::{
+    free_surface_refresh, free_surface_step, free_surface_workspace_len, init_free_surface, FreeSurfaceDiagnostics,
+    FreeSurfaceNodes, FreeSurfaceState,
+};
 pub use scaling::{rp_volume_ratio, setup_si, BemScaling, SiBubbleParams, SiSetup};
 pub use solver::{
     field_workspace_len, solve_dirichlet, solve_dirichlet_again, solve_neumann, solve_workspace_len, FieldEvaluator,

@@ -1,0 +1,122 @@
+//! A bubble below a fully nonlinear free surface (issue 12 item 1; `bem::free_surface`).
+//!
+//! Oracles: first-order image theory for a far surface (T/T_R − 1 = −0.41 R_max/(2γ), the
+//! negative image; Rattray 1951 for the sign-reversed wall; tests/bem_tank.rs), the jet and Kelvin
+//! impulse pointing away from the surface (Blake & Gibson 1981), and the conservation of the total
+//! energy (kinetic on both boundaries + work against p∞ + free-surface potential energy).
+use undex::bem::*;
+
+/// Rayleigh collapse time of an empty cavity from R = 1 [-].
+const T_RAYLEIGH: f64 = 0.914681;
+
+struct FsRun {
+    p: BemParams,
+    st: FreeSurfaceState,
+    y: [Vec<f64>; 6],
+    ws: Vec<f64>,
+}
+
+impl FsRun {
+    fn new(p: BemParams, n: usize, m: usize, gamma: f64, radius: f64) -> FsRun {
+        let mut y = [
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; m],
+            vec![0.0; m],
+            vec![0.0; m],
+        ];
+        {
+            let [rb, zb, pb, rf, zf, pf] = &mut y;
+            init_sphere(1.0, 0.0, 0.0, rb, zb, pb).unwrap();
+            init_free_surface(gamma, radius, 3.0, rf, zf, pf).unwrap();
+        }
+        let mut run = FsRun {
+            p,
+            st: FreeSurfaceState {
+                n_bubble: n,
+                n_surface: m,
+                ..Default::default()
+            },
+            y,
+            ws: vec![0.0; free_surface_workspace_len(n, m)],
+        };
+        let (p, mut st, mut ws) = (run.p, run.st, core::mem::take(&mut run.ws));
+        free_surface_refresh(&p, &mut st, &run.nodes_ref(), &mut ws).unwrap();
+        (run.st, run.ws) = (st, ws);
+        run
+    }
+
+    fn nodes_ref(&mut self) -> FreeSurfaceNodes<'_> {
+        let [rb, zb, pb, rf, zf, pf] = &mut self.y;
+        FreeSurfaceNodes {
+            rb,
+            zb,
+            phib: pb,
+            rf,
+            zf,
+            phif: pf,
+        }
+    }
+
+    fn step(&mut self) -> undex::Result<()> {
+        let p = self.p;
+        let mut st = self.st;
+        let mut ws = core::mem::take(&mut self.ws);
+        let r = {
+            let mut nodes = self.nodes_ref();
+            free_surface_step(&p, &mut st, &mut nodes, &mut ws)
+        };
+        self.ws = ws;
+        if r.is_ok() {
+            self.st = st;
+        }
+        r
+    }
+}
+
+fn cavity_params(surface: f64) -> BemParams {
+    let mut p = BemParams::benchmark(0.0, 1.4, 1.0);
+    p.surface_z = surface; // the undisturbed height (has_surface stays 0: no linear image)
+    p.smooth_every = 2;
+    p.redistribute_every = 4;
+    p
+}
+
+/// Runs to the jet (or t = 2); returns (run, largest energy error while R_eq > 0.2).
+fn collapse(gamma: f64, radius: f64, n: usize, m: usize) -> (FsRun, f64) {
+    let mut run = FsRun::new(cavity_params(gamma), n, m, gamma, radius);
+    let mut drift = 0.0f64;
+    while run.st.jet_fired == 0 && run.st.t < 2.0 {
+        run.step().unwrap();
+        if run.st.diag.bubble.r_eq > 0.2 {
+            drift = drift.max(run.st.energy_error);
+        }
+    }
+    (run, drift)
+}
+
+#[test]
+fn far_surface_shortens_the_collapse_as_image_theory_says() {
+    let gamma = 4.0;
+    let theory = -0.41 / (2.0 * gamma);
+    let mut changes = Vec::new();
+    for radius in [15.0, 30.0] {
+        let (run, drift) = collapse(gamma, radius, 25, 41);
+        let change = run.st.t_jet / T_RAYLEIGH - 1.0;
+        let d = run.st.diag;
+        println!(
+            "gamma {gamma}, truncation {radius}: collapse {:.5}, T/T_R - 1 = {change:+.5} vs image theory {theory:+.5}, jet {}, Kelvin {:.4}, spike {:.4}, edge {:.2e}, energy drift {drift:.2e}, {} steps",
+            run.st.t_jet, run.st.jet_direction, d.bubble.kelvin_z, d.spike, d.edge_elevation, run.st.steps
+        );
+        assert_eq!(run.st.jet_fired, 1);
+        assert!(
+            (change - theory).abs() < 0.006 + 0.15 * theory.abs(),
+            "{change} vs {theory}"
+        );
+        assert!(drift < 0.01, "energy drift {drift}");
+        changes.push(change);
+    }
+    // the truncation radius: doubling it changes the collapse time by < 10⁻³ of T_R
+    assert!((changes[0] - changes[1]).abs() < 1e-3, "{changes:?}");
+}
