@@ -120,3 +120,62 @@ fn far_surface_shortens_the_collapse_as_image_theory_says() {
     // the truncation radius: doubling it changes the collapse time by < 10⁻³ of T_R
     assert!((changes[0] - changes[1]).abs() < 1e-3, "{changes:?}");
 }
+
+#[test]
+fn close_surface_repels_the_cavity_and_follows_its_inflow() {
+    // γ = 2 (Blake & Gibson 1981: the surface repels a collapsing bubble, the jet forms on the far
+    // side and points away from it); a cavity collapsing from rest is a sink, so the surface above
+    // it is drawn down (the spike of a gas bubble comes from its growth and rebound)
+    let (run, drift) = collapse(2.0, 15.0, 25, 41);
+    let d = run.st.diag;
+    println!(
+        "gamma 2: jet {} at {:.4} (direction {}), Kelvin impulse {:.4}, centroid {:.4}, spike {:.4}, energy drift {drift:.2e} (surface kinetic {:.4}), {} steps",
+        run.st.jet_fired, run.st.t_jet, run.st.jet_direction, d.bubble.kelvin_z, d.bubble.z_centroid, d.spike, d.e_kinetic_surface, run.st.steps
+    );
+    assert_eq!(
+        (run.st.jet_fired, run.st.jet_direction),
+        (1, -1),
+        "jet away from the surface"
+    );
+    assert!(d.bubble.kelvin_z < 0.0 && d.bubble.z_centroid < 0.0);
+    assert!(
+        d.spike < 0.0,
+        "the surface above the collapsing cavity is drawn down: {}",
+        d.spike
+    );
+    assert!(drift < 0.01, "energy drift {drift}");
+}
+
+#[test]
+fn energy_with_gravity_includes_the_surface_potential_energy() {
+    // a gas bubble (ε = 100, λ = 1.4, R_max = 1 by Rayleigh–Plesset) 2 R_max below the surface
+    // with buoyancy δ = 0.3: the surface's ½ δ² ∫ η² dA is part of the conserved energy
+    let r0 = 0.1651;
+    let mut p = BemParams::benchmark(100.0, 1.4, r0);
+    (p.delta, p.surface_z) = (0.3, 2.0);
+    p.smooth_every = 2;
+    p.redistribute_every = 4;
+    let (n, m) = (25, 41);
+    let mut run = FsRun::new(p, n, m, 2.0, 15.0);
+    {
+        let [rb, zb, pb, ..] = &mut run.y;
+        init_sphere(r0, 0.0, 0.0, rb, zb, pb).unwrap();
+    }
+    let (p, mut st, mut ws) = (run.p, run.st, core::mem::take(&mut run.ws));
+    free_surface_refresh(&p, &mut st, &run.nodes_ref(), &mut ws).unwrap();
+    (run.st, run.ws) = (st, ws);
+    let (mut drift, mut epf_max) = (0.0f64, 0.0f64);
+    while run.st.t < 1.0 {
+        run.step().unwrap();
+        drift = drift.max(run.st.energy_error);
+        epf_max = epf_max.max(run.st.diag.e_potential_surface);
+    }
+    let d = run.st.diag;
+    println!(
+        "gas bubble, delta 0.3, surface at 2: t {:.3} R_eq {:.4}, spike {:.4}, surface potential energy max {epf_max:.3e} (E_ref {:.3}), energy drift {drift:.2e}",
+        run.st.t, d.bubble.r_eq, d.spike, run.st.e_ref
+    );
+    // the surface term is larger than the error: without it the energy would not balance
+    assert!(epf_max / run.st.e_ref > drift, "{epf_max} vs {drift}");
+    assert!(drift < 0.01, "energy drift {drift}");
+}
