@@ -414,6 +414,58 @@ static void test_unresolved(void) {
     free(ws);
 }
 
+/* A Rayleigh cavity (eps = 0, R = 1 at rest) 4 R_max below a nonlinear free surface through the C
+ * ABI: its collapse (jet detector) comes earlier than Rayleigh's 0.914681 by first-order image
+ * theory's 0.41/(2 gamma) (the negative image of the surface; Rattray 1951 with the sign reversed),
+ * the jet points away from the surface, the energy is conserved; bad calls are refused. */
+static void test_free_surface(void) {
+    enum { NB = 25, NF = 41 };
+    const double gamma = 4.0, t_rayleigh = 0.914681;
+    size_t len = 0;
+    EXPECT_STATUS(undex_bem_fs_workspace_len(NB, NF, &len), UNDEX_STATUS_OK);
+    EXPECT_STATUS(undex_bem_fs_workspace_len(NB, 2, &len), UNDEX_STATUS_OUT_OF_RANGE);
+    EXPECT_STATUS(undex_bem_fs_workspace_len(NB, NF, &len), UNDEX_STATUS_OK);
+    len += 3 * (NB + NF); /* the init's staging area */
+    double *ws = calloc(len, sizeof *ws);
+    double rb[NB], zb[NB], pb[NB], rf[NF], zf[NF], pf[NF];
+    UndexBemParams p;
+    EXPECT_STATUS(undex_bem_params_benchmark(0.0, 1.4, 1.0, &p), UNDEX_STATUS_OK);
+    p.surface_z = gamma;
+    p.smooth_every = 2;
+    p.redistribute_every = 4;
+    UndexFreeSurfaceState st;
+    p.has_surface = 1; /* the linearised surface too: refused */
+    EXPECT_STATUS(undex_bem_fs_init(&p, 1.0, 0.0, 15.0, 3.0, NB, rb, zb, pb, NF, rf, zf, pf, ws, len, &st),
+                  UNDEX_STATUS_INVALID_PARAMETER);
+    p.has_surface = 0;
+    EXPECT_STATUS(undex_bem_fs_init(&p, 1.0, 0.0, 15.0, 3.0, NB, rb, zb, pb, NF, rf, zf, pf, ws, 10, &st),
+                  UNDEX_STATUS_WORKSPACE_TOO_SMALL);
+    EXPECT_STATUS(undex_bem_fs_init(&p, 1.0, 0.0, 15.0, 3.0, NB, rb, zb, pb, NF, rb, zf, pf, ws, len, &st),
+                  UNDEX_STATUS_OVERLAP);
+    EXPECT_STATUS(undex_bem_fs_init(&p, 1.0, 0.0, 15.0, 3.0, NB, rb, zb, pb, NF, rf, zf, pf, ws, len, &st),
+                  UNDEX_STATUS_OK);
+    EXPECT(rf[NF - 1] == 0.0 && fabs(rf[0] - 15.0) < 1e-12 && zf[NF / 2] == gamma);
+    double drift = 0.0;
+    while (!st.jet_fired && st.t < 2.0) {
+        const UndexStatus s = undex_bem_fs_step(&p, &st, NB, rb, zb, pb, NF, rf, zf, pf, ws, len);
+        EXPECT(s == UNDEX_STATUS_OK);
+        if (s != UNDEX_STATUS_OK) break;
+        if (st.diag.bubble.r_eq > 0.2 && st.energy_error > drift) drift = st.energy_error;
+    }
+    const double change = st.t_jet / t_rayleigh - 1.0, theory = -0.41 / (2.0 * gamma);
+    printf("    C: cavity %.0f R_max below a nonlinear surface: collapse %.5f, T/T_R - 1 = %+.5f vs image theory "
+           "%+.5f, jet direction %d, spike %.4f, energy drift %.2e, %llu steps\n",
+           gamma, st.t_jet, change, theory, st.jet_direction, st.diag.spike, drift, (unsigned long long)st.steps);
+    EXPECT(st.jet_fired == 1 && st.jet_direction == -1);
+    EXPECT(fabs(change - theory) < 0.006 + 0.15 * fabs(theory));
+    EXPECT(drift < 0.01);
+    /* a mismatched node count is refused and changes nothing */
+    const UndexFreeSurfaceState keep = st;
+    EXPECT_STATUS(undex_bem_fs_step(&p, &st, NB, rb, zb, pb, NF - 1, rf, zf, pf, ws, len), UNDEX_STATUS_LENGTH_MISMATCH);
+    EXPECT(memcmp(&keep, &st, sizeof st) == 0);
+    free(ws);
+}
+
 int main(void) {
     printf("test_bem: free-field cycle\n");
     test_free_field_cycle();
@@ -425,6 +477,8 @@ int main(void) {
     test_handoff_lattice_sphere();
     printf("test_bem: energy and time-step guard\n");
     test_unresolved();
+    printf("test_bem: nonlinear free surface\n");
+    test_free_surface();
     printf("test_bem: %s (%d failed checks)\n", failures ? "FAILED" : "ok", failures);
     return failures ? 1 : 0;
 }

@@ -651,6 +651,83 @@ typedef struct UndexHandoffPoint {
 } UndexHandoffPoint;
 
 /**
+ * Diagnostics of a bubble + free-surface state (nondimensional).
+ */
+typedef struct UndexFreeSurfaceDiagnostics {
+    /**
+     * The bubble's diagnostics ([`BemDiagnostics::e_kinetic`] and `e_total` there: the bubble's
+     * share of the kinetic energy, and the total of this struct's energies).
+     */
+    struct UndexBemDiagnostics bubble;
+    /**
+     * Kinetic energy ½∫ φ ∂φ/∂n dS over the free surface [units Δp R_max³].
+     */
+    double e_kinetic_surface;
+    /**
+     * Potential energy ½ δ² ∫ (z − z_s)² dA of the free surface [units Δp R_max³].
+     */
+    double e_potential_surface;
+    /**
+     * Height of the free surface on the axis above its undisturbed plane (the spike) [-].
+     */
+    double spike;
+    /**
+     * Height of the free surface at its truncation radius above the undisturbed plane [-].
+     */
+    double edge_elevation;
+} UndexFreeSurfaceDiagnostics;
+
+/**
+ * Stepping state of a bubble below a free surface (plain scalars, so a C host can hold it).
+ */
+typedef struct UndexFreeSurfaceState {
+    /**
+     * Bubble nodes n.
+     */
+    size_t n_bubble;
+    /**
+     * Free-surface nodes m.
+     */
+    size_t n_surface;
+    /**
+     * Steps taken.
+     */
+    uint64_t steps;
+    /**
+     * Time [-].
+     */
+    double t;
+    /**
+     * Last time step [-].
+     */
+    double dt;
+    /**
+     * Energy of the start state [units Δp R_max³].
+     */
+    double e_ref;
+    /**
+     * |E − E_ref|/|E_ref| of the current state [-].
+     */
+    double energy_error;
+    /**
+     * 1 once the jet detector fired ([`BemParams::jet_distance`] between the bubble's poles).
+     */
+    uint32_t jet_fired;
+    /**
+     * Jet direction: −1 downward (from the top pole), +1 upward.
+     */
+    int32_t jet_direction;
+    /**
+     * Time of the jet detector [-].
+     */
+    double t_jet;
+    /**
+     * Diagnostics of the current state.
+     */
+    struct UndexFreeSurfaceDiagnostics diag;
+} UndexFreeSurfaceState;
+
+/**
  * The state handed from SPH to the BEM, and what was measured to check it (plain scalars, shared
  * with the C ABI).
  */
@@ -1436,6 +1513,67 @@ UndexStatus undex_bem_handoff_lattice(const struct UndexBemParams *params,
                                       size_t *n_gas_out,
                                       double *ws,
                                       size_t ws_len);
+
+/**
+ * Writes the workspace length (doubles) of [`undex_bem_fs_step`] for `n_bubble` bubble and
+ * `n_surface` free-surface nodes.
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem_fs_workspace_len(size_t n_bubble, size_t n_surface, size_t *out_len);
+
+/**
+ * Writes a sphere (radius `radius`, centre on the axis at `zc`, at rest) into the bubble arrays
+ * and an undisturbed free surface at `params->surface_z` (truncation radius `r_trunc`, grading
+ * `grading`, see `undex::bem::init_free_surface`) into the surface arrays (`rf`, `zf`, `phif`;
+ * node 0 at the truncation radius, the last on the axis), initialises `state_out` and solves the
+ * state; all or nothing.
+ *
+ * # Safety
+ * `rb`, `zb`, `phib` must point to `n_bubble` writable doubles, `rf`, `zf`, `phif` to
+ * `n_surface`, `ws` to `ws_len`; `params` readable, `state_out` writable.
+ */
+UndexStatus undex_bem_fs_init(const struct UndexBemParams *params,
+                              double radius,
+                              double zc,
+                              double r_trunc,
+                              double grading,
+                              size_t n_bubble,
+                              double *rb,
+                              double *zb,
+                              double *phib,
+                              size_t n_surface,
+                              double *rf,
+                              double *zf,
+                              double *phif,
+                              double *ws,
+                              size_t ws_len,
+                              struct UndexFreeSurfaceState *state_out);
+
+/**
+ * Advances a bubble below a nonlinear free surface by one RK4 step (`undex::bem::free_surface_step`);
+ * atomic: on error the six node arrays and `*state` are as before. `params->has_surface` must be
+ * 0 (`params->surface_z` is the surface's undisturbed height); a rigid plane below
+ * (`has_wall`) is imaged with both boundaries. The workspace needs
+ * [`undex_bem_fs_workspace_len`] doubles (plus 3 (n_bubble + n_surface) for
+ * [`undex_bem_fs_init`]).
+ *
+ * # Safety
+ * As [`undex_bem_fs_init`], with `state` readable and writable.
+ */
+UndexStatus undex_bem_fs_step(const struct UndexBemParams *params,
+                              struct UndexFreeSurfaceState *state,
+                              size_t n_bubble,
+                              double *rb,
+                              double *zb,
+                              double *phib,
+                              size_t n_surface,
+                              double *rf,
+                              double *zf,
+                              double *phif,
+                              double *ws,
+                              size_t ws_len);
 
 /**
  * Volume [m³] enclosed by the surface of revolution of the meridian (r, z) of `n` nodes, top pole

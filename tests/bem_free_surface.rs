@@ -179,3 +179,101 @@ fn energy_with_gravity_includes_the_surface_potential_energy() {
     assert!(epf_max / run.st.e_ref > drift, "{epf_max} vs {drift}");
     assert!(drift < 0.01, "energy drift {drift}");
 }
+
+/// The seed's free-field bubble in the tank, nondimensional (ε = p_g0/Δp of seed eq. 15 at the
+/// charge volume, λ = 1.25, δ = 0.155, R_max = 1 by Rayleigh–Plesset ≈ 0.30 m, so the surface at
+/// H = 1 m is 3.3 R_max above and the floor 3.3 R_max below): the nonlinear surface against the
+/// linearised one of the pipeline (`Wall::Tank`). Both must agree to first order; the test reports
+/// the difference the linearisation makes on t(R_max) and the jet.
+#[test]
+#[ignore = "slow: 50 s on 2 cores; cargo test --test bem_free_surface -- --ignored"]
+fn seed_bubble_nonlinear_against_linearised_surface() {
+    let v_charge = std::f64::consts::PI * 0.0075 * 0.0075 * 0.015;
+    let gas = undex::eos::AdiabaticGasParams::SEED_BUBBLE;
+    let dp = 101_325.0 + 1000.0 * 9.81 * 1.0;
+    let eps = gas.k * (0.004 / v_charge).powf(gas.gamma) / dp;
+    let r0 = 1.0 / rp_volume_ratio(eps, 1.25).cbrt();
+    let r_max_si = (3.0 * v_charge / (4.0 * std::f64::consts::PI)).cbrt() / r0;
+    let h = 1.0 / r_max_si;
+    let mut p = BemParams::near_wall(eps, 1.25, r0, h, 0.155);
+    p.smooth_every = 2;
+    p.redistribute_every = 4;
+    p.dt_max = 0.005;
+    let (n, m) = (25, 41);
+    // nonlinear surface at +h, floor at −h by its image
+    let mut pn = p;
+    pn.surface_z = h;
+    let mut run = FsRun::new(pn, n, m, h, 15.0);
+    {
+        let [rb, zb, pb, ..] = &mut run.y;
+        init_sphere(r0, 0.0, 0.0, rb, zb, pb).unwrap();
+    }
+    let (pp, mut st, mut ws) = (run.p, run.st, core::mem::take(&mut run.ws));
+    free_surface_refresh(&pp, &mut st, &run.nodes_ref(), &mut ws).unwrap();
+    (run.st, run.ws) = (st, ws);
+    let (mut rm_n, mut tm_n, mut spike_max) = (0.0f64, 0.0, f64::NEG_INFINITY);
+    while run.st.jet_fired == 0 && run.st.t < 3.0 {
+        run.step().unwrap();
+        let d = run.st.diag;
+        if d.bubble.r_eq > rm_n {
+            (rm_n, tm_n) = (d.bubble.r_eq, d.bubble.t);
+        }
+        spike_max = spike_max.max(d.spike);
+    }
+    let (jet_n, drift_n) = (run.st.t_jet, run.st.energy_error);
+    // linearised surface
+    let mut pl = p;
+    (pl.has_surface, pl.surface_z) = (1, h);
+    let (mut r, mut z, mut phi) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut ws = vec![0.0; workspace_len(n)];
+    let mut st = BubbleState::new(n);
+    start_sphere(&pl, r0, 0.0, 0.0, &mut st, &mut r, &mut z, &mut phi, &mut ws).unwrap();
+    let (mut rm_l, mut tm_l) = (0.0f64, 0.0);
+    while st.jet_fired == 0 && st.t < 3.0 {
+        step(&pl, &mut st, &mut r, &mut z, &mut phi, &mut ws).unwrap();
+        if st.diag.r_eq > rm_l {
+            (rm_l, tm_l) = (st.diag.r_eq, st.t);
+        }
+    }
+    println!(
+        "seed bubble, H = {h:.3} R_max, floor -{h:.3}: nonlinear R_max {rm_n:.4} at {tm_n:.4}, jet {jet_n:.4} (direction {}), spike max {spike_max:.4}, energy error {drift_n:.2e}; linearised R_max {rm_l:.4} at {tm_l:.4}, jet {:.4} (direction {})",
+        run.st.jet_direction, st.t_jet, st.jet_direction
+    );
+    assert_eq!((run.st.jet_fired, st.jet_fired), (1, 1));
+    // first order: the two agree to O((R_max/H)²) of the period, a few per cent of its change
+    assert!((tm_n / tm_l - 1.0).abs() < 0.01, "{tm_n} vs {tm_l}");
+    assert!((jet_n / st.t_jet - 1.0).abs() < 0.02, "{jet_n} vs {}", st.t_jet);
+}
+
+#[test]
+#[ignore = "a measurement for docs/bem_tank.md (no published number compared); 1-2 min"]
+fn spike_above_a_gas_bubble_at_gamma_1() {
+    // ε = 100, λ = 1.4, R_max = 1, no gravity, the surface 1 R_max above the inception point
+    let r0 = 0.1651;
+    let mut p = BemParams::benchmark(100.0, 1.4, r0);
+    p.surface_z = 1.0;
+    p.smooth_every = 2;
+    p.redistribute_every = 4;
+    let mut run = FsRun::new(p, 25, 41, 1.0, 15.0);
+    {
+        let [rb, zb, pb, ..] = &mut run.y;
+        init_sphere(r0, 0.0, 0.0, rb, zb, pb).unwrap();
+    }
+    let (pp, mut st, mut ws) = (run.p, run.st, core::mem::take(&mut run.ws));
+    free_surface_refresh(&pp, &mut st, &run.nodes_ref(), &mut ws).unwrap();
+    (run.st, run.ws) = (st, ws);
+    let mut spike_max = 0.0f64;
+    let mut end = String::new();
+    while run.st.jet_fired == 0 && run.st.t < 3.0 {
+        if let Err(e) = run.step() {
+            end = format!("{e}");
+            break;
+        }
+        spike_max = spike_max.max(run.st.diag.spike);
+        if run.st.steps % 100 == 0 {
+            let d = run.st.diag;
+            println!("t {:.4} R_eq {:.4} spike {:.4} top {:.4} bottom {:.4} energy error {:.2e}", d.bubble.t, d.bubble.r_eq, d.spike, d.bubble.z_top, d.bubble.z_bottom, run.st.energy_error);
+        }
+    }
+    println!("gamma 1: end {end:?} at t {:.4}, jet {} direction {}, spike {:.4} (max {spike_max:.4})", run.st.t, run.st.jet_fired, run.st.jet_direction, run.st.diag.spike);
+}

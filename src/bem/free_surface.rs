@@ -40,6 +40,7 @@ fn sinh(x: f64) -> f64 {
 }
 
 /// Diagnostics of a bubble + free-surface state (nondimensional).
+#[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FreeSurfaceDiagnostics {
     /// The bubble's diagnostics ([`BemDiagnostics::e_kinetic`] and `e_total` there: the bubble's
@@ -55,7 +56,8 @@ pub struct FreeSurfaceDiagnostics {
     pub edge_elevation: f64,
 }
 
-/// Stepping state of a bubble below a free surface.
+/// Stepping state of a bubble below a free surface (plain scalars, so a C host can hold it).
+#[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FreeSurfaceState {
     /// Bubble nodes n.

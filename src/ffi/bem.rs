@@ -27,6 +27,10 @@ use crate::bem::{
     solve_workspace_len, start_sphere, step, workspace_len, BemDiagnostics, BemFieldSample, BemParams, BemScaling,
     BubbleState, SiBubbleParams,
 };
+use crate::bem::{
+    free_surface_refresh, free_surface_step, free_surface_workspace_len, init_free_surface, init_sphere, FreeSurfaceNodes,
+    FreeSurfaceState,
+};
 use crate::error::{Error, Result};
 use crate::Status;
 
@@ -728,5 +732,187 @@ pub unsafe extern "C" fn undex_bem_handoff_lattice(
         let un = unsafe { core::slice::from_raw_parts(un.as_ptr() as *const [f64; 2], n_nodes) };
         *ng = crate::coupling::handoff::handoff_lattice(p, sc, r, z, phi, un, b, dx, out, ws)?;
         Ok(())
+    })
+}
+
+/// Writes the workspace length (doubles) of [`undex_bem_fs_step`] for `n_bubble` bubble and
+/// `n_surface` free-surface nodes.
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem_fs_workspace_len(n_bubble: usize, n_surface: usize, out_len: *mut usize) -> Status {
+    guard(|| {
+        check_n(n_bubble)?;
+        check_n(n_surface)?;
+        // SAFETY: caller contract.
+        let out = unsafe { out_mut(out_len, "out_len") }?;
+        *out = free_surface_workspace_len(n_bubble, n_surface);
+        Ok(())
+    })
+}
+
+/// The six node arrays of a bubble + free-surface call (bubble r, z, φ; surface r, z, φ).
+type FsPtrs = [*mut f64; 6];
+
+fn fs_bufs(y: &FsPtrs, n: usize, m: usize, ws: (*mut f64, usize), st: *mut FreeSurfaceState) -> [Buf; 8] {
+    [
+        Buf::of("rb", y[0], n),
+        Buf::of("zb", y[1], n),
+        Buf::of("phib", y[2], n),
+        Buf::of("rf", y[3], m),
+        Buf::of("zf", y[4], m),
+        Buf::of("phif", y[5], m),
+        Buf::of("ws", ws.0, ws.1),
+        Buf::of("state", st, 1),
+    ]
+}
+
+/// # Safety
+/// Each pointer of `y` NULL or pointing to `n` (bubble) or `m` (surface) writable doubles.
+unsafe fn fs_nodes<'a>(y: &FsPtrs, n: usize, m: usize) -> Result<FreeSurfaceNodes<'a>> {
+    // SAFETY: caller contract.
+    unsafe {
+        Ok(FreeSurfaceNodes {
+            rb: slice_mut(y[0], n, "rb")?,
+            zb: slice_mut(y[1], n, "zb")?,
+            phib: slice_mut(y[2], n, "phib")?,
+            rf: slice_mut(y[3], m, "rf")?,
+            zf: slice_mut(y[4], m, "zf")?,
+            phif: slice_mut(y[5], m, "phif")?,
+        })
+    }
+}
+
+/// Writes a sphere (radius `radius`, centre on the axis at `zc`, at rest) into the bubble arrays
+/// and an undisturbed free surface at `params->surface_z` (truncation radius `r_trunc`, grading
+/// `grading`, see `undex::bem::init_free_surface`) into the surface arrays (`rf`, `zf`, `phif`;
+/// node 0 at the truncation radius, the last on the axis), initialises `state_out` and solves the
+/// state; all or nothing.
+///
+/// # Safety
+/// `rb`, `zb`, `phib` must point to `n_bubble` writable doubles, `rf`, `zf`, `phif` to
+/// `n_surface`, `ws` to `ws_len`; `params` readable, `state_out` writable.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem_fs_init(
+    params: *const BemParams,
+    radius: f64,
+    zc: f64,
+    r_trunc: f64,
+    grading: f64,
+    n_bubble: usize,
+    rb: *mut f64,
+    zb: *mut f64,
+    phib: *mut f64,
+    n_surface: usize,
+    rf: *mut f64,
+    zf: *mut f64,
+    phif: *mut f64,
+    ws: *mut f64,
+    ws_len: usize,
+    state_out: *mut FreeSurfaceState,
+) -> Status {
+    guard(|| {
+        check_n(n_bubble)?;
+        check_n(n_surface)?;
+        let y = [rb, zb, phib, rf, zf, phif];
+        disjoint(
+            &[&[Buf::of("params", params, 1)]],
+            &[&fs_bufs(&y, n_bubble, n_surface, (ws, ws_len), state_out)],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let p = unsafe { in_ref(params, "params") }?;
+        let st = unsafe { out_mut(state_out, "state_out") }?;
+        let nodes = unsafe { fs_nodes(&y, n_bubble, n_surface) }?;
+        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        // built in the workspace's tail first, copied out only when the state solved
+        let need = free_surface_workspace_len(n_bubble, n_surface);
+        let t = 3 * (n_bubble + n_surface);
+        if ws.len() < need + t {
+            return Err(Error::WorkspaceTooSmall {
+                needed: need + t,
+                got: ws.len(),
+            });
+        }
+        let (ws, tail) = ws.split_at_mut(need);
+        let (b, f) = tail[..t].split_at_mut(3 * n_bubble);
+        let (rb1, rest) = b.split_at_mut(n_bubble);
+        let (zb1, pb1) = rest.split_at_mut(n_bubble);
+        let (rf1, rest) = f.split_at_mut(n_surface);
+        let (zf1, pf1) = rest.split_at_mut(n_surface);
+        init_sphere(radius, zc, 0.0, rb1, zb1, pb1)?;
+        init_free_surface(p.surface_z, r_trunc, grading, rf1, zf1, pf1)?;
+        let mut s = FreeSurfaceState {
+            n_bubble,
+            n_surface,
+            ..Default::default()
+        };
+        let fresh = FreeSurfaceNodes {
+            rb: rb1,
+            zb: zb1,
+            phib: pb1,
+            rf: rf1,
+            zf: zf1,
+            phif: pf1,
+        };
+        free_surface_refresh(p, &mut s, &fresh, ws)?;
+        nodes.rb.copy_from_slice(fresh.rb);
+        nodes.zb.copy_from_slice(fresh.zb);
+        nodes.phib.copy_from_slice(fresh.phib);
+        nodes.rf.copy_from_slice(fresh.rf);
+        nodes.zf.copy_from_slice(fresh.zf);
+        nodes.phif.copy_from_slice(fresh.phif);
+        *st = s;
+        Ok(())
+    })
+}
+
+/// Advances a bubble below a nonlinear free surface by one RK4 step (`undex::bem::free_surface_step`);
+/// atomic: on error the six node arrays and `*state` are as before. `params->has_surface` must be
+/// 0 (`params->surface_z` is the surface's undisturbed height); a rigid plane below
+/// (`has_wall`) is imaged with both boundaries. The workspace needs
+/// [`undex_bem_fs_workspace_len`] doubles (plus 3 (n_bubble + n_surface) for
+/// [`undex_bem_fs_init`]).
+///
+/// # Safety
+/// As [`undex_bem_fs_init`], with `state` readable and writable.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem_fs_step(
+    params: *const BemParams,
+    state: *mut FreeSurfaceState,
+    n_bubble: usize,
+    rb: *mut f64,
+    zb: *mut f64,
+    phib: *mut f64,
+    n_surface: usize,
+    rf: *mut f64,
+    zf: *mut f64,
+    phif: *mut f64,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_n(n_bubble)?;
+        check_n(n_surface)?;
+        let y = [rb, zb, phib, rf, zf, phif];
+        disjoint(
+            &[&[Buf::of("params", params, 1)]],
+            &[&fs_bufs(&y, n_bubble, n_surface, (ws, ws_len), state)],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let p = unsafe { in_ref(params, "params") }?;
+        let st = unsafe { out_mut(state, "state") }?;
+        if (st.n_bubble, st.n_surface) != (n_bubble, n_surface) {
+            return Err(Error::LengthMismatch {
+                what: "state n_bubble / n_surface",
+                expected: st.n_bubble,
+                got: n_bubble,
+            });
+        }
+        let mut nodes = unsafe { fs_nodes(&y, n_bubble, n_surface) }?;
+        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        free_surface_step(p, st, &mut nodes, ws)
     })
 }
