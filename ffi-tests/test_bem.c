@@ -70,18 +70,28 @@ static double rp_period(double eps, double lambda, double r0) {
     return NAN;
 }
 
+/* The benchmark bubble (eps = 100, lambda = 1.4, from rest at r0 = 0.1651, R_max = 1) with n nodes and
+ * potential increment dphi: fills the nodes, the parameters and the state; returns the stepping
+ * workspace (to be freed) and its length. */
+static double *benchmark_bubble(size_t n, double dphi, double *r, double *z, double *phi, UndexBemParams *p,
+                                UndexBubbleState *st, size_t *len) {
+    const double r0 = 0.16510;
+    EXPECT_STATUS(undex_bem_workspace_len(n, len), UNDEX_STATUS_OK);
+    double *ws = calloc(*len, sizeof *ws);
+    EXPECT_STATUS(undex_bem_params_benchmark(100.0, 1.4, r0, p), UNDEX_STATUS_OK);
+    p->dphi = dphi;
+    EXPECT_STATUS(undex_bem_init_sphere(p, r0, 0.0, 0.0, n, r, z, phi, ws, *len, st), UNDEX_STATUS_OK);
+    return ws;
+}
+
 static void test_free_field_cycle(void) {
     const size_t n = 25;
     const double r0 = 0.16510;
     size_t len = 0;
-    EXPECT_STATUS(undex_bem_workspace_len(n, &len), UNDEX_STATUS_OK);
-    double *ws = calloc(len, sizeof *ws);
     double r[25], z[25], phi[25];
     UndexBemParams p;
-    EXPECT_STATUS(undex_bem_params_benchmark(100.0, 1.4, r0, &p), UNDEX_STATUS_OK);
-    p.dphi = 0.02;
     UndexBubbleState st;
-    EXPECT_STATUS(undex_bem_init_sphere(&p, r0, 0.0, 0.0, n, r, z, phi, ws, len, &st), UNDEX_STATUS_OK);
+    double *ws = benchmark_bubble(n, 0.02, r, z, phi, &p, &st, &len);
     double prev2 = st.diag.r_eq, prev = st.diag.r_eq, tprev2 = 0.0, tprev = 0.0, period = NAN;
     double r_max = 0.0;
     int past_max = 0;
@@ -379,16 +389,12 @@ static void test_handoff_lattice_sphere(void) {
  * a floor above the first step's Δt is refused the same way, with the step beside the floor. */
 static void test_unresolved(void) {
     const size_t n = 17;
-    const double r0 = 0.1651;
     size_t len = 0;
-    EXPECT_STATUS(undex_bem_workspace_len(n, &len), UNDEX_STATUS_OK);
-    double *ws = calloc(len, sizeof *ws);
     double r[17], z[17], phi[17];
     UndexBemParams p;
-    EXPECT_STATUS(undex_bem_params_benchmark(100.0, 1.4, r0, &p), UNDEX_STATUS_OK);
-    EXPECT(p.energy_tol == 0.0 && p.dt_min == 0.0); /* off by default */
     UndexBubbleState st;
-    EXPECT_STATUS(undex_bem_init_sphere(&p, r0, 0.0, 0.0, n, r, z, phi, ws, len, &st), UNDEX_STATUS_OK);
+    double *ws = benchmark_bubble(n, 0.01, r, z, phi, &p, &st, &len);
+    EXPECT(p.energy_tol == 0.0 && p.dt_min == 0.0); /* off by default */
     EXPECT(st.e_ref == st.diag.e_total && st.energy_error == 0.0);
     p.energy_tol = 1e-12;
     const UndexBubbleState keep = st;

@@ -17,7 +17,8 @@ struct FsRun {
 }
 
 impl FsRun {
-    fn new(p: BemParams, n: usize, m: usize, gamma: f64, radius: f64) -> FsRun {
+    /// A bubble of radius `r0` at rest at the origin, the surface at `gamma` truncated at `radius`.
+    fn new(p: BemParams, n: usize, m: usize, gamma: f64, radius: f64, r0: f64) -> FsRun {
         let mut y = [
             vec![0.0; n],
             vec![0.0; n],
@@ -28,7 +29,7 @@ impl FsRun {
         ];
         {
             let [rb, zb, pb, rf, zf, pf] = &mut y;
-            init_sphere(1.0, 0.0, 0.0, rb, zb, pb).unwrap();
+            init_sphere(r0, 0.0, 0.0, rb, zb, pb).unwrap();
             init_free_surface(gamma, radius, 3.0, rf, zf, pf).unwrap();
         }
         let mut run = FsRun {
@@ -85,7 +86,7 @@ fn cavity_params(surface: f64) -> BemParams {
 
 /// Runs to the jet (or t = 2); returns (run, largest energy error while R_eq > 0.2).
 fn collapse(gamma: f64, radius: f64, n: usize, m: usize) -> (FsRun, f64) {
-    let mut run = FsRun::new(cavity_params(gamma), n, m, gamma, radius);
+    let mut run = FsRun::new(cavity_params(gamma), n, m, gamma, radius, 1.0);
     let mut drift = 0.0f64;
     while run.st.jet_fired == 0 && run.st.t < 2.0 {
         run.step().unwrap();
@@ -156,14 +157,7 @@ fn energy_with_gravity_includes_the_surface_potential_energy() {
     p.smooth_every = 2;
     p.redistribute_every = 4;
     let (n, m) = (25, 41);
-    let mut run = FsRun::new(p, n, m, 2.0, 15.0);
-    {
-        let [rb, zb, pb, ..] = &mut run.y;
-        init_sphere(r0, 0.0, 0.0, rb, zb, pb).unwrap();
-    }
-    let (p, mut st, mut ws) = (run.p, run.st, core::mem::take(&mut run.ws));
-    free_surface_refresh(&p, &mut st, &run.nodes_ref(), &mut ws).unwrap();
-    (run.st, run.ws) = (st, ws);
+    let mut run = FsRun::new(p, n, m, 2.0, 15.0, r0);
     let (mut drift, mut epf_max) = (0.0f64, 0.0f64);
     while run.st.t < 1.0 {
         run.step().unwrap();
@@ -203,14 +197,7 @@ fn seed_bubble_nonlinear_against_linearised_surface() {
     // nonlinear surface at +h, floor at −h by its image
     let mut pn = p;
     pn.surface_z = h;
-    let mut run = FsRun::new(pn, n, m, h, 15.0);
-    {
-        let [rb, zb, pb, ..] = &mut run.y;
-        init_sphere(r0, 0.0, 0.0, rb, zb, pb).unwrap();
-    }
-    let (pp, mut st, mut ws) = (run.p, run.st, core::mem::take(&mut run.ws));
-    free_surface_refresh(&pp, &mut st, &run.nodes_ref(), &mut ws).unwrap();
-    (run.st, run.ws) = (st, ws);
+    let mut run = FsRun::new(pn, n, m, h, 15.0, r0);
     let (mut rm_n, mut tm_n, mut spike_max) = (0.0f64, 0.0, f64::NEG_INFINITY);
     while run.st.jet_fired == 0 && run.st.t < 3.0 {
         run.step().unwrap();
@@ -254,14 +241,7 @@ fn spike_above_a_gas_bubble_at_gamma_1() {
     p.surface_z = 1.0;
     p.smooth_every = 2;
     p.redistribute_every = 4;
-    let mut run = FsRun::new(p, 25, 41, 1.0, 15.0);
-    {
-        let [rb, zb, pb, ..] = &mut run.y;
-        init_sphere(r0, 0.0, 0.0, rb, zb, pb).unwrap();
-    }
-    let (pp, mut st, mut ws) = (run.p, run.st, core::mem::take(&mut run.ws));
-    free_surface_refresh(&pp, &mut st, &run.nodes_ref(), &mut ws).unwrap();
-    (run.st, run.ws) = (st, ws);
+    let mut run = FsRun::new(p, 25, 41, 1.0, 15.0, r0);
     let mut spike_max = 0.0f64;
     let mut end = String::new();
     while run.st.jet_fired == 0 && run.st.t < 3.0 {

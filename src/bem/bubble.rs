@@ -457,12 +457,12 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
 
 /// Result of one evaluation of the right-hand side.
 #[derive(Clone, Copy)]
-struct Eval {
-    volume: f64,
-    moment: f64,
-    max_u2: f64,
-    p_gas: f64,
-    gap: f64,
+pub(crate) struct Eval {
+    pub(crate) volume: f64,
+    pub(crate) moment: f64,
+    pub(crate) max_u2: f64,
+    pub(crate) p_gas: f64,
+    pub(crate) gap: f64,
 }
 
 /// +1 when the bubble lies above the wall, −1 below.
@@ -616,7 +616,6 @@ fn diagnostics(
     vel: &[f64],
     e: Eval,
 ) {
-    let n = r.len();
     let surf = Surface {
         r,
         z,
@@ -624,45 +623,9 @@ fn diagnostics(
         mr: w.mr,
         mz: w.mz,
     };
-    let mut kel = 0.0;
-    let mut ek = 0.0;
-    for j in 0..n - 1 {
-        let h = surf.seg_len(j);
-        for &(x, wt) in super::quad::GL4.iter() {
-            let u = x * h;
-            let (rr, _, dr, dz) = surf.point(j, u);
-            let jac = sqrt(dr * dr + dz * dz);
-            let nz = -dr / jac;
-            let f = u / h;
-            let ph = phi[j] * (1.0 - f) + phi[j + 1] * f;
-            let qq = w.qs[j] * (1.0 - f) + w.qs[j + 1] * f;
-            kel += 2.0 * PI * ph * nz * rr * jac * wt * h;
-            ek += PI * ph * qq * rr * jac * wt * h;
-        }
-    }
-    let v = e.volume;
-    let zc = e.moment / v;
-    let d2 = p.delta * p.delta;
-    let epot = v - d2 * (e.moment - p.z_ref * v);
-    let egas = p.gas_energy(v);
+    let (kel, ek) = impulse_energy(&surf, phi, w.qs);
+    fill_diag(p, &mut st.diag, st.t, z, vel, e, [kel, ek, 0.0]);
     let d = &mut st.diag;
-    d.t = st.t;
-    d.volume = v;
-    d.r_eq = cbrt(3.0 * v / (4.0 * PI));
-    d.z_centroid = zc;
-    d.z_top = z[0];
-    d.z_bottom = z[n - 1];
-    d.w_top = vel[n];
-    d.w_bottom = vel[2 * n - 1];
-    d.kelvin_z = kel;
-    d.e_kinetic = ek;
-    d.e_potential = epot;
-    d.e_gas = egas;
-    d.e_total = ek + epot + egas;
-    d.p_gas = e.p_gas;
-    d.wall_gap = e.gap;
-    d.pole_distance = z[0] - z[n - 1];
-    d.max_speed = sqrt(e.max_u2);
     let ps = abs(d.w_top).max(abs(d.w_bottom));
     if ps > st.peak_pole_speed {
         st.peak_pole_speed = ps;
@@ -678,6 +641,58 @@ fn diagnostics(
             st.jet_speed = d.w_bottom;
         }
     }
+}
+
+/// Kelvin impulse 2π ∫ φ n_z r ds (n into the bubble) and kinetic energy π ∫ φ q r ds
+/// (= ½∮ φ ∂φ/∂n dS) of a boundary, φ and q linear on each panel, GL4 on the spline.
+pub(crate) fn impulse_energy(surf: &Surface<'_>, phi: &[f64], q: &[f64]) -> (f64, f64) {
+    let mut kel = 0.0;
+    let mut ek = 0.0;
+    for j in 0..surf.len() - 1 {
+        let h = surf.seg_len(j);
+        for &(x, wt) in super::quad::GL4.iter() {
+            let u = x * h;
+            let (rr, _, dr, dz) = surf.point(j, u);
+            let jac = sqrt(dr * dr + dz * dz);
+            let nz = -dr / jac;
+            let f = u / h;
+            let ph = phi[j] * (1.0 - f) + phi[j + 1] * f;
+            let qq = q[j] * (1.0 - f) + q[j + 1] * f;
+            kel += 2.0 * PI * ph * nz * rr * jac * wt * h;
+            ek += PI * ph * qq * rr * jac * wt * h;
+        }
+    }
+    (kel, ek)
+}
+
+/// The bubble's diagnostics at time `t` from its heights `z`, rates `vel` (u_r, u_z, Dφ/Dt; 3n),
+/// evaluation `e` and `[kelvin_z, e_kinetic, extra]` (`extra`: energy of other boundaries, added
+/// to `e_total`).
+pub(crate) fn fill_diag(p: &BemParams, d: &mut BemDiagnostics, t: f64, z: &[f64], vel: &[f64], e: Eval, sums: [f64; 3]) {
+    let n = z.len();
+    let [kel, ek, extra] = sums;
+    let v = e.volume;
+    let zc = e.moment / v;
+    let d2 = p.delta * p.delta;
+    let epot = v - d2 * (e.moment - p.z_ref * v);
+    let egas = p.gas_energy(v);
+    d.t = t;
+    d.volume = v;
+    d.r_eq = cbrt(3.0 * v / (4.0 * PI));
+    d.z_centroid = zc;
+    d.z_top = z[0];
+    d.z_bottom = z[n - 1];
+    d.w_top = vel[n];
+    d.w_bottom = vel[2 * n - 1];
+    d.kelvin_z = kel;
+    d.e_kinetic = ek;
+    d.e_potential = epot;
+    d.e_gas = egas;
+    d.e_total = ek + epot + egas + extra;
+    d.p_gas = e.p_gas;
+    d.wall_gap = e.gap;
+    d.pole_distance = z[0] - z[n - 1];
+    d.max_speed = sqrt(e.max_u2);
 }
 
 /// Evaluates the state (r, z, φ) into `w.k` (velocity) and `w.qs` (∂φ/∂n), then fills the
@@ -802,7 +817,7 @@ pub fn step(
             value: dt,
         });
     }
-    check_resolution(p, &s, dt)?;
+    check_resolution(p, s.energy_error, s.t, dt)?;
     rk_stages(p, r, z, phi, &mut w, dt)?;
     s.t += dt;
     s.dt = dt;
@@ -811,7 +826,7 @@ pub fn step(
         regularise(p, &s, yr, yz, yp, w)?;
         solve_state(p, &mut s, yr, yz, yp, w)
     })?;
-    check_resolution(p, &s, dt)?;
+    check_resolution(p, s.energy_error, s.t, dt)?;
     commit_nodes(&mut w, r, z, phi);
     *st = s;
     Ok(())
@@ -821,15 +836,15 @@ pub fn step(
 /// conservation while the Δφ rule shrinks the step toward zero): [`Error::BemUnresolved`] when the
 /// state's energy error exceeds [`BemParams::energy_tol`] or the step `dt` is below
 /// [`BemParams::dt_min`] (each check off at 0).
-fn check_resolution(p: &BemParams, s: &BubbleState, dt: f64) -> Result<()> {
-    let energy = p.energy_tol > 0.0 && s.energy_error > p.energy_tol;
+pub(crate) fn check_resolution(p: &BemParams, energy_error: f64, t: f64, dt: f64) -> Result<()> {
+    let energy = p.energy_tol > 0.0 && energy_error > p.energy_tol;
     if energy || dt < p.dt_min {
         return Err(Error::BemUnresolved {
-            energy_error: s.energy_error,
+            energy_error,
             energy_tol: p.energy_tol,
             dt,
             dt_min: p.dt_min,
-            t: s.t,
+            t,
         });
     }
     Ok(())

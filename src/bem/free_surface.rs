@@ -26,14 +26,16 @@
 //! against p∞ and gravity of the bubble (as [`BemDiagnostics::e_potential`]), gas energy, and the
 //! free surface's potential energy ½ δ² ∫ (z − z_s)² dA (dA = 2π r |dr|).
 
-use super::bubble::{fluid_velocity, redistribute, smooth_lhc, BemDiagnostics, BemParams, Spl};
+use super::bubble::{
+    check_resolution, fill_diag, fluid_velocity, impulse_energy, redistribute, smooth_lhc, BemDiagnostics, BemParams, Eval, Spl,
+};
 use super::linalg::{lu_factor, lu_solve};
 use super::panel::{fill_panel_cache, panel_integrals, panel_integrals_cached, PanelMode, CACHE_STRIDE};
 use super::quad::GL4;
 use super::spline::{spline_second_derivatives, End};
 use super::surface::{build_surface, surface_scratch_len, Surface};
 use crate::error::{Error, Result};
-use crate::math::{abs, cbrt, exp, sqrt, PI};
+use crate::math::{abs, exp, PI};
 
 fn sinh(x: f64) -> f64 {
     0.5 * (exp(x) - exp(-x))
@@ -300,16 +302,6 @@ fn assemble_two(
     }
 }
 
-/// What one evaluation found.
-#[derive(Clone, Copy)]
-struct FsEval {
-    volume: f64,
-    moment: f64,
-    max_u2: f64,
-    p_gas: f64,
-    gap: f64,
-}
-
 fn check_nodes(p: &BemParams, y: &[f64], n: usize, m: usize) -> Result<()> {
     if y.iter().any(|v| !v.is_finite()) {
         return Err(Error::NonFinite { what: "BEM node state" });
@@ -337,7 +329,7 @@ fn check_nodes(p: &BemParams, y: &[f64], n: usize, m: usize) -> Result<()> {
 }
 
 /// Velocities and Dφ/Dt of the state `y` into `kout` (same layout), ∂φ/∂n into `w.q`.
-fn evaluate(p: &BemParams, y: &[f64], n: usize, m: usize, w: &mut Fw<'_>, kout: &mut [f64]) -> Result<FsEval> {
+fn evaluate(p: &BemParams, y: &[f64], n: usize, m: usize, w: &mut Fw<'_>, kout: &mut [f64]) -> Result<Eval> {
     check_nodes(p, y, n, m)?;
     let [rb, zb, pb, rf, zf, pf] = blocks(y, n, m);
     build_surface(rb, zb, w.b.s, w.b.mr, w.b.mz, w.b.scratch)?;
@@ -393,7 +385,7 @@ fn evaluate(p: &BemParams, y: &[f64], n: usize, m: usize, w: &mut Fw<'_>, kout: 
     } else {
         f64::INFINITY
     };
-    Ok(FsEval {
+    Ok(Eval {
         volume,
         moment,
         max_u2: u2b.max(u2f),
@@ -420,23 +412,6 @@ fn rates(p: &BemParams, sf: &Surface<'_>, phi: &[f64], q: &[f64], mphi: &[f64], 
     max_u2
 }
 
-/// π ∫ a b r ds over a boundary, a and b linear on each panel (GL4 on the spline): the kinetic
-/// energy ½∮φ ∂φ/∂n dS with (a, b) = (φ, q).
-fn ring_integral(sf: &Surface<'_>, a: &[f64], b: &[f64]) -> f64 {
-    let mut e = 0.0;
-    for j in 0..sf.len() - 1 {
-        let h = sf.seg_len(j);
-        for &(x, wt) in GL4.iter() {
-            let (rr, _, dr, dz) = sf.point(j, x * h);
-            let jac = sqrt(dr * dr + dz * dz);
-            let aa = a[j] * (1.0 - x) + a[j + 1] * x;
-            let bb = b[j] * (1.0 - x) + b[j + 1] * x;
-            e += PI * aa * bb * rr * jac * wt * h;
-        }
-    }
-    e
-}
-
 /// ½ δ² ∫ (z − z_s)² dA over the free surface, dA = 2π r |dr| [units Δp R_max³].
 fn surface_potential(p: &BemParams, sf: &Surface<'_>) -> f64 {
     let mut e = 0.0;
@@ -453,47 +428,16 @@ fn surface_potential(p: &BemParams, sf: &Surface<'_>) -> f64 {
 
 /// Fills the diagnostics of the state `y` just evaluated (`w` holds its splines and ∂φ/∂n, `k`
 /// its rates).
-fn diagnostics(p: &BemParams, st: &mut FreeSurfaceState, y: &[f64], w: &Fw<'_>, k: &[f64], e: FsEval) {
+fn diagnostics(p: &BemParams, st: &mut FreeSurfaceState, y: &[f64], w: &Fw<'_>, k: &[f64], e: Eval) {
     let (n, m) = (st.n_bubble, st.n_surface);
     let [rb, zb, pb, rf, zf, pf] = blocks(y, n, m);
     let (bs, fs) = (surf(rb, zb, &w.b), surf(rf, zf, &w.f));
-    let ekb = ring_integral(&bs, pb, &w.q[..n]);
-    let ekf = ring_integral(&fs, pf, &w.q[n..]);
+    let (kel, ekb) = impulse_energy(&bs, pb, &w.q[..n]);
+    let (_, ekf) = impulse_energy(&fs, pf, &w.q[n..]);
     let epf = surface_potential(p, &fs);
-    // Kelvin impulse 2π ∫ φ n_z r ds over the bubble (n into the bubble)
-    let mut kel = 0.0;
-    for j in 0..n - 1 {
-        let h = bs.seg_len(j);
-        for &(x, wt) in GL4.iter() {
-            let (rr, _, dr, dz) = bs.point(j, x * h);
-            let jac = sqrt(dr * dr + dz * dz);
-            let ph = pb[j] * (1.0 - x) + pb[j + 1] * x;
-            kel += 2.0 * PI * ph * (-dr / jac) * rr * jac * wt * h;
-        }
-    }
-    let v = e.volume;
-    let d2 = p.delta * p.delta;
-    let epot = v - d2 * (e.moment - p.z_ref * v);
-    let egas = p.gas_energy(v);
     let d = &mut st.diag;
-    let b = &mut d.bubble;
-    b.t = st.t;
-    b.volume = v;
-    b.r_eq = cbrt(3.0 * v / (4.0 * PI));
-    b.z_centroid = e.moment / v;
-    b.z_top = zb[0];
-    b.z_bottom = zb[n - 1];
-    b.w_top = k[n];
-    b.w_bottom = k[2 * n - 1];
-    b.kelvin_z = kel;
-    b.e_kinetic = ekb;
-    b.e_potential = epot;
-    b.e_gas = egas;
-    b.e_total = ekb + ekf + epot + egas + epf;
-    b.p_gas = e.p_gas;
-    b.wall_gap = e.gap;
-    b.pole_distance = zb[0] - zb[n - 1];
-    b.max_speed = sqrt(e.max_u2);
+    fill_diag(p, &mut d.bubble, st.t, zb, k, e, [kel, ekb, ekf + epf]);
+    let b = &d.bubble;
     d.e_kinetic_surface = ekf;
     d.e_potential_surface = epf;
     d.spike = zf[m - 1] - p.surface_z;
@@ -622,21 +566,6 @@ fn check_finite(s: &FreeSurfaceState) -> Result<()> {
     Ok(())
 }
 
-/// The guard of [`super::step`]: [`Error::BemUnresolved`] past the energy tolerance or below the
-/// time-step floor.
-fn unresolved(p: &BemParams, s: &FreeSurfaceState, dt: f64) -> Result<()> {
-    if (p.energy_tol > 0.0 && s.energy_error > p.energy_tol) || dt < p.dt_min {
-        return Err(Error::BemUnresolved {
-            energy_error: s.energy_error,
-            energy_tol: p.energy_tol,
-            dt,
-            dt_min: p.dt_min,
-            t: s.t,
-        });
-    }
-    Ok(())
-}
-
 /// `out` ← `y` + `c` · `k`, r = 0 on the axis nodes (both bubble poles, the surface's last node).
 fn axpy(y: &[f64], k: &[f64], c: f64, out: &mut [f64], n: usize, m: usize) {
     for ((o, a), b) in out.iter_mut().zip(y).zip(k) {
@@ -714,7 +643,7 @@ pub fn free_surface_step(
             value: dt,
         });
     }
-    unresolved(p, &s, dt)?;
+    check_resolution(p, s.energy_error, s.t, dt)?;
     // classical RK4: stage i at y0 + c_i dt k_{i−1}, weights (1, 2, 2, 1)/6
     acc.copy_from_slice(k1);
     for (i, &(c, wgt)) in [(0.5, 2.0), (0.5, 2.0), (1.0, 1.0)].iter().enumerate() {
@@ -733,7 +662,7 @@ pub fn free_surface_step(
     let e = evaluate(p, ys, n, m, &mut w, k)?;
     diagnostics(p, &mut s, ys, &w, k, e);
     check_finite(&s)?;
-    unresolved(p, &s, dt)?;
+    check_resolution(p, s.energy_error, s.t, dt)?;
     nodes.scatter(ys);
     *st = s;
     Ok(())

@@ -784,6 +784,33 @@ unsafe fn fs_nodes<'a>(y: &FsPtrs, n: usize, m: usize) -> Result<FreeSurfaceNode
     }
 }
 
+/// The checked arguments of a free-surface call: node counts in range, every written buffer
+/// disjoint from the others and from `params`, then the references.
+///
+/// # Safety
+/// As [`undex_bem_fs_init`].
+#[allow(clippy::type_complexity)]
+unsafe fn fs_args<'a>(
+    params: *const BemParams,
+    state: *mut FreeSurfaceState,
+    (n, m): (usize, usize),
+    y: &FsPtrs,
+    (ws, ws_len): (*mut f64, usize),
+) -> Result<(&'a BemParams, &'a mut FreeSurfaceState, FreeSurfaceNodes<'a>, &'a mut [f64])> {
+    check_n(n)?;
+    check_n(m)?;
+    disjoint(&[&[Buf::of("params", params, 1)]], &[&fs_bufs(y, n, m, (ws, ws_len), state)])?;
+    // SAFETY: caller contract; checked disjoint above.
+    unsafe {
+        Ok((
+            in_ref(params, "params")?,
+            out_mut(state, "state")?,
+            fs_nodes(y, n, m)?,
+            slice_mut(ws, ws_len, "ws")?,
+        ))
+    }
+}
+
 /// Writes a sphere (radius `radius`, centre on the axis at `zc`, at rest) into the bubble arrays
 /// and an undisturbed free surface at `params->surface_z` (truncation radius `r_trunc`, grading
 /// `grading`, see `undex::bem::init_free_surface`) into the surface arrays (`rf`, `zf`, `phif`;
@@ -814,18 +841,9 @@ pub unsafe extern "C" fn undex_bem_fs_init(
     state_out: *mut FreeSurfaceState,
 ) -> Status {
     guard(|| {
-        check_n(n_bubble)?;
-        check_n(n_surface)?;
         let y = [rb, zb, phib, rf, zf, phif];
-        disjoint(
-            &[&[Buf::of("params", params, 1)]],
-            &[&fs_bufs(&y, n_bubble, n_surface, (ws, ws_len), state_out)],
-        )?;
-        // SAFETY: caller contract; checked disjoint above.
-        let p = unsafe { in_ref(params, "params") }?;
-        let st = unsafe { out_mut(state_out, "state_out") }?;
-        let nodes = unsafe { fs_nodes(&y, n_bubble, n_surface) }?;
-        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        // SAFETY: caller contract.
+        let (p, st, nodes, ws) = unsafe { fs_args(params, state_out, (n_bubble, n_surface), &y, (ws, ws_len)) }?;
         // built in the workspace's tail first, copied out only when the state solved
         let need = free_surface_workspace_len(n_bubble, n_surface);
         let t = 3 * (n_bubble + n_surface);
@@ -894,16 +912,9 @@ pub unsafe extern "C" fn undex_bem_fs_step(
     ws_len: usize,
 ) -> Status {
     guard(|| {
-        check_n(n_bubble)?;
-        check_n(n_surface)?;
         let y = [rb, zb, phib, rf, zf, phif];
-        disjoint(
-            &[&[Buf::of("params", params, 1)]],
-            &[&fs_bufs(&y, n_bubble, n_surface, (ws, ws_len), state)],
-        )?;
-        // SAFETY: caller contract; checked disjoint above.
-        let p = unsafe { in_ref(params, "params") }?;
-        let st = unsafe { out_mut(state, "state") }?;
+        // SAFETY: caller contract.
+        let (p, st, mut nodes, ws) = unsafe { fs_args(params, state, (n_bubble, n_surface), &y, (ws, ws_len)) }?;
         if (st.n_bubble, st.n_surface) != (n_bubble, n_surface) {
             return Err(Error::LengthMismatch {
                 what: "state n_bubble / n_surface",
@@ -911,8 +922,6 @@ pub unsafe extern "C" fn undex_bem_fs_step(
                 got: n_bubble,
             });
         }
-        let mut nodes = unsafe { fs_nodes(&y, n_bubble, n_surface) }?;
-        let ws = unsafe { slice_mut(ws, ws_len, "ws") }?;
         free_surface_step(p, st, &mut nodes, ws)
     })
 }
