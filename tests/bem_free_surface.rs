@@ -252,8 +252,14 @@ fn spike_above_a_gas_bubble_at_gamma_1() {
         spike_max = spike_max.max(run.st.diag.spike);
         if run.st.steps % 100 == 0 {
             let d = run.st.diag;
-            println!("t {:.4} R_eq {:.4} spike {:.4} top {:.4} bottom {:.4} energy error {:.2e}", d.bubble.t, d.bubble.r_eq, d.spike, d.bubble.z_top, d.bubble.z_bottom, run.st.energy_error);
+            println!(
+                "t {:.4} R_eq {:.4} spike {:.4} top {:.4} bottom {:.4} energy error {:.2e}",
+                d.bubble.t, d.bubble.r_eq, d.spike, d.bubble.z_top, d.bubble.z_bottom, run.st.energy_error
+            );
         }
     }
-    println!("gamma 1: end {end:?} at t {:.4}, jet {} direction {}, spike {:.4} (max {spike_max:.4})", run.st.t, run.st.jet_fired, run.st.jet_direction, run.st.diag.spike);
+    println!(
+        "gamma 1: end {end:?} at t {:.4}, jet {} direction {}, spike {:.4} (max {spike_max:.4})",
+        run.st.t, run.st.jet_fired, run.st.jet_direction, run.st.diag.spike
+    );
 }

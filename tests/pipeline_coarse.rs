@@ -293,10 +293,16 @@ fn run_python(script: &str, ok_marker: &str, what: &str) {
 
 #[test]
 fn near_wall_end_to_end_coarse() {
-    check_case(CaseConfig::near_wall(Resolution::coarse_test()), true);
+    let case = CaseConfig::near_wall(Resolution::coarse_test());
+    assert!(case.expects_jet_down());
+    check_case(case, true);
 }
 
 #[test]
 fn free_field_end_to_end_coarse() {
-    check_case(CaseConfig::free_field(Resolution::coarse_test()), false);
+    // in the tank (default) the free surface and the floor both push the jet down, just more than
+    // buoyancy lifts it (CaseConfig::expects_jet_down); in the unbounded liquid buoyancy wins
+    let case = CaseConfig::free_field(Resolution::coarse_test());
+    assert!(case.expects_jet_down() && !case.unbounded().expects_jet_down());
+    check_case(case, true);
 }

@@ -668,7 +668,15 @@ pub(crate) fn impulse_energy(surf: &Surface<'_>, phi: &[f64], q: &[f64]) -> (f64
 /// The bubble's diagnostics at time `t` from its heights `z`, rates `vel` (u_r, u_z, Dφ/Dt; 3n),
 /// evaluation `e` and `[kelvin_z, e_kinetic, extra]` (`extra`: energy of other boundaries, added
 /// to `e_total`).
-pub(crate) fn fill_diag(p: &BemParams, d: &mut BemDiagnostics, t: f64, z: &[f64], vel: &[f64], e: Eval, sums: [f64; 3]) {
+pub(crate) fn fill_diag(
+    p: &BemParams,
+    d: &mut BemDiagnostics,
+    t: f64,
+    z: &[f64],
+    vel: &[f64],
+    e: Eval,
+    sums: [f64; 3],
+) {
     let n = z.len();
     let [kel, ek, extra] = sums;
     let v = e.volume;

@@ -27,7 +27,8 @@
 //! free surface's potential energy ½ δ² ∫ (z − z_s)² dA (dA = 2π r |dr|).
 
 use super::bubble::{
-    check_resolution, fill_diag, fluid_velocity, impulse_energy, redistribute, smooth_lhc, BemDiagnostics, BemParams, Eval, Spl,
+    check_resolution, fill_diag, fluid_velocity, impulse_energy, redistribute, smooth_lhc, BemDiagnostics, BemParams,
+    Eval, Spl,
 };
 use super::linalg::{lu_factor, lu_solve};
 use super::panel::{fill_panel_cache, panel_integrals, panel_integrals_cached, PanelMode, CACHE_STRIDE};

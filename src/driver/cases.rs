@@ -311,6 +311,32 @@ impl CaseConfig {
         b
     }
 
+    /// Whether the first-order Kelvin impulse points down, so the jet is expected downward
+    /// (Blake, Taib & Doherty 1986, J Fluid Mech 170:479; Blake 1988): a rigid plane at standoff
+    /// γ (in units of R_max, here the experiment's [`References::r_max_exp`]) gives an impulse
+    /// ∝ c/γ² toward itself with c = 0.442² (their null-impulse line γδ = 0.442 against buoyancy
+    /// ∝ δ², δ² = ρ g R_max/Δp, upward); a free surface, the rigid plane's sign-reversed image,
+    /// gives c/γ² away from itself; the planes superpose to first order. With the plate
+    /// (γ ≈ 0.7) down by far; in the tank without plate (surface and floor at γ ≈ 3.7 each,
+    /// 2c/γ² = 0.029 against δ² = 0.024) down, marginally; unbounded up.
+    pub fn expects_jet_down(&self) -> bool {
+        let r = self.references.r_max_exp;
+        let amb = &self.ambient;
+        let delta2 = amb.rho * amb.g * r / (amb.p_inf() - amb.p_vapour);
+        let c = 0.442 * 0.442;
+        let plane = |d: f64| c * (r / d) * (r / d);
+        let mut down = self.wall_standoff.map_or(0.0, plane);
+        if let Some(t) = self.tank {
+            if t.free_surface {
+                down += plane(amb.depth);
+            }
+            if let (Some(f), None) = (t.floor_depth, self.wall_standoff) {
+                down += plane(f);
+            }
+        }
+        down > delta2
+    }
+
     fn named(mut self, name: &'static str) -> Self {
         self.name = name;
         self

@@ -183,7 +183,7 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     if let Some(t) = bem.t_jet {
         let (lo, hi) = refs.t_jet_seed;
         cmp.insert("t_jet_within_5pct_of_seed", t >= 0.95 * lo && t <= 1.05 * hi);
-        let expect_down = case.wall_standoff.is_some();
+        let expect_down = case.expects_jet_down();
         cmp.insert("jet_direction", if bem.jet_direction < 0 { "down" } else { "up" });
         cmp.insert("jet_direction_as_expected", (bem.jet_direction < 0) == expect_down);
     }

@@ -28,8 +28,8 @@ use crate::bem::{
     BubbleState, SiBubbleParams,
 };
 use crate::bem::{
-    free_surface_refresh, free_surface_step, free_surface_workspace_len, init_free_surface, init_sphere, FreeSurfaceNodes,
-    FreeSurfaceState,
+    free_surface_refresh, free_surface_step, free_surface_workspace_len, init_free_surface, init_sphere,
+    FreeSurfaceNodes, FreeSurfaceState,
 };
 use crate::error::{Error, Result};
 use crate::Status;
@@ -796,10 +796,18 @@ unsafe fn fs_args<'a>(
     (n, m): (usize, usize),
     y: &FsPtrs,
     (ws, ws_len): (*mut f64, usize),
-) -> Result<(&'a BemParams, &'a mut FreeSurfaceState, FreeSurfaceNodes<'a>, &'a mut [f64])> {
+) -> Result<(
+    &'a BemParams,
+    &'a mut FreeSurfaceState,
+    FreeSurfaceNodes<'a>,
+    &'a mut [f64],
+)> {
     check_n(n)?;
     check_n(m)?;
-    disjoint(&[&[Buf::of("params", params, 1)]], &[&fs_bufs(y, n, m, (ws, ws_len), state)])?;
+    disjoint(
+        &[&[Buf::of("params", params, 1)]],
+        &[&fs_bufs(y, n, m, (ws, ws_len), state)],
+    )?;
     // SAFETY: caller contract; checked disjoint above.
     unsafe {
         Ok((
