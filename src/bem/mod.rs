@@ -5,11 +5,15 @@
 //!   [`crate::math::elliptic`]), log-singular self panels, adaptive near-singular quadrature.
 //! * [`surface`], [`spline`]: the meridian as cubic splines in arclength with axis end conditions.
 //! * [`solver`]: assembly of seed eq. 11 (solid angle from the double-layer row sum, wall by image),
-//!   Dirichlet and Neumann solves, Green's representation formula at field points.
+//!   Dirichlet and Neumann solves, Green's representation formula at field points; the plane
+//!   boundaries (plate, floor, linearised free surface) by images ([`Wall`]).
 //! * [`linalg`]: dense LU with partial pivoting in the caller's workspace.
 //! * [`bubble`]: parameters, state, RK4 time stepping, smoothing, diagnostics, jet detector, and
 //!   the φ_t problem for the pressure in the water.
 //! * [`field`]: φ, ∇φ, φ_t and the pressure of a state at field points in the water, SI.
+//! * [`free_surface`]: a bubble below a fully nonlinear free surface (a second boundary with its
+//!   own nodes and φ); the linearised free surface and the tank floor are images
+//!   ([`Wall::Tank`], docs/bem_tank.md).
 //! * [`scaling`]: SI ↔ nondimensional.
 //!
 //! Everything works on caller slices: nodes `r`, `z`, `phi` (length n = N + 1, top pole first) and a
