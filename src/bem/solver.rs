@@ -37,9 +37,10 @@ pub enum Wall {
 }
 
 /// Number of periods of the image series between a free surface and a rigid plane (k = −K … K in
-/// [`Wall::images`]); the outermost terms carry half weight (the mean of the partial sums to K − 1
-/// and K of an alternating series, whose error is then far below the next term: for the seed's
-/// tank, images 2(h − w) ≈ 15 R_max apart, the next term is < 10⁻² of the nearest image's).
+/// the image sum of [`Wall::Tank`]); the outermost terms carry half weight (the mean of the partial
+/// sums to K − 1 and K of the alternating series). For the seed's tank (both planes 3.7 R_max
+/// away) the sum Σ s_i/D_i is then −0.0979 against −0.0937 summed to convergence: an error of 3 %
+/// of the nearest image's term, 0.17 % on the period by first-order image theory (0.41 R_max Σ).
 pub const TANK_IMAGE_PAIRS: i32 = 4;
 
 /// One image of the bubble: the kernels of the image panels, seen from the field point, times
