@@ -725,6 +725,12 @@ typedef struct UndexFreeSurfaceState {
      * Diagnostics of the current state.
      */
     struct UndexFreeSurfaceDiagnostics diag;
+    /**
+     * Grading α of the free-surface nodes (> 0; [`init_free_surface`]): the redistribution puts
+     * node k at the arclength S (1 − sinh(α ξ_k)/sinh α) from the truncation radius, ξ_k =
+     * 1 − k/(m − 1), S the surface's length, as at the start.
+     */
+    double grading;
 } UndexFreeSurfaceState;
 
 /**

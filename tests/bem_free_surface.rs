@@ -37,6 +37,7 @@ impl FsRun {
             st: FreeSurfaceState {
                 n_bubble: n,
                 n_surface: m,
+                grading: 3.0,
                 ..Default::default()
             },
             y,

@@ -898,7 +898,8 @@ fn regularise(
             mphi: &mut *w.mphi,
             scratch: &mut *w.scratch,
         };
-        redistribute(r, z, phi, &mut spl, w.acc, film)?;
+        let equal = |total: f64, k: usize| total * k as f64 / (n - 1) as f64;
+        redistribute(r, z, phi, &mut spl, w.acc, film, equal)?;
     }
     Ok(())
 }
@@ -992,7 +993,8 @@ fn film_guard(p: &BemParams, z: &[f64]) -> Option<(f64, f64)> {
     (p.has_wall != 0).then(|| (p.wall_z, wall_side(p, z)))
 }
 
-/// Moves the nodes to equal arclength along the current splines of r, z and φ. With `film`
+/// Moves the nodes along the current splines of r, z and φ to the arclengths `at(total, k)`
+/// (node k, `total` the length of the meridian; equal arclength for the bubble). With `film`
 /// (wall height, side), a new node's wall gap is kept at least the smaller gap of the two old nodes
 /// around it: the cubic spline of z undershoots next to the rim of a thin film.
 pub(crate) fn redistribute(
@@ -1002,6 +1004,7 @@ pub(crate) fn redistribute(
     w: &mut Spl<'_>,
     acc: &mut [f64],
     film: Option<(f64, f64)>,
+    at: impl Fn(f64, usize) -> f64,
 ) -> Result<()> {
     let n = r.len();
     build_surface(r, z, w.s, w.mr, w.mz, w.scratch)?;
@@ -1009,14 +1012,15 @@ pub(crate) fn redistribute(
     let total = w.s[n - 1];
     let (nr, rest) = acc.split_at_mut(n);
     let (nz, np) = rest.split_at_mut(n);
-    nr[0] = 0.0;
+    // the end nodes stay (on the axis for a bubble, r = 0 exactly)
+    nr[0] = r[0];
     nz[0] = z[0];
     np[0] = phi[0];
-    nr[n - 1] = 0.0;
+    nr[n - 1] = r[n - 1];
     nz[n - 1] = z[n - 1];
     np[n - 1] = phi[n - 1];
     for k in 1..n - 1 {
-        let x = total * k as f64 / (n - 1) as f64;
+        let x = at(total, k);
         let j = spline_segment(w.s, x);
         let u = x - w.s[j];
         nr[k] = spline_eval(w.s, r, w.mr, j, u).0;

@@ -18,8 +18,9 @@
 //!
 //! The bubble keeps its conditions ([`super::bubble`]). Time stepping: classical RK4 with the
 //! bubble's Δφ rule over both boundaries; the Longuet-Higgins & Cokelet five-point smoothing of
-//! both (the free surface's two outermost nodes are left as they are), redistribution of the
-//! bubble to equal arclength; the free-surface nodes are Lagrangian (no redistribution). Beyond
+//! both (the free surface's two outermost nodes are left as they are) and their redistribution
+//! along the splines (the bubble to equal arclength, the free surface to its start grading in
+//! arclength, which keeps the fine nodes over the bubble where the spike forms). Beyond
 //! R_t the surface is taken undisturbed (φ = 0, flat); tests/bem_free_surface.rs justifies R_t.
 //!
 //! Energy (conserved by exact potential flow): kinetic ½∮φ ∂φ/∂n over both boundaries, work
@@ -85,6 +86,10 @@ pub struct FreeSurfaceState {
     pub t_jet: f64,
     /// Diagnostics of the current state.
     pub diag: FreeSurfaceDiagnostics,
+    /// Grading α of the free-surface nodes (> 0; [`init_free_surface`]): the redistribution puts
+    /// node k at the arclength S (1 − sinh(α ξ_k)/sinh α) from the truncation radius, ξ_k =
+    /// 1 − k/(m − 1), S the surface's length, as at the start.
+    pub grading: f64,
 }
 
 /// Workspace (f64) of [`free_surface_step`] for `n` bubble and `m` free-surface nodes.
@@ -461,6 +466,7 @@ fn check_sizes(p: &BemParams, st: &FreeSurfaceState, lens: [usize; 6]) -> Result
             what: "the nonlinear free surface replaces the linearised one: has_surface must be 0",
         });
     }
+    crate::error::positive(st.grading, "free surface grading")?;
     let (n, m) = (st.n_bubble, st.n_surface);
     if n < 5 || m < 5 {
         return Err(Error::OutOfRange {
@@ -591,8 +597,9 @@ fn smooth_open(r: &mut [f64], z: &mut [f64], phi: &mut [f64], tmp: &mut [f64]) {
     }
 }
 
-/// Smoothing of both boundaries and redistribution of the bubble, when due after `steps`.
-fn regularise_two(p: &BemParams, steps: u64, y: &mut [f64], w: &mut Fw<'_>, n: usize, m: usize) -> Result<()> {
+/// Smoothing of both boundaries and their redistribution (the bubble to equal arclength, the
+/// free surface to its start grading), when due after `steps`.
+fn regularise_two(p: &BemParams, (steps, grading): (u64, f64), y: &mut [f64], w: &mut Fw<'_>, n: usize, m: usize) -> Result<()> {
     let (b, f) = y.split_at_mut(3 * n);
     let (rb, rest) = b.split_at_mut(n);
     let (zb, pb) = rest.split_at_mut(n);
@@ -610,7 +617,17 @@ fn regularise_two(p: &BemParams, steps: u64, y: &mut [f64], w: &mut Fw<'_>, n: u
             mphi: &mut *w.b.mphi,
             scratch: &mut *w.b.scratch,
         };
-        redistribute(rb, zb, pb, &mut spl, w.acc, None)?;
+        let equal = |total: f64, k: usize| total * k as f64 / (n - 1) as f64;
+        redistribute(rb, zb, pb, &mut spl, w.acc, None, equal)?;
+        let mut spl = Spl {
+            s: &mut *w.f.s,
+            mr: &mut *w.f.mr,
+            mz: &mut *w.f.mz,
+            mphi: &mut *w.f.mphi,
+            scratch: &mut *w.f.scratch,
+        };
+        let graded = |total: f64, k: usize| total * (1.0 - sinh(grading * (1.0 - k as f64 / (m - 1) as f64)) / sinh(grading));
+        redistribute(rf, zf, pf, &mut spl, w.acc, None, graded)?;
     }
     Ok(())
 }
@@ -659,7 +676,7 @@ pub fn free_surface_step(
     s.dt = dt;
     s.steps += 1;
     w.acc = acc;
-    regularise_two(p, s.steps, ys, &mut w, n, m)?;
+    regularise_two(p, (s.steps, s.grading), ys, &mut w, n, m)?;
     let e = evaluate(p, ys, n, m, &mut w, k)?;
     diagnostics(p, &mut s, ys, &w, k, e);
     check_finite(&s)?;

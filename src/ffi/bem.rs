@@ -872,6 +872,7 @@ pub unsafe extern "C" fn undex_bem_fs_init(
         let mut s = FreeSurfaceState {
             n_bubble,
             n_surface,
+            grading,
             ..Default::default()
         };
         let fresh = FreeSurfaceNodes {
