@@ -599,7 +599,14 @@ fn smooth_open(r: &mut [f64], z: &mut [f64], phi: &mut [f64], tmp: &mut [f64]) {
 
 /// Smoothing of both boundaries and their redistribution (the bubble to equal arclength, the
 /// free surface to its start grading), when due after `steps`.
-fn regularise_two(p: &BemParams, (steps, grading): (u64, f64), y: &mut [f64], w: &mut Fw<'_>, n: usize, m: usize) -> Result<()> {
+fn regularise_two(
+    p: &BemParams,
+    (steps, grading): (u64, f64),
+    y: &mut [f64],
+    w: &mut Fw<'_>,
+    n: usize,
+    m: usize,
+) -> Result<()> {
     let (b, f) = y.split_at_mut(3 * n);
     let (rb, rest) = b.split_at_mut(n);
     let (zb, pb) = rest.split_at_mut(n);
@@ -626,7 +633,8 @@ fn regularise_two(p: &BemParams, (steps, grading): (u64, f64), y: &mut [f64], w:
             mphi: &mut *w.f.mphi,
             scratch: &mut *w.f.scratch,
         };
-        let graded = |total: f64, k: usize| total * (1.0 - sinh(grading * (1.0 - k as f64 / (m - 1) as f64)) / sinh(grading));
+        let graded =
+            |total: f64, k: usize| total * (1.0 - sinh(grading * (1.0 - k as f64 / (m - 1) as f64)) / sinh(grading));
         redistribute(rf, zf, pf, &mut spl, w.acc, None, graded)?;
     }
     Ok(())
