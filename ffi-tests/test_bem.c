@@ -14,10 +14,14 @@
 
 #include "undex.h"
 
-_Static_assert(sizeof(UndexBemParams) == 10 * sizeof(double) + 4 * sizeof(uint32_t), "UndexBemParams size");
+_Static_assert(sizeof(UndexBemParams) == 13 * sizeof(double) + 6 * sizeof(uint32_t), "UndexBemParams size");
+_Static_assert(offsetof(UndexBemParams, has_surface) == 13 * sizeof(double) + 4 * sizeof(uint32_t),
+               "UndexBemParams layout (surface_z, has_surface appended)");
+_Static_assert(offsetof(UndexBemParams, energy_tol) == 10 * sizeof(double) + 4 * sizeof(uint32_t),
+               "UndexBemParams layout (energy_tol, dt_min appended)");
 _Static_assert(offsetof(UndexBemParams, has_wall) == 10 * sizeof(double), "UndexBemParams layout");
 _Static_assert(sizeof(UndexBemDiagnostics) == 17 * sizeof(double), "UndexBemDiagnostics size");
-_Static_assert(sizeof(UndexBubbleState) == sizeof(size_t) + sizeof(uint64_t) + 5 * sizeof(double) +
+_Static_assert(sizeof(UndexBubbleState) == sizeof(size_t) + sizeof(uint64_t) + 7 * sizeof(double) +
                                                sizeof(UndexBemDiagnostics) + 4 * sizeof(uint32_t),
                "UndexBubbleState size");
 _Static_assert(sizeof(UndexSiBubbleParams) == 9 * sizeof(double) + 2 * sizeof(uint32_t), "UndexSiBubbleParams size");
@@ -66,18 +70,28 @@ static double rp_period(double eps, double lambda, double r0) {
     return NAN;
 }
 
+/* The benchmark bubble (eps = 100, lambda = 1.4, from rest at r0 = 0.1651, R_max = 1) with n nodes and
+ * potential increment dphi: fills the nodes, the parameters and the state; returns the stepping
+ * workspace (to be freed) and its length. */
+static double *benchmark_bubble(size_t n, double dphi, double *r, double *z, double *phi, UndexBemParams *p,
+                                UndexBubbleState *st, size_t *len) {
+    const double r0 = 0.16510;
+    EXPECT_STATUS(undex_bem_workspace_len(n, len), UNDEX_STATUS_OK);
+    double *ws = calloc(*len, sizeof *ws);
+    EXPECT_STATUS(undex_bem_params_benchmark(100.0, 1.4, r0, p), UNDEX_STATUS_OK);
+    p->dphi = dphi;
+    EXPECT_STATUS(undex_bem_init_sphere(p, r0, 0.0, 0.0, n, r, z, phi, ws, *len, st), UNDEX_STATUS_OK);
+    return ws;
+}
+
 static void test_free_field_cycle(void) {
     const size_t n = 25;
     const double r0 = 0.16510;
     size_t len = 0;
-    EXPECT_STATUS(undex_bem_workspace_len(n, &len), UNDEX_STATUS_OK);
-    double *ws = calloc(len, sizeof *ws);
     double r[25], z[25], phi[25];
     UndexBemParams p;
-    EXPECT_STATUS(undex_bem_params_benchmark(100.0, 1.4, r0, &p), UNDEX_STATUS_OK);
-    p.dphi = 0.02;
     UndexBubbleState st;
-    EXPECT_STATUS(undex_bem_init_sphere(&p, r0, 0.0, 0.0, n, r, z, phi, ws, len, &st), UNDEX_STATUS_OK);
+    double *ws = benchmark_bubble(n, 0.02, r, z, phi, &p, &st, &len);
     double prev2 = st.diag.r_eq, prev = st.diag.r_eq, tprev2 = 0.0, tprev = 0.0, period = NAN;
     double r_max = 0.0;
     int past_max = 0;
@@ -369,6 +383,95 @@ static void test_handoff_lattice_sphere(void) {
     free(ws);
 }
 
+/* The energy guard (issue 12): a free-field bubble conserves its energy to ~1e-4 per step, so a
+ * tolerance of 1e-12 must refuse the first step with UNDEX_STATUS_BEM_UNRESOLVED, leave the state
+ * as it was and describe the failure in undex_last_error (the energy error beside the tolerance);
+ * a floor above the first step's Δt is refused the same way, with the step beside the floor. */
+static void test_unresolved(void) {
+    const size_t n = 17;
+    size_t len = 0;
+    double r[17], z[17], phi[17];
+    UndexBemParams p;
+    UndexBubbleState st;
+    double *ws = benchmark_bubble(n, 0.01, r, z, phi, &p, &st, &len);
+    EXPECT(p.energy_tol == 0.0 && p.dt_min == 0.0); /* off by default */
+    EXPECT(st.e_ref == st.diag.e_total && st.energy_error == 0.0);
+    p.energy_tol = 1e-12;
+    const UndexBubbleState keep = st;
+    const double z0 = z[0];
+    undex_clear_last_error();
+    EXPECT_STATUS(undex_bem_step(&p, &st, n, r, z, phi, ws, len), UNDEX_STATUS_BEM_UNRESOLVED);
+    EXPECT(memcmp(&keep, &st, sizeof st) == 0 && z[0] == z0);
+    UndexErrorDetail d;
+    EXPECT_STATUS(undex_last_error(&d), UNDEX_STATUS_OK);
+    EXPECT(d.status == UNDEX_STATUS_BEM_UNRESOLVED && strcmp(d.field, "BEM energy error") == 0);
+    EXPECT(d.value > d.max && d.max == 1e-12);
+    printf("    C: energy error after one step %.3e (tolerance %.0e)\n", d.value, d.max);
+    p.energy_tol = 0.0;
+    p.dt_min = 1.0;
+    EXPECT_STATUS(undex_bem_step(&p, &st, n, r, z, phi, ws, len), UNDEX_STATUS_BEM_UNRESOLVED);
+    EXPECT_STATUS(undex_last_error(&d), UNDEX_STATUS_OK);
+    EXPECT(strcmp(d.field, "BEM time step") == 0 && d.value < d.min && d.min == 1.0);
+    p.dt_min = -1.0;
+    EXPECT_STATUS(undex_bem_step(&p, &st, n, r, z, phi, ws, len), UNDEX_STATUS_NON_POSITIVE);
+    p.dt_min = 0.0;
+    EXPECT_STATUS(undex_bem_step(&p, &st, n, r, z, phi, ws, len), UNDEX_STATUS_OK);
+    EXPECT(st.energy_error > 0.0 && st.energy_error < 1e-2);
+    free(ws);
+}
+
+/* A Rayleigh cavity (eps = 0, R = 1 at rest) 4 R_max below a nonlinear free surface through the C
+ * ABI: its collapse (jet detector) comes earlier than Rayleigh's 0.914681 by first-order image
+ * theory's 0.41/(2 gamma) (the negative image of the surface; Rattray 1951 with the sign reversed),
+ * the jet points away from the surface, the energy is conserved; bad calls are refused. */
+static void test_free_surface(void) {
+    enum { NB = 25, NF = 41 };
+    const double gamma = 4.0, t_rayleigh = 0.914681;
+    size_t len = 0;
+    EXPECT_STATUS(undex_bem_fs_workspace_len(NB, NF, &len), UNDEX_STATUS_OK);
+    EXPECT_STATUS(undex_bem_fs_workspace_len(NB, 2, &len), UNDEX_STATUS_OUT_OF_RANGE);
+    EXPECT_STATUS(undex_bem_fs_workspace_len(NB, NF, &len), UNDEX_STATUS_OK);
+    len += 3 * (NB + NF); /* the init's staging area */
+    double *ws = calloc(len, sizeof *ws);
+    double rb[NB], zb[NB], pb[NB], rf[NF], zf[NF], pf[NF];
+    UndexBemParams p;
+    EXPECT_STATUS(undex_bem_params_benchmark(0.0, 1.4, 1.0, &p), UNDEX_STATUS_OK);
+    p.surface_z = gamma;
+    p.smooth_every = 2;
+    p.redistribute_every = 4;
+    UndexFreeSurfaceState st;
+    p.has_surface = 1; /* the linearised surface too: refused */
+    EXPECT_STATUS(undex_bem_fs_init(&p, 1.0, 0.0, 15.0, 3.0, NB, rb, zb, pb, NF, rf, zf, pf, ws, len, &st),
+                  UNDEX_STATUS_INVALID_PARAMETER);
+    p.has_surface = 0;
+    EXPECT_STATUS(undex_bem_fs_init(&p, 1.0, 0.0, 15.0, 3.0, NB, rb, zb, pb, NF, rf, zf, pf, ws, 10, &st),
+                  UNDEX_STATUS_WORKSPACE_TOO_SMALL);
+    EXPECT_STATUS(undex_bem_fs_init(&p, 1.0, 0.0, 15.0, 3.0, NB, rb, zb, pb, NF, rb, zf, pf, ws, len, &st),
+                  UNDEX_STATUS_OVERLAP);
+    EXPECT_STATUS(undex_bem_fs_init(&p, 1.0, 0.0, 15.0, 3.0, NB, rb, zb, pb, NF, rf, zf, pf, ws, len, &st),
+                  UNDEX_STATUS_OK);
+    EXPECT(rf[NF - 1] == 0.0 && fabs(rf[0] - 15.0) < 1e-12 && zf[NF / 2] == gamma);
+    double drift = 0.0;
+    while (!st.jet_fired && st.t < 2.0) {
+        const UndexStatus s = undex_bem_fs_step(&p, &st, NB, rb, zb, pb, NF, rf, zf, pf, ws, len);
+        EXPECT(s == UNDEX_STATUS_OK);
+        if (s != UNDEX_STATUS_OK) break;
+        if (st.diag.bubble.r_eq > 0.2 && st.energy_error > drift) drift = st.energy_error;
+    }
+    const double change = st.t_jet / t_rayleigh - 1.0, theory = -0.41 / (2.0 * gamma);
+    printf("    C: cavity %.0f R_max below a nonlinear surface: collapse %.5f, T/T_R - 1 = %+.5f vs image theory "
+           "%+.5f, jet direction %d, spike %.4f, energy drift %.2e, %llu steps\n",
+           gamma, st.t_jet, change, theory, st.jet_direction, st.diag.spike, drift, (unsigned long long)st.steps);
+    EXPECT(st.jet_fired == 1 && st.jet_direction == -1);
+    EXPECT(fabs(change - theory) < 0.006 + 0.15 * fabs(theory));
+    EXPECT(drift < 0.01);
+    /* a mismatched node count is refused and changes nothing */
+    const UndexFreeSurfaceState keep = st;
+    EXPECT_STATUS(undex_bem_fs_step(&p, &st, NB, rb, zb, pb, NF - 1, rf, zf, pf, ws, len), UNDEX_STATUS_LENGTH_MISMATCH);
+    EXPECT(memcmp(&keep, &st, sizeof st) == 0);
+    free(ws);
+}
+
 int main(void) {
     printf("test_bem: free-field cycle\n");
     test_free_field_cycle();
@@ -378,6 +481,10 @@ int main(void) {
     test_field_pressure_sphere();
     printf("test_bem: hand-off lattice\n");
     test_handoff_lattice_sphere();
+    printf("test_bem: energy and time-step guard\n");
+    test_unresolved();
+    printf("test_bem: nonlinear free surface\n");
+    test_free_surface();
     printf("test_bem: %s (%d failed checks)\n", failures ? "FAILED" : "ok", failures);
     return failures ? 1 : 0;
 }

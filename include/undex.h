@@ -111,6 +111,11 @@ enum UndexStatus
      * A fluid particle crossed the surface of a rigid wall during a step.
      */
     UNDEX_STATUS_WALL_PENETRATED = 18,
+    /**
+     * The BEM run lost energy conservation beyond the caller's tolerance or its time step fell
+     * below the caller's floor (too few nodes for the collapse).
+     */
+    UNDEX_STATUS_BEM_UNRESOLVED = 19,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -340,6 +345,32 @@ typedef struct UndexBemParams {
      * Reserved, set to 0.
      */
     uint32_t reserved;
+    /**
+     * Largest admissible relative energy error |E − E_ref|/|E_ref| of a step's new state (E the
+     * total energy of [`BemDiagnostics::e_total`], E_ref its value at the start state; exact
+     * potential flow conserves it); beyond it the step fails with [`Error::BemUnresolved`] [-].
+     * 0: no check.
+     */
+    double energy_tol;
+    /**
+     * Smallest admissible time step; a step whose Δt (from the Δφ rule) falls below it fails with
+     * [`Error::BemUnresolved`] [-]. 0: no check.
+     */
+    double dt_min;
+    /**
+     * Height of the undisturbed free surface above the bubble when `has_surface` ≠ 0 [-]: the
+     * linearised free surface φ = 0 on that plane, by a negative image ([`Wall::Tank`]). With
+     * `has_wall` the rigid plane `wall_z` must lie below it (the tank's floor or the plate).
+     */
+    double surface_z;
+    /**
+     * 1: linearised free surface at `surface_z`; 0: none.
+     */
+    uint32_t has_surface;
+    /**
+     * Reserved, set to 0.
+     */
+    uint32_t reserved_tank;
 } UndexBemParams;
 
 /**
@@ -554,6 +585,16 @@ typedef struct UndexBubbleState {
      * Reserved, 0.
      */
     uint32_t reserved;
+    /**
+     * Total energy E_ref of the start state (set by every solve while `steps` is 0: by
+     * [`start_sphere`], [`refresh`] or the first [`step`]) [units Δp R_max³].
+     */
+    double e_ref;
+    /**
+     * Relative energy error |E − E_ref|/|E_ref| of the current state [-] (checked against
+     * [`BemParams::energy_tol`]).
+     */
+    double energy_error;
 } UndexBubbleState;
 
 /**
@@ -633,6 +674,89 @@ typedef struct UndexHandoffPoint {
      */
     uint32_t reserved;
 } UndexHandoffPoint;
+
+/**
+ * Diagnostics of a bubble + free-surface state (nondimensional).
+ */
+typedef struct UndexFreeSurfaceDiagnostics {
+    /**
+     * The bubble's diagnostics ([`BemDiagnostics::e_kinetic`] and `e_total` there: the bubble's
+     * share of the kinetic energy, and the total of this struct's energies).
+     */
+    struct UndexBemDiagnostics bubble;
+    /**
+     * Kinetic energy ½∫ φ ∂φ/∂n dS over the free surface [units Δp R_max³].
+     */
+    double e_kinetic_surface;
+    /**
+     * Potential energy ½ δ² ∫ (z − z_s)² dA of the free surface [units Δp R_max³].
+     */
+    double e_potential_surface;
+    /**
+     * Height of the free surface on the axis above its undisturbed plane (the spike) [-].
+     */
+    double spike;
+    /**
+     * Height of the free surface at its truncation radius above the undisturbed plane [-].
+     */
+    double edge_elevation;
+} UndexFreeSurfaceDiagnostics;
+
+/**
+ * Stepping state of a bubble below a free surface (plain scalars, so a C host can hold it).
+ */
+typedef struct UndexFreeSurfaceState {
+    /**
+     * Bubble nodes n.
+     */
+    size_t n_bubble;
+    /**
+     * Free-surface nodes m.
+     */
+    size_t n_surface;
+    /**
+     * Steps taken.
+     */
+    uint64_t steps;
+    /**
+     * Time [-].
+     */
+    double t;
+    /**
+     * Last time step [-].
+     */
+    double dt;
+    /**
+     * Energy of the start state [units Δp R_max³].
+     */
+    double e_ref;
+    /**
+     * |E − E_ref|/|E_ref| of the current state [-].
+     */
+    double energy_error;
+    /**
+     * 1 once the jet detector fired ([`BemParams::jet_distance`] between the bubble's poles).
+     */
+    uint32_t jet_fired;
+    /**
+     * Jet direction: −1 downward (from the top pole), +1 upward.
+     */
+    int32_t jet_direction;
+    /**
+     * Time of the jet detector [-].
+     */
+    double t_jet;
+    /**
+     * Diagnostics of the current state.
+     */
+    struct UndexFreeSurfaceDiagnostics diag;
+    /**
+     * Grading α of the free-surface nodes (> 0; [`init_free_surface`]): the redistribution puts
+     * node k at the arclength S (1 − sinh(α ξ_k)/sinh α) from the truncation radius, ξ_k =
+     * 1 − k/(m − 1), S the surface's length, as at the start.
+     */
+    double grading;
+} UndexFreeSurfaceState;
 
 /**
  * When [`influence`] uses quadrature instead of the exact formulas: with `d` the distance of the
@@ -756,15 +880,18 @@ typedef struct UndexErrorDetail {
     size_t got;
     /**
      * Offending value (`NON_POSITIVE`, `OUT_OF_RANGE`: the value; `COMPRESSION_LIMIT`: μ;
-     * `FILM_CLOSED`: the gap); NaN when none.
+     * `FILM_CLOSED`: the gap; `BEM_UNRESOLVED`: the energy error or the time step, as `field`
+     * says); NaN when none.
      */
     double value;
     /**
-     * Lower end of the admissible range (`OUT_OF_RANGE`); NaN when none.
+     * Lower end of the admissible range (`OUT_OF_RANGE`; `BEM_UNRESOLVED`: the time-step floor);
+     * NaN when none.
      */
     double min;
     /**
-     * Upper end of the admissible range (`OUT_OF_RANGE`; `COMPRESSION_LIMIT`: μ_max); NaN when none.
+     * Upper end of the admissible range (`OUT_OF_RANGE`; `COMPRESSION_LIMIT`: μ_max;
+     * `BEM_UNRESOLVED`: the energy tolerance); NaN when none.
      */
     double max;
     /**
@@ -1459,6 +1586,67 @@ UndexStatus undex_bem_handoff_lattice(const struct UndexBemParams *params,
                                       size_t *n_gas_out,
                                       double *ws,
                                       size_t ws_len);
+
+/**
+ * Writes the workspace length (doubles) of [`undex_bem_fs_step`] for `n_bubble` bubble and
+ * `n_surface` free-surface nodes.
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem_fs_workspace_len(size_t n_bubble, size_t n_surface, size_t *out_len);
+
+/**
+ * Writes a sphere (radius `radius`, centre on the axis at `zc`, at rest) into the bubble arrays
+ * and an undisturbed free surface at `params->surface_z` (truncation radius `r_trunc`, grading
+ * `grading`, see `undex::bem::init_free_surface`) into the surface arrays (`rf`, `zf`, `phif`;
+ * node 0 at the truncation radius, the last on the axis), initialises `state_out` and solves the
+ * state; all or nothing.
+ *
+ * # Safety
+ * `rb`, `zb`, `phib` must point to `n_bubble` writable doubles, `rf`, `zf`, `phif` to
+ * `n_surface`, `ws` to `ws_len`; `params` readable, `state_out` writable.
+ */
+UndexStatus undex_bem_fs_init(const struct UndexBemParams *params,
+                              double radius,
+                              double zc,
+                              double r_trunc,
+                              double grading,
+                              size_t n_bubble,
+                              double *rb,
+                              double *zb,
+                              double *phib,
+                              size_t n_surface,
+                              double *rf,
+                              double *zf,
+                              double *phif,
+                              double *ws,
+                              size_t ws_len,
+                              struct UndexFreeSurfaceState *state_out);
+
+/**
+ * Advances a bubble below a nonlinear free surface by one RK4 step (`undex::bem::free_surface_step`);
+ * atomic: on error the six node arrays and `*state` are as before. `params->has_surface` must be
+ * 0 (`params->surface_z` is the surface's undisturbed height); a rigid plane below
+ * (`has_wall`) is imaged with both boundaries. The workspace needs
+ * [`undex_bem_fs_workspace_len`] doubles (plus 3 (n_bubble + n_surface) for
+ * [`undex_bem_fs_init`]).
+ *
+ * # Safety
+ * As [`undex_bem_fs_init`], with `state` readable and writable.
+ */
+UndexStatus undex_bem_fs_step(const struct UndexBemParams *params,
+                              struct UndexFreeSurfaceState *state,
+                              size_t n_bubble,
+                              double *rb,
+                              double *zb,
+                              double *phib,
+                              size_t n_surface,
+                              double *rf,
+                              double *zf,
+                              double *phif,
+                              double *ws,
+                              size_t ws_len);
 
 /**
  * Writes the default quadrature switch (exact integrals within 2 panel sizes, the 7-point rule to 6,

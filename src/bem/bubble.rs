@@ -69,6 +69,22 @@ pub struct BemParams {
     pub redistribute_every: u32,
     /// Reserved, set to 0.
     pub reserved: u32,
+    /// Largest admissible relative energy error |E − E_ref|/|E_ref| of a step's new state (E the
+    /// total energy of [`BemDiagnostics::e_total`], E_ref its value at the start state; exact
+    /// potential flow conserves it); beyond it the step fails with [`Error::BemUnresolved`] [-].
+    /// 0: no check.
+    pub energy_tol: f64,
+    /// Smallest admissible time step; a step whose Δt (from the Δφ rule) falls below it fails with
+    /// [`Error::BemUnresolved`] [-]. 0: no check.
+    pub dt_min: f64,
+    /// Height of the undisturbed free surface above the bubble when `has_surface` ≠ 0 [-]: the
+    /// linearised free surface φ = 0 on that plane, by a negative image ([`Wall::Tank`]). With
+    /// `has_wall` the rigid plane `wall_z` must lie below it (the tank's floor or the plate).
+    pub surface_z: f64,
+    /// 1: linearised free surface at `surface_z`; 0: none.
+    pub has_surface: u32,
+    /// Reserved, set to 0.
+    pub reserved_tank: u32,
 }
 
 impl BemParams {
@@ -91,6 +107,11 @@ impl BemParams {
             smooth_every: 5,
             redistribute_every: 5,
             reserved: 0,
+            energy_tol: 0.0,
+            dt_min: 0.0,
+            surface_z: 0.0,
+            has_surface: 0,
+            reserved_tank: 0,
         }
     }
 
@@ -105,9 +126,14 @@ impl BemParams {
         }
     }
 
-    /// The wall as a [`Wall`].
+    /// The plane boundaries as a [`Wall`].
     pub fn wall(&self) -> Wall {
-        if self.has_wall != 0 {
+        if self.has_surface != 0 {
+            Wall::Tank {
+                rigid: (self.has_wall != 0).then_some(self.wall_z),
+                surface: self.surface_z,
+            }
+        } else if self.has_wall != 0 {
             Wall::Plane(self.wall_z)
         } else {
             Wall::None
@@ -143,6 +169,14 @@ impl BemParams {
         positive(self.dt_max, "dt_max")?;
         positive(self.jet_distance, "jet_distance")?;
         finite(self.film_gap, "film_gap")?;
+        finite(self.surface_z, "surface_z")?;
+        self.wall().validate()?;
+        for (x, what) in [(self.energy_tol, "energy_tol"), (self.dt_min, "dt_min")] {
+            finite(x, what)?;
+            if x < 0.0 {
+                return Err(Error::NonPositive { what, value: x });
+            }
+        }
         Ok(())
     }
 
@@ -237,6 +271,12 @@ pub struct BubbleState {
     pub jet_direction: i32,
     /// Reserved, 0.
     pub reserved: u32,
+    /// Total energy E_ref of the start state (set by every solve while `steps` is 0: by
+    /// [`start_sphere`], [`refresh`] or the first [`step`]) [units Δp R_max³].
+    pub e_ref: f64,
+    /// Relative energy error |E − E_ref|/|E_ref| of the current state [-] (checked against
+    /// [`BemParams::energy_tol`]).
+    pub energy_error: f64,
 }
 
 impl BubbleState {
@@ -417,12 +457,12 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
 
 /// Result of one evaluation of the right-hand side.
 #[derive(Clone, Copy)]
-struct Eval {
-    volume: f64,
-    moment: f64,
-    max_u2: f64,
-    p_gas: f64,
-    gap: f64,
+pub(crate) struct Eval {
+    pub(crate) volume: f64,
+    pub(crate) moment: f64,
+    pub(crate) max_u2: f64,
+    pub(crate) p_gas: f64,
+    pub(crate) gap: f64,
 }
 
 /// +1 when the bubble lies above the wall, −1 below.
@@ -447,6 +487,14 @@ fn wall_gap(p: &BemParams, z: &[f64]) -> f64 {
     g
 }
 
+/// Smallest gap between a node and the plane of the linearised free surface (+∞ without one).
+fn surface_gap(p: &BemParams, z: &[f64]) -> f64 {
+    if p.has_surface == 0 {
+        return f64::INFINITY;
+    }
+    z.iter().fold(f64::INFINITY, |g, &zi| g.min(p.surface_z - zi))
+}
+
 /// Evaluates the velocities (u_r, u_z) and Dφ/Dt of the state (r, z, φ) into `kout` (3n).
 fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, kout: &mut [f64]) -> Result<Eval> {
     let n = r.len();
@@ -466,6 +514,11 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
     let gap = wall_gap(p, z);
     if gap < p.film_gap {
         return Err(Error::FilmClosed { gap });
+    }
+    let top_gap = surface_gap(p, z);
+    if top_gap < p.film_gap.max(0.0) {
+        // the bubble reached the plane of the linearised free surface: outside that model
+        return Err(Error::FilmClosed { gap: top_gap });
     }
     if z[0] - z[n - 1] <= 0.0 {
         return Err(Error::FilmClosed { gap: z[0] - z[n - 1] });
@@ -511,7 +564,7 @@ fn evaluate(p: &BemParams, r: &[f64], z: &[f64], phi: &[f64], w: &mut Work<'_>, 
 
 /// Fluid velocity ∇φ = (∂φ/∂s) t + (∂φ/∂n) n at node `i` (tangential part from the spline of φ
 /// with second derivatives `mphi`, normal part `q`; u_r = 0 on the axis).
-fn fluid_velocity(surf: &Surface<'_>, phi: &[f64], q: &[f64], mphi: &[f64], i: usize) -> (f64, f64) {
+pub(crate) fn fluid_velocity(surf: &Surface<'_>, phi: &[f64], q: &[f64], mphi: &[f64], i: usize) -> (f64, f64) {
     let n = surf.len();
     let (tr, tz) = surf.node_tangent(i);
     let (nr, nz) = (tz, -tr);
@@ -563,7 +616,6 @@ fn diagnostics(
     vel: &[f64],
     e: Eval,
 ) {
-    let n = r.len();
     let surf = Surface {
         r,
         z,
@@ -571,45 +623,9 @@ fn diagnostics(
         mr: w.mr,
         mz: w.mz,
     };
-    let mut kel = 0.0;
-    let mut ek = 0.0;
-    for j in 0..n - 1 {
-        let h = surf.seg_len(j);
-        for &(x, wt) in super::quad::GL4.iter() {
-            let u = x * h;
-            let (rr, _, dr, dz) = surf.point(j, u);
-            let jac = sqrt(dr * dr + dz * dz);
-            let nz = -dr / jac;
-            let f = u / h;
-            let ph = phi[j] * (1.0 - f) + phi[j + 1] * f;
-            let qq = w.qs[j] * (1.0 - f) + w.qs[j + 1] * f;
-            kel += 2.0 * PI * ph * nz * rr * jac * wt * h;
-            ek += PI * ph * qq * rr * jac * wt * h;
-        }
-    }
-    let v = e.volume;
-    let zc = e.moment / v;
-    let d2 = p.delta * p.delta;
-    let epot = v - d2 * (e.moment - p.z_ref * v);
-    let egas = p.gas_energy(v);
+    let (kel, ek) = impulse_energy(&surf, phi, w.qs);
+    fill_diag(p, &mut st.diag, st.t, z, vel, e, [kel, ek, 0.0]);
     let d = &mut st.diag;
-    d.t = st.t;
-    d.volume = v;
-    d.r_eq = cbrt(3.0 * v / (4.0 * PI));
-    d.z_centroid = zc;
-    d.z_top = z[0];
-    d.z_bottom = z[n - 1];
-    d.w_top = vel[n];
-    d.w_bottom = vel[2 * n - 1];
-    d.kelvin_z = kel;
-    d.e_kinetic = ek;
-    d.e_potential = epot;
-    d.e_gas = egas;
-    d.e_total = ek + epot + egas;
-    d.p_gas = e.p_gas;
-    d.wall_gap = e.gap;
-    d.pole_distance = z[0] - z[n - 1];
-    d.max_speed = sqrt(e.max_u2);
     let ps = abs(d.w_top).max(abs(d.w_bottom));
     if ps > st.peak_pole_speed {
         st.peak_pole_speed = ps;
@@ -625,6 +641,66 @@ fn diagnostics(
             st.jet_speed = d.w_bottom;
         }
     }
+}
+
+/// Kelvin impulse 2π ∫ φ n_z r ds (n into the bubble) and kinetic energy π ∫ φ q r ds
+/// (= ½∮ φ ∂φ/∂n dS) of a boundary, φ and q linear on each panel, GL4 on the spline.
+pub(crate) fn impulse_energy(surf: &Surface<'_>, phi: &[f64], q: &[f64]) -> (f64, f64) {
+    let mut kel = 0.0;
+    let mut ek = 0.0;
+    for j in 0..surf.len() - 1 {
+        let h = surf.seg_len(j);
+        for &(x, wt) in super::quad::GL4.iter() {
+            let u = x * h;
+            let (rr, _, dr, dz) = surf.point(j, u);
+            let jac = sqrt(dr * dr + dz * dz);
+            let nz = -dr / jac;
+            let f = u / h;
+            let ph = phi[j] * (1.0 - f) + phi[j + 1] * f;
+            let qq = q[j] * (1.0 - f) + q[j + 1] * f;
+            kel += 2.0 * PI * ph * nz * rr * jac * wt * h;
+            ek += PI * ph * qq * rr * jac * wt * h;
+        }
+    }
+    (kel, ek)
+}
+
+/// The bubble's diagnostics at time `t` from its heights `z`, rates `vel` (u_r, u_z, Dφ/Dt; 3n),
+/// evaluation `e` and `[kelvin_z, e_kinetic, extra]` (`extra`: energy of other boundaries, added
+/// to `e_total`).
+pub(crate) fn fill_diag(
+    p: &BemParams,
+    d: &mut BemDiagnostics,
+    t: f64,
+    z: &[f64],
+    vel: &[f64],
+    e: Eval,
+    sums: [f64; 3],
+) {
+    let n = z.len();
+    let [kel, ek, extra] = sums;
+    let v = e.volume;
+    let zc = e.moment / v;
+    let d2 = p.delta * p.delta;
+    let epot = v - d2 * (e.moment - p.z_ref * v);
+    let egas = p.gas_energy(v);
+    d.t = t;
+    d.volume = v;
+    d.r_eq = cbrt(3.0 * v / (4.0 * PI));
+    d.z_centroid = zc;
+    d.z_top = z[0];
+    d.z_bottom = z[n - 1];
+    d.w_top = vel[n];
+    d.w_bottom = vel[2 * n - 1];
+    d.kelvin_z = kel;
+    d.e_kinetic = ek;
+    d.e_potential = epot;
+    d.e_gas = egas;
+    d.e_total = ek + epot + egas + extra;
+    d.p_gas = e.p_gas;
+    d.wall_gap = e.gap;
+    d.pole_distance = z[0] - z[n - 1];
+    d.max_speed = sqrt(e.max_u2);
 }
 
 /// Evaluates the state (r, z, φ) into `w.k` (velocity) and `w.qs` (∂φ/∂n), then fills the
@@ -645,6 +721,10 @@ fn solve_state(p: &BemParams, st: &mut BubbleState, r: &[f64], z: &[f64], phi: &
     }
     st.velocity_valid = 1;
     diagnostics(p, st, r, z, phi, w, w.k, e);
+    if st.steps == 0 {
+        st.e_ref = st.diag.e_total;
+    }
+    st.energy_error = abs(st.diag.e_total - st.e_ref) / abs(st.e_ref);
     let d = &st.diag;
     let all = [
         d.t,
@@ -665,7 +745,7 @@ fn solve_state(p: &BemParams, st: &mut BubbleState, r: &[f64], z: &[f64], phi: &
         d.max_speed,
     ];
     // (the wall gap is +∞ in free field)
-    if !all.iter().all(|x| x.is_finite()) || d.wall_gap.is_nan() {
+    if !all.iter().all(|x| x.is_finite()) || d.wall_gap.is_nan() || !st.energy_error.is_finite() {
         return Err(Error::NonFinite {
             what: "BEM diagnostics (gas pressure or energy)",
         });
@@ -745,6 +825,7 @@ pub fn step(
             value: dt,
         });
     }
+    check_resolution(p, s.energy_error, s.t, dt)?;
     rk_stages(p, r, z, phi, &mut w, dt)?;
     s.t += dt;
     s.dt = dt;
@@ -753,8 +834,27 @@ pub fn step(
         regularise(p, &s, yr, yz, yp, w)?;
         solve_state(p, &mut s, yr, yz, yp, w)
     })?;
+    check_resolution(p, s.energy_error, s.t, dt)?;
     commit_nodes(&mut w, r, z, phi);
     *st = s;
+    Ok(())
+}
+
+/// The guard against an under-resolved run (a collapse with too few nodes loses energy
+/// conservation while the Δφ rule shrinks the step toward zero): [`Error::BemUnresolved`] when the
+/// state's energy error exceeds [`BemParams::energy_tol`] or the step `dt` is below
+/// [`BemParams::dt_min`] (each check off at 0).
+pub(crate) fn check_resolution(p: &BemParams, energy_error: f64, t: f64, dt: f64) -> Result<()> {
+    let energy = p.energy_tol > 0.0 && energy_error > p.energy_tol;
+    if energy || dt < p.dt_min {
+        return Err(Error::BemUnresolved {
+            energy_error,
+            energy_tol: p.energy_tol,
+            dt,
+            dt_min: p.dt_min,
+            t,
+        });
+    }
     Ok(())
 }
 
@@ -790,7 +890,16 @@ fn regularise(
         }
     }
     if p.redistribute_every > 0 && s.steps % p.redistribute_every as u64 == 0 {
-        redistribute(r, z, phi, w, film_guard(p, z))?;
+        let film = film_guard(p, z);
+        let mut spl = Spl {
+            s: &mut *w.s,
+            mr: &mut *w.mr,
+            mz: &mut *w.mz,
+            mphi: &mut *w.mphi,
+            scratch: &mut *w.scratch,
+        };
+        let equal = |total: f64, k: usize| total * k as f64 / (n - 1) as f64;
+        redistribute(r, z, phi, &mut spl, w.acc, film, equal)?;
     }
     Ok(())
 }
@@ -864,6 +973,15 @@ pub fn smooth_lhc(r: &mut [f64], z: &mut [f64], phi: &mut [f64], tmp: &mut [f64]
     r[n - 1] = 0.0;
 }
 
+/// The spline buffers of one surface (arclength, second derivatives of r, z, φ, scratch).
+pub(crate) struct Spl<'a> {
+    pub(crate) s: &'a mut [f64],
+    pub(crate) mr: &'a mut [f64],
+    pub(crate) mz: &'a mut [f64],
+    pub(crate) mphi: &'a mut [f64],
+    pub(crate) scratch: &'a mut [f64],
+}
+
 /// The film limiter of the smoothing and the redistribution acts only where the wall gap of the
 /// nodes involved is below this [-] (in units of R_max; about a panel length at 65 nodes), i.e. in
 /// and next to a thin film, and leaves the rest of the surface to the plain operations.
@@ -875,30 +993,34 @@ fn film_guard(p: &BemParams, z: &[f64]) -> Option<(f64, f64)> {
     (p.has_wall != 0).then(|| (p.wall_z, wall_side(p, z)))
 }
 
-/// Moves the nodes to equal arclength along the current splines of r, z and φ. With `film`
+/// Moves the nodes along the current splines of r, z and φ to the arclengths `at(total, k)`
+/// (node k, `total` the length of the meridian; equal arclength for the bubble). With `film`
 /// (wall height, side), a new node's wall gap is kept at least the smaller gap of the two old nodes
 /// around it: the cubic spline of z undershoots next to the rim of a thin film.
-fn redistribute(
+pub(crate) fn redistribute(
     r: &mut [f64],
     z: &mut [f64],
     phi: &mut [f64],
-    w: &mut Work<'_>,
+    w: &mut Spl<'_>,
+    acc: &mut [f64],
     film: Option<(f64, f64)>,
+    at: impl Fn(f64, usize) -> f64,
 ) -> Result<()> {
     let n = r.len();
     build_surface(r, z, w.s, w.mr, w.mz, w.scratch)?;
     spline_second_derivatives(w.s, phi, End::Clamped(0.0), End::Clamped(0.0), w.mphi, w.scratch)?;
     let total = w.s[n - 1];
-    let (nr, rest) = w.acc.split_at_mut(n);
+    let (nr, rest) = acc.split_at_mut(n);
     let (nz, np) = rest.split_at_mut(n);
-    nr[0] = 0.0;
+    // the end nodes stay (on the axis for a bubble, r = 0 exactly)
+    nr[0] = r[0];
     nz[0] = z[0];
     np[0] = phi[0];
-    nr[n - 1] = 0.0;
+    nr[n - 1] = r[n - 1];
     nz[n - 1] = z[n - 1];
     np[n - 1] = phi[n - 1];
     for k in 1..n - 1 {
-        let x = total * k as f64 / (n - 1) as f64;
+        let x = at(total, k);
         let j = spline_segment(w.s, x);
         let u = x - w.s[j];
         nr[k] = spline_eval(w.s, r, w.mr, j, u).0;

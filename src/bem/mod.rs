@@ -5,11 +5,15 @@
 //!   [`crate::math::elliptic`]), log-singular self panels, adaptive near-singular quadrature.
 //! * [`surface`], [`spline`]: the meridian as cubic splines in arclength with axis end conditions.
 //! * [`solver`]: assembly of seed eq. 11 (solid angle from the double-layer row sum, wall by image),
-//!   Dirichlet and Neumann solves, Green's representation formula at field points.
+//!   Dirichlet and Neumann solves, Green's representation formula at field points; the plane
+//!   boundaries (plate, floor, linearised free surface) by images ([`Wall`]).
 //! * [`linalg`]: dense LU with partial pivoting in the caller's workspace.
 //! * [`bubble`]: parameters, state, RK4 time stepping, smoothing, diagnostics, jet detector, and
 //!   the φ_t problem for the pressure in the water.
 //! * [`field`]: φ, ∇φ, φ_t and the pressure of a state at field points in the water, SI.
+//! * [`free_surface`]: a bubble below a fully nonlinear free surface (a second boundary with its
+//!   own nodes and φ); the linearised free surface and the tank floor are images
+//!   ([`Wall::Tank`], docs/bem_tank.md).
 //! * [`scaling`]: SI ↔ nondimensional.
 //!
 //! Everything works on caller slices: nodes `r`, `z`, `phi` (length n = N + 1, top pole first) and a
@@ -36,6 +40,7 @@
 
 pub mod bubble;
 pub mod field;
+pub mod free_surface;
 pub mod linalg;
 pub mod panel;
 pub mod quad;
@@ -49,6 +54,10 @@ pub use bubble::{
     start_sphere, step, workspace_len, BemDiagnostics, BemParams, BubbleState,
 };
 pub use field::{field_pressure, field_pressure_workspace_len, flow_workspace_len, BemFieldSample, WaterFlow};
+pub use free_surface::{
+    free_surface_refresh, free_surface_step, free_surface_workspace_len, init_free_surface, FreeSurfaceDiagnostics,
+    FreeSurfaceNodes, FreeSurfaceState,
+};
 pub use scaling::{rp_volume_ratio, setup_si, BemScaling, SiBubbleParams, SiSetup};
 pub use solver::{
     field_workspace_len, solve_dirichlet, solve_dirichlet_again, solve_neumann, solve_workspace_len, FieldEvaluator,
