@@ -144,6 +144,7 @@ impl Ws {
             nbr: &mut self.nbr,
             nbr_count: &mut self.nbr_count,
             grad: &mut [],
+            corr: &mut [],
             cap: CAP,
         }
     }

@@ -154,6 +154,7 @@ pub struct SphSystem<const D: usize> {
     nbr: Vec<u32>,
     nbr_count: Vec<u32>,
     grad: Vec<VelocityGradient<D>>,
+    corr: Vec<crate::sph::Correction<D>>,
     /// Keep the neighbour lists across steps while the Verlet criterion allows
     /// ([`crate::sph::neighbours::lists_hold`], checked every step; default true). Set it false to
     /// build them every step. Changing `kind` of particles in place requires
@@ -204,6 +205,7 @@ impl<const D: usize> SphSystem<D> {
             nbr: Vec::new(),
             nbr_count: Vec::new(),
             grad: Vec::new(),
+            corr: Vec::new(),
             reuse_lists: true,
             x_ref: Vec::new(),
             h_ref: Vec::new(),
@@ -400,6 +402,8 @@ impl<const D: usize> SphSystem<D> {
         self.nbr_count.resize(n, 0);
         self.grad
             .resize(if self.params.visc_reconstruct { n } else { 0 }, [[0.0; D]; D]);
+        let nc = if self.params.gradient_correction.on() { n } else { 0 };
+        self.corr.resize(nc, crate::sph::Correction::default());
         self.nbr.resize(n * self.cap, 0);
         let cells = 4 * n + 1024;
         self.cell_hmax.resize(cells, 0.0);
@@ -452,6 +456,7 @@ impl<const D: usize> SphSystem<D> {
             nbr: &mut self.nbr,
             nbr_count: &mut self.nbr_count,
             grad: &mut self.grad,
+            corr: &mut self.corr,
             cap: self.cap,
         };
         let verlet = Verlet {

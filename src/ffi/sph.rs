@@ -18,7 +18,7 @@ use crate::sph::integrate::{evaluate_detached, step, Constants, ParticlesRef, Wo
 use crate::sph::neighbours::{build, grid_for, Cells, NeighbourLists};
 use crate::sph::rates::{Packed, Rate};
 use crate::sph::walls::{WallAux, WallSurface};
-use crate::sph::{DensityDiffusion, Geometry, Particles, Serial, SphParams};
+use crate::sph::{Correction, DensityDiffusion, Geometry, GradientCorrection, Particles, Serial, SphParams};
 use crate::Status;
 
 /// Material tag of [`SphMaterial`].
@@ -139,6 +139,10 @@ pub struct SphConfig {
     /// Nonzero: the reconstructed artificial viscosity (`SphParams::visc_reconstruct`, Frontiere et
     /// al. 2017, Rosswog 2020); 0: the seed's Monaghan viscosity on the raw velocity jumps.
     pub visc_reconstruct: u32,
+    /// Kernel-gradient correction (`SphParams::gradient_correction`, Bonet & Lok 1999): 0 off (the
+    /// seed's form), 1 the continuity equation only, 2 continuity, momentum and energy (symmetrised,
+    /// conservative).
+    pub gradient_correction: u32,
     /// Density diffusion in the continuity equation (`SphParams::density_diffusion`, δ-SPH):
     /// 0 off (the seed's form), 1 Molteni & Colagrossi 2009, 2 the same with the hydrostatic
     /// correction of Fourtakas et al. 2019.
@@ -191,6 +195,7 @@ impl SphConfig {
             p_background: p.p_background,
             contact_riemann: p.contact_riemann as u32,
             visc_reconstruct: p.visc_reconstruct as u32,
+            gradient_correction: p.gradient_correction as u32,
             density_diffusion: match p.density_diffusion {
                 DensityDiffusion::Off => 0,
                 DensityDiffusion::MolteniColagrossi { .. } => 1,
@@ -233,6 +238,12 @@ impl SphConfig {
             2 => DensityDiffusion::Fourtakas { delta },
             k => return Err(code_err("density_diffusion", k, 2.0)),
         };
+        let gradient_correction = match self.gradient_correction {
+            0 => GradientCorrection::Off,
+            1 => GradientCorrection::Continuity,
+            2 => GradientCorrection::Full,
+            k => return Err(code_err("gradient_correction", k, 2.0)),
+        };
         Ok(SphParams {
             kernel,
             geometry,
@@ -258,6 +269,7 @@ impl SphConfig {
             visc_reconstruct: self.visc_reconstruct != 0,
             density_diffusion,
             wall_riemann: self.wall_riemann != 0,
+            gradient_correction,
             wall_surface: if self.wall_check != 0 {
                 Some(self.wall_surface)
             } else {
@@ -361,7 +373,8 @@ fn check_count(n: usize) -> Result<()> {
 /// Workspace lengths (checked: a size that overflows is an error, never a short length).
 fn ws_len<const D: usize>(n: usize, cap: usize, cells: usize) -> Result<SphWorkspaceLen> {
     check_count(n)?;
-    let per = doubles_per::<Packed<D>>() + doubles_per::<Rate<D>>() + doubles_per::<WallAux<D>>() + 2 * D + 5 + D * D;
+    let per = doubles_per::<Packed<D>>() + doubles_per::<Rate<D>>() + doubles_per::<WallAux<D>>() + 2 * D + 5 + D * D
+        + doubles_per::<Correction<D>>();
     let d = add(mul(n, per, "workspace doubles")?, cells, "workspace doubles")?;
     let i = add(
         add(cells, 1, "workspace indices")?,
@@ -756,6 +769,7 @@ fn workspace<'a, const D: usize>(
         c0: carve::<f64>(&mut dw, n),
         cell_hmax: carve::<f64>(&mut dw, cells),
         grad: carve::<[[f64; D]; D]>(&mut dw, n),
+        corr: carve::<Correction<D>>(&mut dw, n),
         cell_start: carve_u32(&mut iw, cells + 1),
         sorted: carve_u32(&mut iw, n),
         nbr: carve_u32(&mut iw, n * cap),

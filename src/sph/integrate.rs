@@ -25,6 +25,7 @@ use super::geometry::{ring, smoothing_length};
 use super::neighbours::{
     bin, build, grid_for, h_max, lists_hold, Cells, CellsRef, Grid, ListsRef, NeighbourLists, Verlet,
 };
+use super::correction::{correction, Correction};
 use super::rates::{pack_one, particle_rate_with, velocity_gradient_with, Packed, Rate};
 use super::viscosity::VelocityGradient;
 use super::walls::{apply, wall_one, WallAux};
@@ -36,7 +37,8 @@ use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 /// Caller-owned scratch memory of the solver, for `n` particles, neighbour capacity `cap` and a cell
 /// grid of at most `cells` cells. Lengths: `packed`, `rate`, `aux`, `x0`, `v0`, `rho0`, `e0`, `h0`,
 /// `p0`, `c0`, `sorted`, `nbr_count`: n; `nbr`: n·cap; `cell_start`: cells + 1; `cell_hmax`: cells;
-/// `grad`: n with [`SphParams::visc_reconstruct`], otherwise any length (unused).
+/// `grad`: n with [`SphParams::visc_reconstruct`], otherwise any length (unused); `corr`: n with
+/// [`SphParams::gradient_correction`], otherwise any length (unused).
 ///
 /// `x0` … `c0` are the working copy of the state during a [`step`] (y_{n+½}, then y_{n+1}); the
 /// caller's arrays are written from them only when the step succeeds.
@@ -73,6 +75,8 @@ pub struct Workspace<'a, const D: usize> {
     pub nbr_count: &'a mut [u32],
     /// Velocity gradients for the reconstructed viscosity (n, or empty without it).
     pub grad: &'a mut [VelocityGradient<D>],
+    /// Kernel-gradient corrections ([`super::correction`]; n, or empty without them).
+    pub corr: &'a mut [Correction<D>],
     /// Neighbour capacity per particle.
     pub cap: usize,
 }
@@ -292,12 +296,41 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
         })?;
     }
     let grad: &[VelocityGradient<D>] = if params.visc_reconstruct { ws.grad } else { &[] };
+    let corr = corrections(exec, k, params, packed, &lists, ws.corr)?;
     let i0 = range.start;
     exec.run(&mut ws.rate[range], 1, |j, out| {
-        out[0] = particle_rate_with(avx2, k, params, packed, grad, &lists, i0 + j);
+        out[0] = particle_rate_with(avx2, k, params, packed, grad, corr, &lists, i0 + j);
         Ok(())
     })?;
     Ok(())
+}
+
+/// The kernel-gradient correction pass ([`super::correction::correction`]) into `out` where
+/// [`SphParams::gradient_correction`] asks for it (returns the filled slice), otherwise nothing
+/// (returns an empty slice).
+fn corrections<'c, E: Exec, K: Kernel, const D: usize>(
+    exec: &E,
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    lists: &ListsRef<'_>,
+    out: &'c mut [Correction<D>],
+) -> Result<&'c [Correction<D>]> {
+    if !params.gradient_correction.on() {
+        return Ok(&[]);
+    }
+    if out.len() != packed.len() {
+        return Err(Error::LengthMismatch {
+            what: "corr (gradient_correction)",
+            expected: packed.len(),
+            got: out.len(),
+        });
+    }
+    exec.run(out, 1, |i, o| {
+        o[0] = correction(k, packed, lists, i);
+        Ok(())
+    })?;
+    Ok(out)
 }
 
 /// Stable time step from the rates at t_n (module docs).

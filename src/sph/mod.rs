@@ -28,6 +28,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod burn;
+pub mod correction;
 pub mod exec;
 pub mod gauges;
 pub mod geometry;
@@ -37,6 +38,7 @@ pub mod rates;
 pub mod viscosity;
 pub mod walls;
 
+pub use correction::{Correction, GradientCorrection};
 pub use exec::{Exec, Serial};
 pub use gauges::{disc_average_points, disc_point_count, gauge_pressure, totals, Totals};
 pub use geometry::Geometry;
@@ -214,6 +216,12 @@ pub struct SphParams {
     /// [`rates::wall_pair`]) instead of p_i + p_w and Π_iw, so that a particle approaching the wall
     /// at U meets the rigid-wall reflection pressure p + ρ c U at once. false in the seed's form.
     pub wall_riemann: bool,
+    /// Kernel-gradient correction (Randles & Libersky 1996; Bonet & Lok 1999;
+    /// [`correction`]): the continuity equation with the first-order consistent gradient
+    /// L_i ∇_iW_ij, and with [`GradientCorrection::Full`] the momentum and energy pair terms with the
+    /// symmetrised ½(L_i + L_j) ∇_iW_ij (still antisymmetric: momentum and energy conserved). One
+    /// more neighbour pass per rate evaluation. Off in the seed's form.
+    pub gradient_correction: GradientCorrection,
 }
 
 impl SphParams {
@@ -246,6 +254,7 @@ impl SphParams {
             density_diffusion: DensityDiffusion::Off,
             wall_surface: None,
             wall_riemann: false,
+            gradient_correction: GradientCorrection::Off,
         }
     }
 

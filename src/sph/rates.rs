@@ -31,6 +31,7 @@
 //! [`Error::ParticleLost`].
 
 use super::burn::burn_fraction_jwl;
+use super::correction::{pair_directions, Correction, GradientCorrection};
 use super::exec::Avx2;
 use super::geometry::{r_eff, ring};
 use super::neighbours::{Neighbours, GHOST};
@@ -598,9 +599,9 @@ pub fn pair_one_sided<K: Kernel, const D: usize>(
     acc: &mut Rate<D>,
 ) {
     if params.visc_reconstruct {
-        pair_one_sided_g::<true, K, D>(k, params, pi, pj, gi, gj, acc)
+        pair_one_sided_g::<true, K, D>(k, params, pi, pj, gi, gj, None, acc)
     } else {
-        pair_one_sided_g::<false, K, D>(k, params, pi, pj, gi, gj, acc)
+        pair_one_sided_g::<false, K, D>(k, params, pi, pj, gi, gj, None, acc)
     }
 }
 
@@ -615,14 +616,16 @@ fn pair_one_sided_g<const R: bool, K: Kernel, const D: usize>(
     pj: &Packed<D>,
     gi: &VelocityGradient<D>,
     gj: &VelocityGradient<D>,
+    corr: Option<(&Correction<D>, &Correction<D>)>,
     acc: &mut Rate<D>,
 ) {
     let c = pair_core::<1, R, K, D>(k, params, pi, &[pj], gi, &[gj]);
-    accumulate_one_sided(params, pi, pj, &c, 0, acc);
+    accumulate_one_sided(params, pi, pj, &c, 0, corr, acc);
 }
 
 /// Adds lane `l` of `c` (the pair of `pi` with `pj`) to the rates of `pi`; nothing for a lane
-/// outside the support.
+/// outside the support. `corr`: the kernel-gradient corrections (L_i, L_j) of the pair
+/// ([`SphParams::gradient_correction`]), None without.
 #[inline(always)]
 fn accumulate_one_sided<const L: usize, const D: usize>(
     params: &SphParams,
@@ -630,6 +633,7 @@ fn accumulate_one_sided<const L: usize, const D: usize>(
     pj: &Packed<D>,
     c: &PairCore<L, D>,
     l: usize,
+    corr: Option<(&Correction<D>, &Correction<D>)>,
     acc: &mut Rate<D>,
 ) {
     if !c.inside[l] {
@@ -648,6 +652,9 @@ fn accumulate_one_sided<const L: usize, const D: usize>(
         let dd = 2.0 * pj.vol * w * f;
         acc.drho += dd;
         acc.drho_contact += dd;
+        acc.dr += c.dr[l];
+    } else if let Some((ci, cj)) = corr {
+        accumulate_corrected(params, pi, pj, c, l, ci, cj, acc);
     } else {
         for a in 0..D {
             acc.dv[a] -= c.s[l] * dx[a];
@@ -655,11 +662,47 @@ fn accumulate_one_sided<const L: usize, const D: usize>(
         acc.de += c.de[l];
         acc.heat += c.heat[l];
         acc.drho += c.drho[l];
+        acc.dr += c.dr[l];
     }
     acc.drho_diff += c.diff[l];
-    acc.dr += c.dr[l];
     let amu = -c.mu[l];
     acc.mu_max = if amu > acc.mu_max { amu } else { acc.mu_max };
+}
+
+/// The non-Riemann pair terms of lane `l` of `c` with the corrected pair gradients
+/// ([`super::correction`]): continuity along L_i x_ij, force, work, viscous heating and D[r] along
+/// the momentum's direction (½(L_i + L_j) x_ij with [`GradientCorrection::Full`], x_ij otherwise).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn accumulate_corrected<const L: usize, const D: usize>(
+    params: &SphParams,
+    pi: &Packed<D>,
+    pj: &Packed<D>,
+    c: &PairCore<L, D>,
+    l: usize,
+    ci: &Correction<D>,
+    cj: &Correction<D>,
+    acc: &mut Rate<D>,
+) {
+    let f = c.f[l];
+    let (dc, dg) = pair_directions(params.gradient_correction, ci, cj, &c.dx[l]);
+    let (mut vc, mut vg, mut vvg) = (0.0, 0.0, 0.0);
+    for a in 0..D {
+        let (dv, dvv) = (pi.v[a] - pj.v[a], pi.vv[a] - pj.vv[a]);
+        vc += dv * dc[a];
+        vg += dv * dg[a];
+        vvg += dvv * dg[a];
+    }
+    let pres = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
+    let visc = pj.m * c.pi_ij[l];
+    let s = (pres + visc) * f;
+    for a in 0..D {
+        acc.dv[a] -= s * dg[a];
+    }
+    acc.de += 0.5 * f * (pres * vg + visc * vvg);
+    acc.heat += 0.5 * f * visc * vvg;
+    acc.drho += pj.vol * vc * f;
+    acc.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dg[0];
 }
 
 /// The symmetric pair update: the contributions of the pair (i, j) to both particles, from the same
@@ -770,6 +813,7 @@ fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
     params: &SphParams,
     packed: &[Packed<D>],
     grad: &[VelocityGradient<D>],
+    corr: &[Correction<D>],
     entries: &[u32],
     i: usize,
     acc: &mut Rate<D>,
@@ -777,15 +821,19 @@ fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
     let pi = &packed[i];
     let zero = [[0.0; D]; D];
     let gi = if R { &grad[i] } else { &zero };
+    let on = !corr.is_empty();
     let one = |e: u32, acc: &mut Rate<D>| {
         let j = (e & !GHOST) as usize;
         if e & GHOST != 0 {
             let g = packed[j].mirrored();
             let gj = if R { mirrored_gradient(&grad[j]) } else { zero };
-            pair_one_sided_g::<R, K, D>(k, params, pi, &g, gi, &gj, acc);
+            let cj = if on { corr[j].mirrored() } else { Correction::default() };
+            let cr = if on { Some((&corr[i], &cj)) } else { None };
+            pair_one_sided_g::<R, K, D>(k, params, pi, &g, gi, &gj, cr, acc);
         } else {
             let gj = if R { &grad[j] } else { &zero };
-            pair_one_sided_g::<R, K, D>(k, params, pi, &packed[j], gi, gj, acc);
+            let cr = if on { Some((&corr[i], &corr[j])) } else { None };
+            pair_one_sided_g::<R, K, D>(k, params, pi, &packed[j], gi, gj, cr, acc);
         }
     };
     let mut groups = entries.chunks_exact(G);
@@ -804,7 +852,8 @@ fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
         let gj: [&VelocityGradient<D>; G] = core::array::from_fn(|l| if R { &grad[g[l] as usize] } else { &zero });
         let c = pair_core::<G, R, K, D>(k, params, pi, &pj, gi, &gj);
         for l in 0..G {
-            accumulate_one_sided(params, pi, pj[l], &c, l, acc);
+            let cr = if on { Some((&corr[i], &corr[g[l] as usize])) } else { None };
+            accumulate_one_sided(params, pi, pj[l], &c, l, cr, acc);
         }
     }
     for &e in groups.remainder() {
@@ -814,17 +863,20 @@ fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
 
 /// All rates of particle `i` from its neighbour list (gather form, fixed neighbour order), with
 /// gravity and the axisymmetric hoop terms. `grad` holds the velocity gradients of
-/// [`velocity_gradient`] for [`SphParams::visc_reconstruct`] (may be empty otherwise: zero gradients).
+/// [`velocity_gradient`] for [`SphParams::visc_reconstruct`] (may be empty otherwise: zero gradients);
+/// `corr` the kernel-gradient corrections of [`super::correction::correction`] for
+/// [`SphParams::gradient_correction`] (empty: the raw gradient).
 #[inline]
 pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     k: &K,
     params: &SphParams,
     packed: &[Packed<D>],
     grad: &[VelocityGradient<D>],
+    corr: &[Correction<D>],
     lists: &N,
     i: usize,
 ) -> Rate<D> {
-    particle_rate_impl(k, params, packed, grad, lists, i)
+    particle_rate_impl(k, params, packed, grad, corr, lists, i)
 }
 
 /// [`particle_rate`], compiled for AVX2 where `avx2` is given (the same source, bit-identical
@@ -836,16 +888,17 @@ pub fn particle_rate_with<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     params: &SphParams,
     packed: &[Packed<D>],
     grad: &[VelocityGradient<D>],
+    corr: &[Correction<D>],
     lists: &N,
     i: usize,
 ) -> Rate<D> {
     #[cfg(target_arch = "x86_64")]
     if avx2.is_some() {
         // SAFETY: `Avx2` proves that the CPU supports AVX2.
-        return unsafe { particle_rate_avx2(k, params, packed, grad, lists, i) };
+        return unsafe { particle_rate_avx2(k, params, packed, grad, corr, lists, i) };
     }
     let _ = avx2;
-    particle_rate_impl(k, params, packed, grad, lists, i)
+    particle_rate_impl(k, params, packed, grad, corr, lists, i)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -855,10 +908,11 @@ fn particle_rate_avx2<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     params: &SphParams,
     packed: &[Packed<D>],
     grad: &[VelocityGradient<D>],
+    corr: &[Correction<D>],
     lists: &N,
     i: usize,
 ) -> Rate<D> {
-    particle_rate_impl(k, params, packed, grad, lists, i)
+    particle_rate_impl(k, params, packed, grad, corr, lists, i)
 }
 
 #[inline(always)]
@@ -867,6 +921,7 @@ fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     params: &SphParams,
     packed: &[Packed<D>],
     grad: &[VelocityGradient<D>],
+    corr: &[Correction<D>],
     lists: &N,
     i: usize,
 ) -> Rate<D> {
@@ -874,13 +929,13 @@ fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     let mut acc = Rate::default();
     let axi = params.geometry.axi();
     if params.visc_reconstruct && grad.len() == packed.len() {
-        pair_loop::<LANES_R, true, K, D>(k, params, packed, grad, lists.of(i), i, &mut acc);
+        pair_loop::<LANES_R, true, K, D>(k, params, packed, grad, corr, lists.of(i), i, &mut acc);
     } else {
         // Raw jumps (or no gradients supplied: zero slopes, i.e. the same).
         if D < 3 {
-            pair_loop::<{ 2 * LANES }, false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
+            pair_loop::<{ 2 * LANES }, false, K, D>(k, params, packed, &[], corr, lists.of(i), i, &mut acc);
         } else {
-            pair_loop::<LANES, false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
+            pair_loop::<LANES, false, K, D>(k, params, packed, &[], corr, lists.of(i), i, &mut acc);
         }
     }
     if pi.wall != 0.0 {
@@ -899,7 +954,7 @@ fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         let vr = pi.v[0];
         // Continuity hoop term −ρ v_r/r with the same discrete factor D[r] as the hoop force below,
         // so that the hoop work in the energy equation matches the hoop force's power.
-        acc.drho -= pi.rho * vr / re * acc.dr;
+        acc.drho -= pi.rho * vr / re * continuity_hoop_factor(params, corr, i, acc.dr);
         // Hoop force 2π p/η = p/(ρ r), times the discrete derivative D[r] = Σ_j V_j (r_j − r_i) ∂_rW
         // (≈ 1 + O(kernel-moment error)): for a uniform pressure the pair term is
         // −(2π p/η)(D[r] + 2 r_i Σ_j V_j ∂_rW), and Σ_j V_j ∂_rW vanishes in the interior, so the
@@ -920,6 +975,18 @@ fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     // Density diffusion last: in dρ/dt, not in the energy equation ([`super::DensityDiffusion`]).
     acc.drho += acc.drho_diff;
     acc
+}
+
+/// The factor of the axisymmetric continuity hoop term −ρ_i v_r,i/r_i: with an active kernel-gradient
+/// correction of particle `i` ([`super::correction`]) Σ_j V_j (r_j − r_i)(L_i∇_iW_ij)_r, which is 1
+/// by construction; otherwise `dr`, the discrete D[r] of the hoop force.
+#[inline(always)]
+fn continuity_hoop_factor<const D: usize>(params: &SphParams, corr: &[Correction<D>], i: usize, dr: f64) -> f64 {
+    if params.gradient_correction != GradientCorrection::Off && corr.get(i).is_some_and(|c| c.active != 0.0) {
+        1.0
+    } else {
+        dr
+    }
 }
 
 /// The first-order consistent SPH velocity gradient of particle `i` (Randles & Libersky 1996, CMAME

@@ -1,0 +1,198 @@
+//! Kernel-gradient correction (Randles & Libersky 1996, CMAME 139:375, eq. 27; Bonet & Lok 1999,
+//! CMAME 180:97, eq. 42): per particle the matrix
+//!
+//! L_i = M_i⁻¹,  M_i = Σ_j V_j (x_j − x_i) ⊗ ∇_iW_ij
+//!
+//! (V_j the pair volume, [`super::rates::Packed::vol`]; every neighbour inside the support: fluid,
+//! wall dummies and the axis mirror images), so that the corrected gradient ∇̃_iW_ij = L_i ∇_iW_ij
+//! gives Σ_j V_j (x_j − x_i) ⊗ ∇̃_iW_ij = I: the discrete divergence Σ_j V_j (v_j − v_i)·∇̃_iW_ij of
+//! a linear velocity field is then exact, whatever the lattice, its perturbation or h/dx. (M is
+//! symmetric, since ∇_iW_ij ∥ x_i − x_j for a radial kernel, so L_i = M_i⁻ᵀ.) Uncorrected, the cubic
+//! spline's first moment on a 1-D lattice with h = 1.3 dx is 1.0224: the continuity equation
+//! compresses 2.2 % too fast for a given velocity divergence, and the density a particle carries
+//! drifts away from its actual volume (docs/sph_gradient_correction.md).
+//!
+//! How the rates use L ([`GradientCorrection`], [`super::rates::particle_rate`]):
+//!
+//! * continuity: dρ_i/dt = ρ_i Σ_j V_j v_ij·(L_i ∇_iW_ij), the consistent divergence (mass is
+//!   carried by the particles, so any form conserves it);
+//! * momentum and energy ([`GradientCorrection::Full`]): the pair gradient is the symmetrised
+//!   ½(L_i + L_j) ∇_iW_ij, which changes sign under i ↔ j like ∇_iW_ij itself, so the pair forces
+//!   stay antisymmetric (linear momentum conserved to round-off in Cartesian runs) and the energy
+//!   equation takes the same pair gradient as the force (total energy conserved pair by pair). On a
+//!   regular lattice L_i = L_j and the pressure gradient is first-order consistent as well. Angular
+//!   momentum is not conserved exactly (the corrected pair force is not along x_ij);
+//! * the axisymmetric mode: the meridian-plane (r, z) pair gradients are corrected (V_j the
+//!   meridian-plane volume); the continuity hoop term −ρ_i v_r,i/r_i takes the factor
+//!   Σ_j V_j (r_j − r_i)(L_i∇W)_r = 1 (exactly, by construction) in place of the uncorrected D[r],
+//!   while the hoop force keeps D[r] evaluated with the force's own pair gradient (the balance of a
+//!   uniform pressure against the pair term, see [`super::rates::Rate::dr`]);
+//! * unchanged: the Riemann pairs (contact and wall, [`super::rates::contact_pair`],
+//!   [`super::rates::wall_pair`]) and the density diffusion keep the raw gradient; the velocity
+//!   gradients of the reconstructed viscosity ([`super::rates::velocity_gradient`]) are
+//!   first-order consistent already (G = B M⁻¹ over the fluid neighbours).
+//!
+//! Where M is singular or nearly so (an isolated particle, a particle whose neighbours do not span
+//! the space, a sparse free surface) the correction is not applied: L = I, [`Correction::active`]
+//! = 0, deterministically ([`L_MAX`]).
+
+use super::neighbours::{Neighbours, GHOST};
+use super::rates::Packed;
+use super::viscosity::{mirrored_gradient, right_divide};
+use crate::kernel::{Kernel, SUPPORT};
+use crate::math::sqrt;
+
+/// Which equations use the corrected kernel gradient ([`super::SphParams::gradient_correction`]).
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GradientCorrection {
+    /// The seed's raw kernel gradient everywhere.
+    #[default]
+    Off = 0,
+    /// The continuity equation only (L_i ∇_iW_ij); momentum and energy keep the raw gradient.
+    Continuity = 1,
+    /// Continuity with L_i ∇_iW_ij, momentum and energy with ½(L_i + L_j) ∇_iW_ij.
+    Full = 2,
+}
+
+impl GradientCorrection {
+    /// Whether any equation is corrected (the pass of [`correction`] is needed).
+    #[inline(always)]
+    pub fn on(self) -> bool {
+        self != GradientCorrection::Off
+    }
+}
+
+/// The correction of one particle: L_i = M_i⁻¹ [-] (identity where not applied) and whether it is
+/// applied (1) or not (0, M singular or ill-conditioned).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Correction<const D: usize> {
+    /// L_i [-] (row-major: L[a][b]).
+    pub l: [[f64; D]; D],
+    /// 1 where L_i = M_i⁻¹ is applied, 0 where L_i = I (fallback).
+    pub active: f64,
+}
+
+impl<const D: usize> Default for Correction<D> {
+    fn default() -> Self {
+        Correction {
+            l: identity(),
+            active: 0.0,
+        }
+    }
+}
+
+impl<const D: usize> Correction<D> {
+    /// The mirror image across the axis r = 0 (r → −r): the mixed (r, z) entries change sign.
+    #[inline(always)]
+    pub fn mirrored(&self) -> Self {
+        Correction {
+            l: mirrored_gradient(&self.l),
+            active: self.active,
+        }
+    }
+}
+
+/// Largest magnitude of an entry of L = M⁻¹ that is accepted [-]: a particle whose moment matrix
+/// would amplify a gradient more than threefold in some direction (fewer than about a third of a
+/// full support's neighbours on one side) keeps the raw gradient. A half-space (flat free surface or
+/// wall without dummies) gives L ≈ 2 in the normal direction and is corrected.
+pub const L_MAX: f64 = 3.0;
+
+fn identity<const D: usize>() -> [[f64; D]; D] {
+    let mut m = [[0.0; D]; D];
+    for (a, row) in m.iter_mut().enumerate() {
+        row[a] = 1.0;
+    }
+    m
+}
+
+/// The correction of particle `i` from its list: M_i summed over every neighbour inside the
+/// kernel support (W with h̄_ij, the same pairs as the rates; axis ghosts mirrored), then
+/// inverted (Cramer's rule, [`right_divide`]); the identity with `active` = 0 where M is singular
+/// or L has an entry beyond [`L_MAX`]. Wall particles get the identity too (they have no rates).
+#[inline]
+pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+) -> Correction<D> {
+    let pi = &packed[i];
+    if pi.wall != 0.0 {
+        return Correction::default();
+    }
+    let mut m = [[0.0; D]; D];
+    for &e in lists.of(i) {
+        let mirrored;
+        let pj = if e & GHOST != 0 {
+            mirrored = packed[(e & !GHOST) as usize].mirrored();
+            &mirrored
+        } else {
+            &packed[e as usize]
+        };
+        let mut dx = [0.0; D];
+        let mut r2 = 0.0;
+        for a in 0..D {
+            dx[a] = pi.x[a] - pj.x[a];
+            r2 += dx[a] * dx[a];
+        }
+        let hbar = 0.5 * (pi.h + pj.h);
+        let rmax = SUPPORT * hbar;
+        if !(r2 < rmax * rmax && r2 != 0.0) {
+            continue;
+        }
+        let r = sqrt(r2);
+        let h_inv = 1.0 / hbar;
+        // V_j ∇_iW_ij = w x_ij; (x_j − x_i) ⊗ V_j ∇_iW_ij = −w x_ij ⊗ x_ij.
+        let w = pj.vol * k.dw_q::<D>(r * h_inv, h_inv) / r;
+        for a in 0..D {
+            for b in 0..D {
+                m[a][b] -= w * dx[a] * dx[b];
+            }
+        }
+    }
+    let Some(l) = right_divide(&identity(), &m) else {
+        return Correction::default();
+    };
+    let ok = l.iter().flatten().all(|x| x.is_finite() && crate::math::abs(*x) <= L_MAX);
+    if !ok {
+        return Correction::default();
+    }
+    Correction { l, active: 1.0 }
+}
+
+/// L x [m] for a pair separation `x` [m].
+#[inline(always)]
+pub fn apply<const D: usize>(l: &[[f64; D]; D], x: &[f64; D]) -> [f64; D] {
+    let mut y = [0.0; D];
+    for a in 0..D {
+        for b in 0..D {
+            y[a] += l[a][b] * x[b];
+        }
+    }
+    y
+}
+
+/// The corrected pair directions of particle i with neighbour j for the separation `dx` = x_i −
+/// x_j (∇_iW_ij = f dx): (L_i dx, the continuity's) and (the momentum and energy's: ½(L_i + L_j) dx
+/// with [`GradientCorrection::Full`], dx otherwise).
+#[inline(always)]
+pub fn pair_directions<const D: usize>(
+    mode: GradientCorrection,
+    ci: &Correction<D>,
+    cj: &Correction<D>,
+    dx: &[f64; D],
+) -> ([f64; D], [f64; D]) {
+    let a = apply(&ci.l, dx);
+    if mode != GradientCorrection::Full {
+        return (a, *dx);
+    }
+    let b = apply(&cj.l, dx);
+    let mut g = [0.0; D];
+    for k in 0..D {
+        g[k] = 0.5 * (a[k] + b[k]);
+    }
+    (a, g)
+}
