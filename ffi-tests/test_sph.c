@@ -317,6 +317,56 @@ static void test_density_diffusion(void) {
     free_arrays(&a);
 }
 
+/* Kernel-gradient correction (gradient_correction, Bonet & Lok 1999): a 1-D lattice (h = 1.3 dx,
+ * no pressure) with the linear velocity v = a x + b. Raw, the continuity rate of an interior
+ * particle is -rho a times the lattice's first kernel moment (1.0224 for the cubic spline at
+ * h = 1.3 dx); corrected, dρ/dt = -rho a exactly (round-off), at the free ends too. */
+static void test_gradient_correction(void) {
+    const size_t n = 40;
+    const double dx = 0.01, slope = -3.0;
+    Arrays a = alloc_arrays(n);
+    for (size_t i = 0; i < n; i++) {
+        a.x[i] = ((double)i + 0.5) * dx;
+        a.v[i] = slope * a.x[i] + 0.7;
+        a.rho[i] = 1.0;
+        a.e[i] = 0.0;
+        a.m[i] = dx;
+        a.h[i] = 1.3 * dx;
+    }
+    const double lo[3] = {-1, 0, 0}, hi[3] = {2, 0, 0};
+    UndexSphConfig cfg;
+    CHECK_OK(undex_sph_params_default(GEOMETRY_CARTESIAN, lo, hi, &cfg));
+    CHECK(cfg.gradient_correction == 0);
+    UndexSphMaterial gas = ideal_gas(1.4);
+    size_t cells = 256, cap = 16;
+    UndexSphWorkspaceLen wl;
+    CHECK_OK(undex_sph_workspace_len(1, n, cap, cells, &wl));
+    double *dw = calloc(wl.doubles, sizeof(double));
+    uint32_t *iw = calloc(wl.indices, sizeof(uint32_t));
+    double *drho = calloc(n, sizeof(double)), *dv = calloc(n, sizeof(double)), *de = calloc(n, sizeof(double));
+    UndexSphParticles pv = view(&a);
+    CHECK_OK(undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de));
+    const double moment = drho[n / 2] / (-slope * a.rho[n / 2]);
+    double worst = 0;
+    for (uint32_t mode = 1; mode <= 2; mode++) {
+        cfg.gradient_correction = mode;
+        CHECK_OK(
+            undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de));
+        for (size_t i = 0; i < n; i++) worst = fmax(worst, fabs(drho[i] / a.rho[i] + slope) / fabs(slope));
+    }
+    printf("  gradient correction from C: raw lattice moment %.5f (cubic spline, h = 1.3 dx: 1.0224); corrected "
+           "divergence error %.2e\n",
+           moment, worst);
+    CHECK(fabs(moment - 1.0224) < 1e-3);
+    CHECK(worst < 1e-12);
+    cfg.gradient_correction = 3;
+    CHECK_STATUS(
+        undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de),
+        UNDEX_STATUS_OUT_OF_RANGE);
+    free(dw), free(iw), free(drho), free(dv), free(de);
+    free_arrays(&a);
+}
+
 /* A fluid particle behind a wall surface (1-D, wall x = 0 with the fluid at x > 0, four dummy
  * layers): with the check on, the step returns UNDEX_STATUS_WALL_PENETRATED; without, OK. */
 static void test_wall_penetration_status(void) {
@@ -371,6 +421,7 @@ int main(void) {
     RUN(test_neighbours_and_overflow);
     RUN(test_bad_step_inputs);
     RUN(test_density_diffusion);
+    RUN(test_gradient_correction);
     RUN(test_wall_penetration_status);
     return check_summary("test_sph");
 }

@@ -978,6 +978,12 @@ typedef struct UndexSphConfig {
      */
     uint32_t visc_reconstruct;
     /**
+     * Kernel-gradient correction (`SphParams::gradient_correction`, Bonet & Lok 1999): 0 off (the
+     * seed's form), 1 the continuity equation only, 2 continuity, momentum and energy (symmetrised,
+     * conservative).
+     */
+    uint32_t gradient_correction;
+    /**
      * Density diffusion in the continuity equation (`SphParams::density_diffusion`, δ-SPH):
      * 0 off (the seed's form), 1 Molteni & Colagrossi 2009, 2 the same with the hydrostatic
      * correction of Fourtakas et al. 2019.
