@@ -22,7 +22,8 @@
 //!
 //! Run: `cargo run --release --example sph_bench`; `SPH_BENCH_DIMS=3`, `SPH_BENCH_THREADS=2`,
 //! `SPH_BENCH_VISC=raw|reconstructed` restrict the runs, `SPH_BENCH_EVAL_ONLY=k` only does k rate
-//! evaluations (for CPU-time counts). Side by side with PySPH 1.0b2 on the same lattice and thread
+//! evaluations (for CPU-time counts), `SPH_BENCH_GRADIENT_CORRECTION=full|continuity` turns on the
+//! kernel-gradient correction (`SphParams::gradient_correction`). Side by side with PySPH 1.0b2 on the same lattice and thread
 //! count: `benches/pysph/run.sh` (prints the table of medians and ratios).
 
 use std::fmt::Write as _;
@@ -30,7 +31,7 @@ use std::time::Instant;
 use undex::driver::sph_par::SphSystem;
 use undex::eos::{Material, MieGruneisen};
 use undex::kernel::SUPPORT;
-use undex::sph::{Geometry, SphParams, GHOST};
+use undex::sph::{Geometry, GradientCorrection, SphParams, GHOST};
 
 struct Rec {
     dim: usize,
@@ -77,6 +78,12 @@ fn lattice<const D: usize>(side: usize, reconstruct: bool) -> SphSystem<D> {
     p.alpha = 1.0;
     p.beta = 10.0;
     p.visc_reconstruct = reconstruct;
+    // `SPH_BENCH_GRADIENT_CORRECTION=full` (or `continuity`): with the kernel-gradient correction.
+    p.gradient_correction = match std::env::var("SPH_BENCH_GRADIENT_CORRECTION").as_deref() {
+        Ok("full") => GradientCorrection::Full,
+        Ok("continuity") => GradientCorrection::Continuity,
+        _ => GradientCorrection::Off,
+    };
     let mut sys = SphSystem::<D>::new(p, vec![Material::MieGruneisen(MieGruneisen::water())]);
     let total = side.pow(D as u32);
     let mut s = 12345u64;
