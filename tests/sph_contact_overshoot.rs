@@ -25,8 +25,12 @@
 //! (its zeroth-order error Σ_j V_j ∇W ≠ 0 at a jump in particle volume). The kernel-gradient
 //! correction (`GradientCorrection::Full`, first order only) does not remove it (water 2 at
 //! 1.015, the last products particle still at 16 GPa), nor does the acoustic contact Riemann
-//! treatment (`contact_riemann`: 1.42 at n = 200). Not fixed yet: the acceptance test below is
-//! `#[ignore]`d (run with `--ignored`).
+//! treatment (`contact_riemann`: 1.42 at n = 200). The transmitted peak follows the arriving
+//! one: with fixed smoothing lengths the detonation peaks at only 17 GPa at n = 200 and the water at
+//! 0.92 p_m; with β = 2 at 22 GPa and 1.27 p_m; the reconstructed viscosity gives 1.215, a burn
+//! ramp of 1 dx instead of 3 dx 1.150. Eight particles into the water the peak is the match of the
+//! arriving peak (1.007 p_m for 21.2 GPa at n = 200), so the excess is confined to the first four
+//! or five. Not fixed yet: the acceptance test below is `#[ignore]`d (run with `--ignored`).
 
 use undex::driver::sph_par::SphSystem;
 use undex::eos::{Eos, Jwl, Material, MieGruneisen};
@@ -91,10 +95,26 @@ fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (V
     let mut sys = SphSystem::<1>::new(p, vec![Material::Jwl(jwl), Material::MieGruneisen(water)]);
     let e_w = water.energy_from_density_pressure(1000.0, 101_325.0).unwrap();
     for i in 0..n {
-        sys.add_fluid([(i as f64 + 0.5) * dx], [0.0], 1630.0, jwl.params().e0, 1630.0 * dx, 1.3 * dx, 0);
+        sys.add_fluid(
+            [(i as f64 + 0.5) * dx],
+            [0.0],
+            1630.0,
+            jwl.params().e0,
+            1630.0 * dx,
+            1.3 * dx,
+            0,
+        );
     }
     for i in 0..nw {
-        sys.add_fluid([le + (i as f64 + 0.5) * dx], [0.0], 1000.0, e_w, 1000.0 * dx, 1.3 * dx, 1);
+        sys.add_fluid(
+            [le + (i as f64 + 0.5) * dx],
+            [0.0],
+            1000.0,
+            e_w,
+            1000.0 * dx,
+            1.3 * dx,
+            1,
+        );
     }
     sys.ignite(&[[0.0]], &[0.0]).unwrap();
     let t_end = le / jwl.params().d_cj + (k as f64 + 10.0) * dx / 5000.0;

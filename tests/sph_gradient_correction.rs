@@ -9,6 +9,9 @@
 //! * the Sod shock-tube plateau converges to the exact Riemann solution with resolution (oracle:
 //!   the exact solver of `tests/riemann_common`, Toro 2009 ch. 4).
 
+// Index loops over the D components read clearer than iterator chains in the vector algebra here.
+#![allow(clippy::needless_range_loop)]
+
 mod riemann_common;
 
 use riemann_common::ExactRiemann;
@@ -17,7 +20,9 @@ use undex::eos::{IdealGas, IdealGasParams, Material};
 use undex::sph::{Geometry, GradientCorrection, SphParams};
 
 fn gas() -> Vec<Material> {
-    vec![Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap())]
+    vec![Material::IdealGas(
+        IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap(),
+    )]
 }
 
 /// A deterministic uniform variate in [−1, 1) (64-bit LCG, Knuth's MMIX constants).
@@ -25,7 +30,10 @@ struct Lcg(u64);
 
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 }

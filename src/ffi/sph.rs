@@ -373,7 +373,12 @@ fn check_count(n: usize) -> Result<()> {
 /// Workspace lengths (checked: a size that overflows is an error, never a short length).
 fn ws_len<const D: usize>(n: usize, cap: usize, cells: usize) -> Result<SphWorkspaceLen> {
     check_count(n)?;
-    let per = doubles_per::<Packed<D>>() + doubles_per::<Rate<D>>() + doubles_per::<WallAux<D>>() + 2 * D + 5 + D * D
+    let per = doubles_per::<Packed<D>>()
+        + doubles_per::<Rate<D>>()
+        + doubles_per::<WallAux<D>>()
+        + 2 * D
+        + 5
+        + D * D
         + doubles_per::<Correction<D>>();
     let d = add(mul(n, per, "workspace doubles")?, cells, "workspace doubles")?;
     let i = add(

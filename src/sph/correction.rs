@@ -156,7 +156,10 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     let Some(l) = right_divide(&identity(), &m) else {
         return Correction::default();
     };
-    let ok = l.iter().flatten().all(|x| x.is_finite() && crate::math::abs(*x) <= L_MAX);
+    let ok = l
+        .iter()
+        .flatten()
+        .all(|x| x.is_finite() && crate::math::abs(*x) <= L_MAX);
     if !ok {
         return Correction::default();
     }

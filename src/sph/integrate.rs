@@ -19,13 +19,13 @@
 //! A non-finite or non-positive state, or a particle leaving the domain box, is
 //! [`Error::ParticleLost`]; EoS errors propagate.
 
+use super::correction::{correction, Correction};
 use super::exec::Exec;
 use super::gauges::gauge_pressure;
 use super::geometry::{ring, smoothing_length};
 use super::neighbours::{
     bin, build, grid_for, h_max, lists_hold, Cells, CellsRef, Grid, ListsRef, NeighbourLists, Verlet,
 };
-use super::correction::{correction, Correction};
 use super::rates::{pack_one, particle_rate_with, velocity_gradient_with, Packed, Rate};
 use super::viscosity::VelocityGradient;
 use super::walls::{apply, wall_one, WallAux};

@@ -808,6 +808,7 @@ const LANES_R: usize = 1;
 /// of a loop over single pairs, bit for bit); groups with an axis ghost and the tail one by one.
 /// `grad` is used with `R` only.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
     k: &K,
     params: &SphParams,
@@ -852,7 +853,11 @@ fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
         let gj: [&VelocityGradient<D>; G] = core::array::from_fn(|l| if R { &grad[g[l] as usize] } else { &zero });
         let c = pair_core::<G, R, K, D>(k, params, pi, &pj, gi, &gj);
         for l in 0..G {
-            let cr = if on { Some((&corr[i], &corr[g[l] as usize])) } else { None };
+            let cr = if on {
+                Some((&corr[i], &corr[g[l] as usize]))
+            } else {
+                None
+            };
             accumulate_one_sided(params, pi, pj[l], &c, l, cr, acc);
         }
     }
@@ -882,6 +887,7 @@ pub fn particle_rate<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
 /// [`particle_rate`], compiled for AVX2 where `avx2` is given (the same source, bit-identical
 /// results; see [`Avx2`]).
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn particle_rate_with<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     avx2: Option<Avx2>,
     k: &K,
