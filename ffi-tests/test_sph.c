@@ -253,6 +253,22 @@ static double cubic_dw_1d(double r, double h) {
     return 0.0;
 }
 
+/* One undex_sph_evaluate at t = 0 of the n particles of `a` (1-D, ideal gas γ = 1.4, capacity
+ * 16, 256 cells) with a workspace of its own; returns the status. */
+static UndexStatus evaluate_gas_1d(const UndexSphConfig *cfg, Arrays *a, size_t n, double *drho, double *dv,
+                                   double *de) {
+    UndexSphMaterial gas = ideal_gas(1.4);
+    size_t cells = 256, cap = 16;
+    UndexSphWorkspaceLen wl;
+    CHECK_OK(undex_sph_workspace_len(1, n, cap, cells, &wl));
+    double *dw = calloc(wl.doubles, sizeof(double));
+    uint32_t *iw = calloc(wl.indices, sizeof(uint32_t));
+    UndexSphParticles pv = view(a);
+    UndexStatus st = undex_sph_evaluate(cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de);
+    free(dw), free(iw);
+    return st;
+}
+
 /* Ideal gas at rest on a 1-D lattice with one denser particle k: with v = 0 the seed's continuity
  * term vanishes, so dρ/dt is the density diffusion alone, D_j = -2 delta h c̄ (ρ_k - ρ_j) f V_k for
  * the neighbours j of k (f = W'(r)/r, Molteni & Colagrossi 2009), and sum_i V_i D_i = 0. */
@@ -274,15 +290,8 @@ static void test_density_diffusion(void) {
     CHECK(cfg.density_diffusion == 0 && cfg.wall_check == 0);
     cfg.density_diffusion = 1;
     cfg.density_diffusion_delta = delta;
-    UndexSphMaterial gas = ideal_gas(1.4);
-    size_t cells = 256, cap = 16;
-    UndexSphWorkspaceLen wl;
-    CHECK_OK(undex_sph_workspace_len(1, n, cap, cells, &wl));
-    double *dw = calloc(wl.doubles, sizeof(double));
-    uint32_t *iw = calloc(wl.indices, sizeof(uint32_t));
     double *drho = calloc(n, sizeof(double)), *dv = calloc(n, sizeof(double)), *de = calloc(n, sizeof(double));
-    UndexSphParticles pv = view(&a);
-    CHECK_OK(undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de));
+    CHECK_OK(evaluate_gas_1d(&cfg, &a, n, drho, dv, de));
     double sum = 0, sabs = 0, worst = 0;
     for (size_t j = 0; j < n; j++) {
         sum += a.m[j] / a.rho[j] * drho[j];
@@ -301,19 +310,15 @@ static void test_density_diffusion(void) {
     CHECK(fabs(sum) < 1e-12 * sabs);
     /* Off: no rate at rest. */
     cfg.density_diffusion = 0;
-    CHECK_OK(undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de));
+    CHECK_OK(evaluate_gas_1d(&cfg, &a, n, drho, dv, de));
     CHECK(drho[k] == 0.0);
     /* Bad code and coefficient. */
     cfg.density_diffusion = 3;
-    CHECK_STATUS(
-        undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de),
-        UNDEX_STATUS_OUT_OF_RANGE);
+    CHECK_STATUS(evaluate_gas_1d(&cfg, &a, n, drho, dv, de), UNDEX_STATUS_OUT_OF_RANGE);
     cfg.density_diffusion = 2;
     cfg.density_diffusion_delta = NAN;
-    CHECK_STATUS(
-        undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de),
-        UNDEX_STATUS_INVALID_PARAMETER);
-    free(dw), free(iw), free(drho), free(dv), free(de);
+    CHECK_STATUS(evaluate_gas_1d(&cfg, &a, n, drho, dv, de), UNDEX_STATUS_INVALID_PARAMETER);
+    free(drho), free(dv), free(de);
     free_arrays(&a);
 }
 
@@ -337,21 +342,13 @@ static void test_gradient_correction(void) {
     UndexSphConfig cfg;
     CHECK_OK(undex_sph_params_default(GEOMETRY_CARTESIAN, lo, hi, &cfg));
     CHECK(cfg.gradient_correction == 0);
-    UndexSphMaterial gas = ideal_gas(1.4);
-    size_t cells = 256, cap = 16;
-    UndexSphWorkspaceLen wl;
-    CHECK_OK(undex_sph_workspace_len(1, n, cap, cells, &wl));
-    double *dw = calloc(wl.doubles, sizeof(double));
-    uint32_t *iw = calloc(wl.indices, sizeof(uint32_t));
     double *drho = calloc(n, sizeof(double)), *dv = calloc(n, sizeof(double)), *de = calloc(n, sizeof(double));
-    UndexSphParticles pv = view(&a);
-    CHECK_OK(undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de));
+    CHECK_OK(evaluate_gas_1d(&cfg, &a, n, drho, dv, de));
     const double moment = drho[n / 2] / (-slope * a.rho[n / 2]);
     double worst = 0;
     for (uint32_t mode = 1; mode <= 2; mode++) {
         cfg.gradient_correction = mode;
-        CHECK_OK(
-            undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de));
+        CHECK_OK(evaluate_gas_1d(&cfg, &a, n, drho, dv, de));
         for (size_t i = 0; i < n; i++) worst = fmax(worst, fabs(drho[i] / a.rho[i] + slope) / fabs(slope));
     }
     printf("  gradient correction from C: raw lattice moment %.5f (cubic spline, h = 1.3 dx: 1.0224); corrected "
@@ -360,10 +357,8 @@ static void test_gradient_correction(void) {
     CHECK(fabs(moment - 1.0224) < 1e-3);
     CHECK(worst < 1e-12);
     cfg.gradient_correction = 3;
-    CHECK_STATUS(
-        undex_sph_evaluate(&cfg, &gas, 1, 1, &pv, 0.0, cap, cells, dw, wl.doubles, iw, wl.indices, drho, dv, de),
-        UNDEX_STATUS_OUT_OF_RANGE);
-    free(dw), free(iw), free(drho), free(dv), free(de);
+    CHECK_STATUS(evaluate_gas_1d(&cfg, &a, n, drho, dv, de), UNDEX_STATUS_OUT_OF_RANGE);
+    free(drho), free(dv), free(de);
     free_arrays(&a);
 }
 

@@ -36,10 +36,10 @@
 //! the space, a sparse free surface) the correction is not applied: L = I, [`Correction::active`]
 //! = 0, deterministically ([`L_MAX`]).
 
-use super::neighbours::{Neighbours, GHOST};
-use super::rates::Packed;
+use super::neighbours::Neighbours;
+use super::rates::{gradient_pairs, Packed};
 use super::viscosity::{mirrored_gradient, right_divide};
-use crate::kernel::{Kernel, SUPPORT};
+use crate::kernel::Kernel;
 use crate::math::sqrt;
 
 /// Which equations use the corrected kernel gradient ([`super::SphParams::gradient_correction`]).
@@ -124,25 +124,8 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         return Correction::default();
     }
     let mut m = [[0.0; D]; D];
-    for &e in lists.of(i) {
-        let mirrored;
-        let pj = if e & GHOST != 0 {
-            mirrored = packed[(e & !GHOST) as usize].mirrored();
-            &mirrored
-        } else {
-            &packed[e as usize]
-        };
-        let mut dx = [0.0; D];
-        let mut r2 = 0.0;
-        for a in 0..D {
-            dx[a] = pi.x[a] - pj.x[a];
-            r2 += dx[a] * dx[a];
-        }
+    gradient_pairs(packed, lists, i, true, |pj, dx, r2| {
         let hbar = 0.5 * (pi.h + pj.h);
-        let rmax = SUPPORT * hbar;
-        if !(r2 < rmax * rmax && r2 != 0.0) {
-            continue;
-        }
         let r = sqrt(r2);
         let h_inv = 1.0 / hbar;
         // V_j ∇_iW_ij = w x_ij; (x_j − x_i) ⊗ V_j ∇_iW_ij = −w x_ij ⊗ x_ij.
@@ -152,7 +135,7 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
                 m[a][b] -= w * dx[a] * dx[b];
             }
         }
-    }
+    });
     let Some(l) = right_divide(&identity(), &m) else {
         return Correction::default();
     };
