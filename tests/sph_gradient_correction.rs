@@ -280,3 +280,22 @@ fn collision_plateau_matches_the_exact_riemann_solution_at_three_resolutions() {
         }
     }
 }
+
+#[test]
+fn corrected_rates_are_bit_identical_across_thread_counts() {
+    // Oracle: determinism (the correction pass writes each particle's L once, from shared inputs).
+    let (serial, _) = lattice::<3>(Geometry::Cartesian, GradientCorrection::Full, 8, 1.3, 0.3, |r| {
+        2.5 + r.next()
+    });
+    let (mut par, _) = lattice::<3>(Geometry::Cartesian, GradientCorrection::Full, 8, 1.3, 0.3, |r| {
+        2.5 + r.next()
+    });
+    par.parallel = true;
+    par.evaluate().unwrap();
+    let same = serial
+        .rates()
+        .iter()
+        .zip(par.rates())
+        .all(|(a, b)| a.drho.to_bits() == b.drho.to_bits() && a.de.to_bits() == b.de.to_bits() && a.dv == b.dv);
+    assert!(same);
+}

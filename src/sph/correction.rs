@@ -127,9 +127,11 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     gradient_pairs(packed, lists, i, true, |pj, dx, r2| {
         let hbar = 0.5 * (pi.h + pj.h);
         let r = sqrt(r2);
-        let h_inv = 1.0 / hbar;
+        // One division: 1/(r² h̄) gives 1/h̄ and 1/r (as the rate pass forms them).
+        let inv = 1.0 / (r2 * hbar);
+        let h_inv = r2 * inv;
         // V_j ∇_iW_ij = w x_ij; (x_j − x_i) ⊗ V_j ∇_iW_ij = −w x_ij ⊗ x_ij.
-        let w = pj.vol * k.dw_q::<D>(r * h_inv, h_inv) / r;
+        let w = pj.vol * k.dw_q::<D>(r * h_inv, h_inv) * (r * hbar * inv);
         for a in 0..D {
             for b in 0..D {
                 m[a][b] -= w * dx[a] * dx[b];
