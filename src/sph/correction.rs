@@ -36,10 +36,10 @@
 //! the space, a sparse free surface) the correction is not applied: L = I, [`Correction::active`]
 //! = 0, deterministically ([`L_MAX`]).
 
-use super::neighbours::Neighbours;
-use super::rates::{gradient_pairs, Packed};
+use super::neighbours::{Neighbours, GHOST};
+use super::rates::Packed;
 use super::viscosity::{mirrored_gradient, right_divide};
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, SUPPORT};
 use crate::math::sqrt;
 
 /// Which equations use the corrected kernel gradient ([`super::SphParams::gradient_correction`]).
@@ -124,20 +124,11 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         return Correction::default();
     }
     let mut m = [[0.0; D]; D];
-    gradient_pairs(packed, lists, i, true, |pj, dx, r2| {
-        let hbar = 0.5 * (pi.h + pj.h);
-        let r = sqrt(r2);
-        // One division: 1/(r² h̄) gives 1/h̄ and 1/r (as the rate pass forms them).
-        let inv = 1.0 / (r2 * hbar);
-        let h_inv = r2 * inv;
-        // V_j ∇_iW_ij = w x_ij; (x_j − x_i) ⊗ V_j ∇_iW_ij = −w x_ij ⊗ x_ij.
-        let w = pj.vol * k.dw_q::<D>(r * h_inv, h_inv) * (r * hbar * inv);
-        for a in 0..D {
-            for b in 0..D {
-                m[a][b] -= w * dx[a] * dx[b];
-            }
-        }
-    });
+    if D < 3 {
+        moment_sums::<8, K, D>(k, packed, lists.of(i), pi, &mut m);
+    } else {
+        moment_sums::<4, K, D>(k, packed, lists.of(i), pi, &mut m);
+    }
     let Some(l) = right_divide(&identity(), &m) else {
         return Correction::default();
     };
@@ -149,6 +140,77 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         return Correction::default();
     }
     Correction { l, active: 1.0 }
+}
+
+/// M_i over the list `entries` of particle `pi` in list order: groups of `G` entries side by side
+/// ([`moment_lanes`]; the compiler packs the lanes), groups with an axis ghost and the tail one by
+/// one (the sums are those of a loop over single pairs, bit for bit).
+#[inline(always)]
+fn moment_sums<const G: usize, K: Kernel, const D: usize>(
+    k: &K,
+    packed: &[Packed<D>],
+    entries: &[u32],
+    pi: &Packed<D>,
+    m: &mut [[f64; D]; D],
+) {
+    let one = |e: u32, m: &mut [[f64; D]; D]| {
+        let j = (e & !GHOST) as usize;
+        if e & GHOST != 0 {
+            moment_lanes::<1, K, D>(k, pi, &[&packed[j].mirrored()], m);
+        } else {
+            moment_lanes::<1, K, D>(k, pi, &[&packed[j]], m);
+        }
+    };
+    let mut groups = entries.chunks_exact(G);
+    for g in &mut groups {
+        if g.iter().any(|&e| e & GHOST != 0) {
+            g.iter().for_each(|&e| one(e, m));
+            continue;
+        }
+        let pj: [&Packed<D>; G] = core::array::from_fn(|l| &packed[g[l] as usize]);
+        moment_lanes::<G, K, D>(k, pi, &pj, m);
+    }
+    groups.remainder().iter().for_each(|&e| one(e, m));
+}
+
+/// The moment terms −V_j f x_ij ⊗ x_ij (∇_iW_ij = f x_ij, W with h̄_ij) of `L` neighbours side by
+/// side, added to `m` in lane order; pairs outside the support or coincident add nothing.
+#[inline(always)]
+fn moment_lanes<const L: usize, K: Kernel, const D: usize>(
+    k: &K,
+    pi: &Packed<D>,
+    pj: &[&Packed<D>; L],
+    m: &mut [[f64; D]; D],
+) {
+    let mut dx = [[0.0; D]; L];
+    let mut r2 = [0.0; L];
+    let mut hbar = [0.0; L];
+    let mut w = [0.0; L];
+    for l in 0..L {
+        for a in 0..D {
+            dx[l][a] = pi.x[a] - pj[l].x[a];
+            r2[l] += dx[l][a] * dx[l][a];
+        }
+        hbar[l] = 0.5 * (pi.h + pj[l].h);
+    }
+    for l in 0..L {
+        let rmax = SUPPORT * hbar[l];
+        let inside = r2[l] < rmax * rmax && r2[l] != 0.0;
+        let q2 = if inside { r2[l] } else { rmax * rmax };
+        let r = sqrt(q2);
+        // One division: 1/(r² h̄) gives 1/h̄ and 1/r (as the rate pass forms them).
+        let inv = 1.0 / (q2 * hbar[l]);
+        let h_inv = q2 * inv;
+        let f = k.dw_q::<D>(r * h_inv, h_inv) * (r * hbar[l] * inv);
+        w[l] = if inside { pj[l].vol * f } else { 0.0 };
+    }
+    for l in 0..L {
+        for a in 0..D {
+            for b in 0..D {
+                m[a][b] -= w[l] * dx[l][a] * dx[l][b];
+            }
+        }
+    }
 }
 
 /// L x [m] for a pair separation `x` [m].

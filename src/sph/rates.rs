@@ -1251,7 +1251,7 @@ fn velocity_gradient_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
             extremes(dx);
         }
     } else {
-        gradient_pairs(packed, lists, i, false, |_, dx, _| extremes(&dx));
+        gradient_pairs(packed, lists, i, |_, dx, _| extremes(&dx));
     }
     let mut psi = [1.0f64; D];
     for a in 0..D {
@@ -1276,15 +1276,13 @@ fn velocity_gradient_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
 }
 
 /// Calls `f(p_j, x_i − x_j, r²)` for every fluid neighbour of `i` (axis mirror images included,
-/// wall dummies too where `walls`) inside the kernel support: the pairs of the gradient estimate
-/// (here the limiter's second sweep for particles with more than [`GRAD_KEEP`] of them), and with
-/// the dummies those of the kernel-gradient correction ([`super::correction::correction`]).
+/// wall dummies left out) inside the kernel support: the pairs of the gradient estimate (here the
+/// limiter's second sweep for particles with more than [`GRAD_KEEP`] of them).
 #[inline(always)]
-pub(crate) fn gradient_pairs<N: Neighbours + ?Sized, F: FnMut(&Packed<D>, [f64; D], f64), const D: usize>(
+fn gradient_pairs<N: Neighbours + ?Sized, F: FnMut(&Packed<D>, [f64; D], f64), const D: usize>(
     packed: &[Packed<D>],
     lists: &N,
     i: usize,
-    walls: bool,
     mut f: F,
 ) {
     let pi = &packed[i];
@@ -1296,7 +1294,7 @@ pub(crate) fn gradient_pairs<N: Neighbours + ?Sized, F: FnMut(&Packed<D>, [f64; 
         } else {
             &packed[e as usize]
         };
-        if pj.wall != 0.0 && !walls {
+        if pj.wall != 0.0 {
             continue;
         }
         let mut dx = [0.0; D];
