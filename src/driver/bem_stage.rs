@@ -269,17 +269,19 @@ pub struct BemFinal {
     pub params: BemParams,
     /// The scales.
     pub scaling: BemScaling,
-    nd: NdState,
+    pub(crate) nd: NdState,
 }
 
-#[derive(Debug, Clone)]
-struct NdState {
-    r: Vec<f64>,
-    z: Vec<f64>,
-    phi: Vec<f64>,
-    q: Vec<f64>,
-    phit: Vec<f64>,
-    qt: Vec<f64>,
+/// The nondimensional surface state (r, z, φ, ∂φ/∂n, φ_t, ∂φ_t/∂n) that the field evaluator reads
+/// (crate-visible for the hand-off file, [`crate::driver::bem_handoff`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct NdState {
+    pub(crate) r: Vec<f64>,
+    pub(crate) z: Vec<f64>,
+    pub(crate) phi: Vec<f64>,
+    pub(crate) q: Vec<f64>,
+    pub(crate) phit: Vec<f64>,
+    pub(crate) qt: Vec<f64>,
 }
 
 /// Water state at one point, SI.

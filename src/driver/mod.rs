@@ -8,8 +8,11 @@
 //! * [`bem_stage`] — stage 2, the BEM bubble pulsation, in SI units.
 //! * [`sph_stage`] — stage 1, the SPH detonation; [`handoff`] — the hand-offs between stages.
 //! * [`wall_load`] — the plate stations, the transducer model, `wall_pressure.csv` / `.png`.
+//! * [`bem_handoff`] — the BEM state at the BEM → SPH hand-off as a text file, so that stage 3
+//!   can be rerun (at another resolution) without stages 1–2.
 //! * [`sph_par`] — the rayon executor and the `Vec`-owning [`sph_par::SphSystem`].
 
+pub mod bem_handoff;
 pub mod bem_stage;
 pub mod cases;
 pub mod error;

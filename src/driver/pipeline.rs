@@ -21,6 +21,7 @@
 
 use std::prelude::rust_2021::*;
 
+use crate::driver::bem_handoff;
 use crate::driver::bem_stage::{
     potential_from_normal_velocity, run_bem_stage, BemStageConfig, BemStageResult, BemStart,
 };
@@ -140,7 +141,14 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
         ),
     )?;
 
-    // Stage 3, from the BEM state at the jet (or wherever stage 2 ended, as its log says).
+    // Stage 3, from the BEM state at the jet (or wherever stage 2 ended, as its log says); the state
+    // is kept in `bem_handoff.txt` so that stage 3 can be rerun alone ([`run_stage3_only`]).
+    bem_handoff::write(
+        &dir.file(bem_handoff::FILE_NAME),
+        case.name,
+        bem.t_r_max,
+        &bem.final_state,
+    )?;
     let jet = run_jet_stage(case, &bem.final_state, Some((&dir, &log)))?;
 
     let refs = case.references;
@@ -402,19 +410,113 @@ pub fn running_mean_peak(history: &[(f64, Vec<f64>)], k: usize, window: f64) -> 
     peak
 }
 
-/// The examples' entry point: parses `--fine` / `--coarse` from the command line, runs the case
-/// made by `make` at that resolution into `output/`, and prints the comparison table.
+/// Stage 3 alone, restarted from the BEM hand-off state `output_base/<case>/bem_handoff.txt` that a
+/// full run wrote ([`bem_handoff`]), at the case's `sph3_dx`: for resolution studies of the jet
+/// stage without rerunning stages 1–2. Writes into `output_base/<case>/stage3_dx<mm>mm/` (log, frames,
+/// `sph3_gauges.csv`, and `summary.json` with the wall-centre load, particles and wall time).
+pub fn run_stage3_only(case: &CaseConfig, output_base: &str) -> RunResult<(JetResult, WallCentreLoad)> {
+    let src = CaseDir::create(output_base, case.name)?;
+    let file = bem_handoff::read(&src.file(bem_handoff::FILE_NAME))?;
+    if file.case != case.name {
+        return Err(crate::driver::output::OutputError::invalid(
+            format!("bem_handoff.txt of case {:?}", file.case),
+            format!("is not case {:?}", case.name),
+        )
+        .into());
+    }
+    let sub = format!("{}/stage3_dx{:.2}mm", case.name, case.resolution.sph3_dx * 1e3);
+    let dir = CaseDir::create(output_base, &sub)?;
+    let log = dir.log()?;
+    log.log(
+        "pipeline",
+        format_args!(
+            "case {}: stage 3 only, from {} (t = {:.3} ms), sph3_dx = {} mm",
+            case.name,
+            bem_handoff::FILE_NAME,
+            file.state.t * 1e3,
+            case.resolution.sph3_dx * 1e3
+        ),
+    )?;
+    let jet = run_jet_stage(case, &file.state, Some((&dir, &log)))?;
+    let mut rec = WallRecord::default();
+    let (t3, p3) = jet.plate.point_history(&jet.sys);
+    rec.push_stage(3, &t3, &p3);
+    let load = wall_centre_load(&jet.sys, &jet.plate, &rec, case.ambient.p_inf(), file.t_r_max);
+    let n_fluid = jet.sys.kind.iter().filter(|&&k| k == crate::sph::FLUID).count();
+    let w = &load;
+    JsonObject::new()
+        .with("case", case.name)
+        .with("sph3_dx_m", case.resolution.sph3_dx)
+        .with("handoff_t_ms", file.state.t * 1e3)
+        .with("end", jet.end_reason.as_str())
+        .with("steps", jet.steps as f64)
+        .with("fluid_particles", n_fluid as f64)
+        .with("particles", jet.sys.len() as f64)
+        .with("wall_time_s", jet.wall_time)
+        .with("stage3_raw_peak_mpa", w.raw_peak.0 / 1e6)
+        .with("stage3_raw_peak_t_ms", w.raw_peak.1 * 1e3)
+        .with("stage3_filtered_peak_mpa", w.filtered_peak.0 / 1e6)
+        .with("stage3_filtered_peak_t_ms", w.filtered_peak.1 * 1e3)
+        .with("stage3_impulse_pa_s", w.impulse)
+        .with("wall_centre_noise", w.noise)
+        .with("max_axis_speed_mps", jet.max_axis_speed)
+        .with("plate_leak", plate_leak_json(jet.plate_leak))
+        .write(dir.file("summary.json"))?;
+    Ok((jet, load))
+}
+
+/// The value after `--flag` on the command line as a number, if given.
+fn arg_value(args: &[String], flag: &str) -> Result<Option<f64>, Box<dyn std::error::Error>> {
+    match args.iter().position(|a| a == flag) {
+        None => Ok(None),
+        Some(k) => {
+            let v = args.get(k + 1).ok_or_else(|| format!("{flag} needs a value"))?;
+            let x: f64 = v.parse().map_err(|_| format!("{flag} {v}: not a number"))?;
+            if x.is_finite() && x > 0.0 {
+                Ok(Some(x))
+            } else {
+                Err(format!("{flag} {v}: must be positive").into())
+            }
+        }
+    }
+}
+
+/// The examples' entry point: parses `--fine` / `--coarse` from the command line, and
+/// `--sph3-dx <m>` (the stage-3 spacing), runs the case made by `make` at that resolution into
+/// `output/`, and prints the comparison table. With `--stage3-only` it reruns stage 3 alone from the
+/// hand-off state of an earlier full run ([`run_stage3_only`]) and prints its wall-centre load.
 pub fn main_for(make: fn(crate::driver::cases::Resolution) -> CaseConfig) -> Result<(), Box<dyn std::error::Error>> {
     use crate::driver::cases::Resolution;
     let args: Vec<String> = std::env::args().collect();
-    let res = if args.iter().any(|a| a == "--fine") {
+    let mut res = if args.iter().any(|a| a == "--fine") {
         Resolution::fine()
     } else if args.iter().any(|a| a == "--coarse") {
         Resolution::coarse_test()
     } else {
         Resolution::default_run()
     };
+    if let Some(dx) = arg_value(&args, "--sph3-dx")? {
+        res.sph3_dx = dx;
+    }
     let case = make(res);
+    if args.iter().any(|a| a == "--stage3-only") {
+        let (jet, w) = run_stage3_only(&case, "output")?;
+        println!(
+            "stage 3 only, dx = {} mm: {}; wall centre raw {:.3} MPa, filtered {:.3} MPa at {:.3} ms, impulse {:.4e} Pa s, \
+             noise {:.3}; {} particles, {} steps, {:.1} s",
+            case.resolution.sph3_dx * 1e3,
+            jet.end_reason,
+            w.raw_peak.0 / 1e6,
+            w.filtered_peak.0 / 1e6,
+            w.filtered_peak.1 * 1e3,
+            w.impulse,
+            w.noise,
+            jet.sys.len(),
+            jet.steps,
+            jet.wall_time
+        );
+        return Ok(());
+    }
     let report = run_case(&case, "output")?;
     print_comparison(&case, &report);
     Ok(())
