@@ -47,7 +47,7 @@ use crate::driver::sph_stage::{
 use crate::driver::wall_load::{PlateGauges, Transducer};
 use crate::eos::{AdiabaticGas, Eos, IdealGas, IdealGasParams, Material, MieGruneisen, Tait};
 use crate::math::PI;
-use crate::sph::walls::WallPlane;
+use crate::sph::walls::{WallPlane, HOLD_FRACTION};
 use crate::sph::{DensityDiffusion, Geometry, SphParams, WallDensity, FLUID};
 
 const STAGE: &str = "stage 3 (SPH jet)";
@@ -112,11 +112,18 @@ pub struct JetResult {
     pub wall_time: f64,
 }
 
-/// Fluid particles found behind the plate's surface z = −standoff during stage 3: the check of the
-/// core step (`SphParams::wall_surface`, which would stop the stage) is off in the pipeline while the
-/// light gas still crosses, so the driver counts every crossing after each step and reports it.
+/// Fluid particles found behind the plate's surface z = −standoff during stage 3 (the core step
+/// refuses a crossing, `SphParams::wall_surface`, so these stay zero unless the stage stopped on
+/// one), and those the plate's constraint held (`walls::hold_off`: inside the hold zone, closer
+/// than `walls::HOLD_FRACTION` of their own spacing).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PlateLeak {
+    /// Largest number of gas particles in the hold zone after any step.
+    pub held_gas_max: usize,
+    /// Largest number of water particles in the hold zone after any step.
+    pub held_water_max: usize,
+    /// Steps after which any particle was in the hold zone.
+    pub held_steps: usize,
     /// Gas particles behind the surface at the end.
     pub gas_end: usize,
     /// Water particles behind the surface at the end.
@@ -140,8 +147,13 @@ impl PlateLeak {
     /// Counts the fluid of `sys` behind the plane z = `surface`.
     fn observe(&mut self, sys: &SphSystem<2>, surface: f64) {
         let (mut gas, mut water) = (0, 0);
+        let mut held = [0usize; 2];
+        let kappa = sys.params.h_factor;
         for i in 0..sys.len() {
             let depth = surface - sys.x[i][1];
+            if sys.kind[i] == FLUID && -depth < HOLD_FRACTION * sys.h[i] / kappa * (1.0 + 1e-9) {
+                held[(sys.mat[i] == WATER) as usize] += 1;
+            }
             if sys.kind[i] == FLUID && depth > 0.0 {
                 self.deepest = self.deepest.max(depth);
                 if sys.mat[i] == WATER {
@@ -155,6 +167,9 @@ impl PlateLeak {
             self.t_first = sys.t;
         }
         self.max_count = self.max_count.max(gas + water);
+        self.held_gas_max = self.held_gas_max.max(held[0]);
+        self.held_water_max = self.held_water_max.max(held[1]);
+        self.held_steps += (held[0] + held[1] > 0) as usize;
         (self.gas_end, self.water_end) = (gas, water);
     }
 }
@@ -356,10 +371,10 @@ pub fn build_jet(
         };
         sys.add_wall_plane(&plane, tait.params().rho0, 0.0, h, WATER)
             .in_stage(HANDOFF2)?;
-        // The no-leak check (`SphParams::wall_surface`) stays off here: the light hand-off gas still
-        // crosses the plate (docs/sph_density_diffusion.md), and with the check on the step stops
-        // stage 3 ~0.1 ms after the hand-off. The pipeline counts what crossed instead and reports it
-        // (log, summary.json `plate_leak`).
+        // The plate holds (`SphParams::wall_surface`): the step keeps every fluid particle's cell
+        // off it (`walls::hold_off`, which acts on the light gas squeezed against it) and stops
+        // with `Error::WallPenetrated` should one still be behind it.
+        sys.params.wall_surface = Some(plane.surface());
     } else {
         sys.gauges.push([0.5 * dx, z_bot - 2.0 * dx]);
         names.push("p_below_bubble_pa".to_string());
@@ -499,6 +514,16 @@ pub fn run_jet_stage(case: &CaseConfig, bem: &BemFinal, out: Option<(&CaseDir, &
             "stage 3",
             format_args!("{end_reason}; largest axial water speed on the axis: {max_axis:.1} m/s; {steps} steps"),
         )?;
+        if let Some((l, _)) = leak.filter(|(l, _)| l.held_steps > 0) {
+            log.log(
+                "stage 3",
+                format_args!(
+                    "the plate's constraint held fluid after {} of {steps} steps (at most {} gas and {} water particles \
+                     closer than {HOLD_FRACTION} of their spacing)",
+                    l.held_steps, l.held_gas_max, l.held_water_max
+                ),
+            )?;
+        }
         if let Some((l, _)) = leak.filter(|(l, _)| l.max_count > 0) {
             log.log(
                 "stage 3",

@@ -280,7 +280,10 @@ fn plate_leak_json(leak: Option<crate::driver::jet_stage::PlateLeak>) -> JsonObj
             .with("water_end", l.water_end as f64)
             .with("max_count", l.max_count as f64)
             .with("deepest_mm", l.deepest * 1e3)
-            .with("t_first_ms", l.t_first * 1e3),
+            .with("t_first_ms", l.t_first * 1e3)
+            .with("held_gas_max", l.held_gas_max as f64)
+            .with("held_water_max", l.held_water_max as f64)
+            .with("held_steps", l.held_steps as f64),
         None => JsonObject::new(),
     }
 }

@@ -705,6 +705,7 @@ fn advance<E: Exec, const D: usize>(
     kick(params, y0, work, ws.rate, dt, true);
     // Validate: the new state (inside the box, behind no rigid wall), and its own p and c.
     finish_positions(params, work)?;
+    super::walls::hold_off(params, y0.x, work.x, work.v, work.e, work.h, work.kind);
     super::walls::check_penetration(params, work.x, work.kind)?;
     evaluate_range(exec, params, materials, work, ws, t + dt, 0..0)?;
     for i in 0..n {

@@ -16,8 +16,10 @@
 //! A dummy without fluid neighbours gets `wall_p_default` and keeps its density.
 //! The load on the wall is the rate `dv` of the dummies times their mass ([`super::Rate`]).
 //!
-//! **No silent leak.** With [`super::SphParams::wall_surface`] set, every step ends with
-//! [`check_penetration`]: a fluid particle behind the wall surface, inside the slab the dummies
+//! **A wall that holds, and no silent leak.** With [`super::SphParams::wall_surface`] set, every
+//! step ends with [`hold_off`] (the rigid wall's impenetrability as a constraint on the particles'
+//! cells, for what the dummies' pressure does not hold: light gas squeezed against the wall) and
+//! then [`check_penetration`]: a fluid particle behind the wall surface, inside the slab the dummies
 //! fill, is [`Error::WallPenetrated`] (index and position), never carried on as if it were fluid.
 
 use super::neighbours::{Neighbours, GHOST};
@@ -280,6 +282,72 @@ pub fn check_penetration<const D: usize>(params: &SphParams, x: &[[f64; D]], kin
     Ok(())
 }
 
+/// The fraction ζ of a fluid particle's own spacing s_i = h_i/κ that [`hold_off`] keeps between it and a
+/// rigid wall surface: ½, the half-width of the particle's cell (the particle stands for the fluid
+/// in the cell of width s_i around it, and that cell must not reach into the wall).
+pub const HOLD_FRACTION: f64 = 0.5;
+
+/// The impenetrability of the rigid wall of [`super::SphParams::wall_surface`] as a unilateral
+/// constraint on the fluid particles' cells, applied at the end of a step (positions `x`, velocities
+/// `v`, specific energies `e` [J/kg] at t + dt; `x0` the positions at t): the rigid-wall condition
+/// (v − u_w)·n ≥ 0 on the wall (the wall is at rest; n its normal into the fluid; Adami, Hu & Adams
+/// 2012 §2.3 impose it weakly, through the dummies' mirrored velocity, which is what a particle
+/// much lighter or smaller than the dummies can overrun). For each fluid particle over the wall,
+/// with d its distance from the surface and d_c = ζ s_i ([`HOLD_FRACTION`], s_i = h_i/κ):
+///
+/// * its cell stays off the wall: d(t + dt) ← max(d(t + dt), d_c), along n only (its ring factor
+///   and its tangential motion are unchanged). A cell that grows against the wall (gas expanding
+///   after being squeezed onto it) thus moves its centre away, as the fluid of a cell whose
+///   wall-side face stays on a rigid wall does;
+/// * inside d < d_c a velocity towards the wall is stopped, v_n ← 0 (a perfectly inelastic contact
+///   with the rigid wall, whose impulse the wall takes up), and its kinetic energy ½ v_n² per unit
+///   mass becomes internal energy, so that the total energy is conserved.
+///
+/// The dummies' pressure still carries the load: in the runs of `tests/sph_wall_hold.rs` the
+/// constraint acts only on the light gas squeezed against the plate (the water is held off by the
+/// Riemann wall alone). A particle that was behind the surface at t is left to
+/// [`check_penetration`]. Nothing to do without a wall surface or with κ = 0 (fixed h: d_c = 0,
+/// the surface itself).
+#[allow(clippy::too_many_arguments)]
+pub fn hold_off<const D: usize>(
+    params: &SphParams,
+    x0: &[[f64; D]],
+    x: &mut [[f64; D]],
+    v: &mut [[f64; D]],
+    e: &mut [f64],
+    h: &[f64],
+    kind: &[u32],
+) {
+    let Some(s) = params.wall_surface else {
+        return;
+    };
+    let axis = s.axis as usize;
+    if axis >= D {
+        return; // refused by SphParams::validate
+    }
+    let kappa = params.h_factor;
+    for i in 0..x.len() {
+        if kind[i] == WALL {
+            continue;
+        }
+        let (Some(d0), Some(d1)) = (s.distance(&x0[i]), s.distance(&x[i])) else {
+            continue;
+        };
+        if d0 < 0.0 {
+            continue;
+        }
+        let dc = if kappa > 0.0 { HOLD_FRACTION * h[i] / kappa } else { 0.0 };
+        if d1 < dc {
+            x[i][axis] = s.position + s.side * dc;
+        }
+        let vn = s.side * v[i][axis];
+        if d1 < dc && vn < 0.0 {
+            v[i][axis] = 0.0;
+            e[i] += 0.5 * vn * vn;
+        }
+    }
+}
+
 /// An axis-aligned wall plane of dummy particles: the wall surface is `x[axis] = position`, the
 /// fluid is on the side `side` (+1 or −1), the dummies fill `layers` layers of spacing `dx` [m]
 /// behind it, and the tangential coordinates span `[lo, hi]` (the `axis` component is ignored).
@@ -385,5 +453,72 @@ impl<const D: usize> WallPlane<D> {
             }
         }
         Ok(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sph::{Geometry, FLUID};
+
+    /// The plane z = 0 (fluid above), over 0 ≤ x ≤ 1, 4 mm dummies × 4 layers; κ = 1.3.
+    fn params() -> SphParams {
+        let mut p = SphParams::new(Geometry::Cartesian, [-1.0, -1.0, 0.0], [2.0, 2.0, 0.0]);
+        p.h_factor = 1.3;
+        p.wall_surface = Some(WallSurface {
+            axis: 1,
+            side: 1.0,
+            position: 0.0,
+            lo: [0.0; 3],
+            hi: [1.0, 0.0, 0.0],
+            depth: 0.016,
+        });
+        p
+    }
+
+    #[test]
+    fn hold_off_stops_an_approaching_cell_at_the_wall_and_keeps_the_energy() {
+        let p = params();
+        let h = 1.3 * 2e-3; // own spacing 2 mm: the cell's half-width is 1 mm
+        // 0: approaching, ends inside the hold zone; 1: receding inside it; 2: beside the wall;
+        // 3: behind the surface already at t (left to the check); 4: approaching, still outside.
+        let x0 = [[0.5, 1.5e-3], [0.5, 0.5e-3], [1.5, 1.5e-3], [0.5, -1e-4], [0.5, 5e-3]];
+        let mut x = [[0.5, 0.2e-3], [0.5, 0.8e-3], [1.5, 0.2e-3], [0.5, -2e-4], [0.5, 4e-3]];
+        let v0 = [[3.0, -40.0], [3.0, 30.0], [0.0, -40.0], [0.0, -1.0], [0.0, -40.0]];
+        let mut v = v0;
+        let e0 = [1e5; 5];
+        let mut e = e0;
+        let hs = [h; 5];
+        let kind = [FLUID; 5];
+        let x_in = x;
+        hold_off(&p, &x0, &mut x, &mut v, &mut e, &hs, &kind);
+        // 0: put at the cell's half-width, normal velocity stopped, its kinetic energy kept as heat.
+        assert!((x[0][1] - 1e-3).abs() < 1e-15 && x[0][0] == 0.5);
+        assert_eq!(v[0], [3.0, 0.0]);
+        let ke = |u: &[f64; 2]| 0.5 * (u[0] * u[0] + u[1] * u[1]);
+        assert!(((ke(&v[0]) + e[0]) - (ke(&v0[0]) + e0[0])).abs() < 1e-9 * e0[0]);
+        // 1: receding inside the zone: its cell is pushed off the wall, its velocity kept.
+        assert!((x[1][1] - 1e-3).abs() < 1e-15 && v[1] == v0[1] && e[1] == e0[1]);
+        // 2, 3, 4: untouched.
+        for k in 2..5 {
+            assert_eq!((x[k], v[k], e[k]), (x_in[k], v0[k], e0[k]), "particle {k}");
+        }
+        // The check still sees particle 3 behind the surface.
+        assert!(matches!(
+            check_penetration(&p, &x, &kind),
+            Err(Error::WallPenetrated { particle: 3, .. })
+        ));
+    }
+
+    #[test]
+    fn hold_off_does_nothing_without_a_wall_surface() {
+        let mut p = params();
+        p.wall_surface = None;
+        let x0 = [[0.5, 1.5e-3]];
+        let mut x = [[0.5, 0.2e-3]];
+        let mut v = [[0.0, -40.0]];
+        let mut e = [1e5];
+        hold_off(&p, &x0, &mut x, &mut v, &mut e, &[2.6e-3], &[FLUID]);
+        assert_eq!((x, v, e), ([[0.5, 0.2e-3]], [[0.0, -40.0]], [1e5]));
     }
 }
