@@ -988,8 +988,9 @@ typedef struct UndexSphConfig {
      */
     double density_diffusion_delta;
     /**
-     * Nonzero: check after every step that no fluid particle is behind `wall_surface`
-     * (`SphParams::wall_surface`; a crossing returns `UNDEX_STATUS_WALL_PENETRATED`); 0: no check.
+     * Nonzero: every step keeps the fluid particles' cells off `wall_surface` (`walls::hold_off`)
+     * and checks that no fluid particle is behind it (`SphParams::wall_surface`; one that is
+     * returns `UNDEX_STATUS_WALL_PENETRATED`); 0: neither.
      */
     uint32_t wall_check;
     /**

@@ -10,11 +10,13 @@
 //!   water-particle volume against the exact volume of the box minus the bubble, and the water
 //!   particles' axial momentum Σ m u_z against ρ ∮ φ n_z dS over the water's boundary (divergence
 //!   theorem, from the BEM potential);
+//! * the plate holds: stage 3 reaches its end with the no-leak check on and nothing behind the plate;
+//! * restart: stage 3 rerun alone from `bem_handoff.txt` reproduces the pipeline's stage 3 bit for bit;
 //! * jet direction: toward the plate near the wall (γδ ≈ 0.1 < 0.442, Blake et al. 1986), upward in
 //!   free field (buoyancy).
 
 use undex::driver::cases::{CaseConfig, Resolution};
-use undex::driver::pipeline::{run_case, LAMBDA};
+use undex::driver::pipeline::{run_case, run_stage3_only, LAMBDA};
 
 fn check_case(case: CaseConfig, expect_jet_down: bool) {
     let base = std::env::temp_dir().join(format!("undex_pipeline_{}_{}", case.name, std::process::id()));
@@ -95,6 +97,16 @@ fn check_case(case: CaseConfig, expect_jet_down: bool) {
     assert!(bem.t_jet.is_some(), "the jet forms: {}", bem.end_reason);
     assert_eq!(bem.jet_direction < 0, expect_jet_down, "jet direction");
     assert!(rep.jet.steps > 0);
+    // The plate holds (issue 10 item 2): near the wall stage 3 runs with the plate's no-leak
+    // check on, so reaching its end means no fluid particle ever crossed it.
+    if case.wall_standoff.is_some() {
+        assert!(
+            rep.jet.end_reason.starts_with("reached"),
+            "stage 3: {}",
+            rep.jet.end_reason
+        );
+        assert_eq!(rep.jet.plate_leak.map(|l| l.max_count), Some(0));
+    }
     check_wall_pressure(&base.join(case.name), &case, &rep);
     // Frame 0 of each SPH stage carries the pressures of its initial state (issue 10 item 8): the
     // stage-1 water starts at the hydrostatic pressure of the charge depth, P∞ = p_atm + ρ g H (the
@@ -111,6 +123,16 @@ fn check_case(case: CaseConfig, expect_jet_down: bool) {
         (p_inf, p_g),
     );
     check_summary_json(&base.join(case.name).join("summary.json"), case.name);
+    // Stage 3 rerun alone from the hand-off file the pipeline wrote (`bem_handoff.txt`, issue 10
+    // item 5): the same stage 3, bit for bit (the file carries the BEM state exactly, the SPH is
+    // deterministic), so a resolution study from it studies the pipeline's own stage 3.
+    let (jet2, _) = run_stage3_only(&case, base.to_str().unwrap()).expect("stage 3 reruns from the hand-off file");
+    assert_eq!(jet2.end_reason, rep.jet.end_reason);
+    assert_eq!(jet2.steps, rep.jet.steps);
+    assert!(
+        jet2.sys.gauge_history == rep.jet.sys.gauge_history,
+        "stage 3 rerun differs"
+    );
     let _ = std::fs::remove_dir_all(&base);
 }
 

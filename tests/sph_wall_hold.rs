@@ -142,7 +142,10 @@ fn water_jet_at_100_m_s_stays_off_the_plate() {
         l.steps, l.held[1]
     );
     assert!(water >= 0.5, "water at {water} dx from the plate");
-    assert_eq!(l.held[WATER as usize], 0, "the wall constraint held water: the pressure wall did not");
+    assert_eq!(
+        l.held[WATER as usize], 0,
+        "the wall constraint held water: the pressure wall did not"
+    );
 }
 
 #[test]
@@ -174,7 +177,10 @@ fn light_gas_under_water_driven_onto_the_plate_stays_off_it() {
     // The water is held by the pressure wall alone: ≥ 0.5 dx and never inside the hold zone.
     assert!(water >= 0.5, "water at {water} dx from the plate");
     assert_eq!(l.held[WATER as usize], 0, "the constraint held water");
-    assert!(l.held[GAS as usize] > 0, "the gas never reached the hold zone: the case does not test the constraint");
+    assert!(
+        l.held[GAS as usize] > 0,
+        "the gas never reached the hold zone: the case does not test the constraint"
+    );
 }
 
 #[test]

@@ -125,7 +125,10 @@ pub fn write(path: &Path, case: &str, t_r_max: f64, s: &BemFinal) -> RunResult<(
 }
 
 fn bad(what: &str) -> OutputError {
-    OutputError::invalid(format!("BEM hand-off file: {what}"), "malformed (see driver::bem_handoff)")
+    OutputError::invalid(
+        format!("BEM hand-off file: {what}"),
+        "malformed (see driver::bem_handoff)",
+    )
 }
 
 /// The numbers of line `line` after its key `key`, exactly `n` of them.
@@ -135,7 +138,10 @@ fn numbers(line: Option<&str>, key: &str, n: usize) -> Result<Vec<f64>, OutputEr
     if !key.is_empty() && it.next() != Some(key) {
         return Err(bad(key));
     }
-    let v: Vec<f64> = it.map(|w| w.parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad(key))?;
+    let v: Vec<f64> = it
+        .map(|w| w.parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad(key))?;
     if v.len() != n || v.iter().any(|x| !x.is_finite()) {
         return Err(bad(key));
     }
@@ -144,7 +150,9 @@ fn numbers(line: Option<&str>, key: &str, n: usize) -> Result<Vec<f64>, OutputEr
 
 /// Parses the text of a file (see the [module docs](self)).
 pub fn from_text(text: &str) -> Result<BemHandoffFile, OutputError> {
-    let mut lines = text.lines().filter(|l| !l.trim_start().starts_with('#') && !l.trim().is_empty());
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('#') && !l.trim().is_empty());
     if lines.next().map(str::trim) != Some(MAGIC) {
         return Err(bad("first line (version)"));
     }
@@ -159,7 +167,13 @@ pub fn from_text(text: &str) -> Result<BemHandoffFile, OutputError> {
     let volume = numbers(lines.next(), "volume", 1)?[0];
     let p_gas = numbers(lines.next(), "p_gas", 1)?[0];
     let p = numbers(lines.next(), "params", 14)?;
-    let count = |x: f64| if x >= 0.0 && x.fract() == 0.0 && x <= u32::MAX as f64 { Ok(x as u32) } else { Err(bad("params")) };
+    let count = |x: f64| {
+        if x >= 0.0 && x.fract() == 0.0 && x <= u32::MAX as f64 {
+            Ok(x as u32)
+        } else {
+            Err(bad("params"))
+        }
+    };
     let params = BemParams {
         epsilon: p[0],
         lambda: p[1],
@@ -288,7 +302,10 @@ mod tests {
         assert_eq!((b.t, b.volume, b.p_gas), (s.t, s.volume, s.p_gas));
         assert_eq!((b.params, b.scaling), (s.params, s.scaling));
         assert_eq!((&b.r, &b.z, &b.phi, &b.dphi_dn), (&s.r, &s.z, &s.phi, &s.dphi_dn));
-        assert_eq!((&b.phi_t, &b.dphi_t_dn, &b.velocity), (&s.phi_t, &s.dphi_t_dn, &s.velocity));
+        assert_eq!(
+            (&b.phi_t, &b.dphi_t_dn, &b.velocity),
+            (&s.phi_t, &s.dphi_t_dn, &s.velocity)
+        );
         assert_eq!(b.nd, s.nd);
     }
 

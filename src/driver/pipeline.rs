@@ -415,7 +415,7 @@ pub fn running_mean_peak(history: &[(f64, Vec<f64>)], k: usize, window: f64) -> 
 
 /// Stage 3 alone, restarted from the BEM hand-off state `output_base/<case>/bem_handoff.txt` that a
 /// full run wrote ([`bem_handoff`]), at the case's `sph3_dx`: for resolution studies of the jet
-/// stage without rerunning stages 1–2. Writes into `output_base/<case>/stage3_dx<mm>mm/` (log, frames,
+/// stage without rerunning stages 1–2. Writes into `output_base/<case>/stage3_dx<mm>mm_<ms>ms/` (log, frames,
 /// `sph3_gauges.csv`, and `summary.json` with the wall-centre load, particles and wall time).
 pub fn run_stage3_only(case: &CaseConfig, output_base: &str) -> RunResult<(JetResult, WallCentreLoad)> {
     let src = CaseDir::create(output_base, case.name)?;
@@ -427,7 +427,12 @@ pub fn run_stage3_only(case: &CaseConfig, output_base: &str) -> RunResult<(JetRe
         )
         .into());
     }
-    let sub = format!("{}/stage3_dx{:.2}mm", case.name, case.resolution.sph3_dx * 1e3);
+    let sub = format!(
+        "{}/stage3_dx{:.2}mm_{:.2}ms",
+        case.name,
+        case.resolution.sph3_dx * 1e3,
+        case.resolution.sph3_duration * 1e3
+    );
     let dir = CaseDir::create(output_base, &sub)?;
     let log = dir.log()?;
     log.log(
@@ -450,6 +455,7 @@ pub fn run_stage3_only(case: &CaseConfig, output_base: &str) -> RunResult<(JetRe
     JsonObject::new()
         .with("case", case.name)
         .with("sph3_dx_m", case.resolution.sph3_dx)
+        .with("sph3_duration_ms", case.resolution.sph3_duration * 1e3)
         .with("handoff_t_ms", file.state.t * 1e3)
         .with("end", jet.end_reason.as_str())
         .with("steps", jet.steps as f64)
@@ -485,7 +491,7 @@ fn arg_value(args: &[String], flag: &str) -> Result<Option<f64>, Box<dyn std::er
 }
 
 /// The examples' entry point: parses `--fine` / `--coarse` from the command line, and
-/// `--sph3-dx <m>` (the stage-3 spacing), runs the case made by `make` at that resolution into
+/// `--sph3-dx <m>` (the stage-3 spacing) and `--sph3-duration <s>` (its length after the hand-off), runs the case made by `make` at that resolution into
 /// `output/`, and prints the comparison table. With `--stage3-only` it reruns stage 3 alone from the
 /// hand-off state of an earlier full run ([`run_stage3_only`]) and prints its wall-centre load.
 pub fn main_for(make: fn(crate::driver::cases::Resolution) -> CaseConfig) -> Result<(), Box<dyn std::error::Error>> {
@@ -500,6 +506,9 @@ pub fn main_for(make: fn(crate::driver::cases::Resolution) -> CaseConfig) -> Res
     };
     if let Some(dx) = arg_value(&args, "--sph3-dx")? {
         res.sph3_dx = dx;
+    }
+    if let Some(t) = arg_value(&args, "--sph3-duration")? {
+        res.sph3_duration = t;
     }
     let case = make(res);
     if args.iter().any(|a| a == "--stage3-only") {

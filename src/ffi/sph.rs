@@ -145,8 +145,9 @@ pub struct SphConfig {
     pub density_diffusion: u32,
     /// Its coefficient δ [-] (0.1 usual; ignored when `density_diffusion` is 0).
     pub density_diffusion_delta: f64,
-    /// Nonzero: check after every step that no fluid particle is behind `wall_surface`
-    /// (`SphParams::wall_surface`; a crossing returns `UNDEX_STATUS_WALL_PENETRATED`); 0: no check.
+    /// Nonzero: every step keeps the fluid particles' cells off `wall_surface` (`walls::hold_off`)
+    /// and checks that no fluid particle is behind it (`SphParams::wall_surface`; one that is
+    /// returns `UNDEX_STATUS_WALL_PENETRATED`); 0: neither.
     pub wall_check: u32,
     /// Nonzero: the Riemann wall (`SphParams::wall_riemann`, Zhang, Hu & Adams 2017); 0: the
     /// seed's pair terms with the dummies.

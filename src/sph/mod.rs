@@ -206,8 +206,11 @@ pub struct SphParams {
     /// seed's form.
     pub density_diffusion: DensityDiffusion,
     /// The surface of a rigid plane wall that no fluid particle may cross ([`walls::WallSurface`]):
-    /// a step that ends with a fluid particle behind it (inside the dummy slab) returns
-    /// [`Error::WallPenetrated`] ([`walls::check_penetration`]). None: no check (the seed's form).
+    /// every step ends by keeping the fluid particles' cells off it ([`walls::hold_off`], the
+    /// wall's impenetrability as a constraint, for what the dummies' pressure does not hold), and a
+    /// step that still ends with a fluid particle behind it (inside the dummy slab: one that was
+    /// there at its start) returns [`Error::WallPenetrated`] ([`walls::check_penetration`]).
+    /// None: neither (the seed's form).
     pub wall_surface: Option<walls::WallSurface>,
     /// Riemann wall: every fluid–dummy pair interacts through the acoustic Riemann problem between
     /// the fluid particle and its mirror state at the wall (Zhang, Hu & Adams 2017, JCP 335:605;

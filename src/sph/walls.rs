@@ -480,8 +480,8 @@ mod tests {
     fn hold_off_stops_an_approaching_cell_at_the_wall_and_keeps_the_energy() {
         let p = params();
         let h = 1.3 * 2e-3; // own spacing 2 mm: the cell's half-width is 1 mm
-        // 0: approaching, ends inside the hold zone; 1: receding inside it; 2: beside the wall;
-        // 3: behind the surface already at t (left to the check); 4: approaching, still outside.
+                            // 0: approaching, ends inside the hold zone; 1: receding inside it; 2: beside the wall;
+                            // 3: behind the surface already at t (left to the check); 4: approaching, still outside.
         let x0 = [[0.5, 1.5e-3], [0.5, 0.5e-3], [1.5, 1.5e-3], [0.5, -1e-4], [0.5, 5e-3]];
         let mut x = [[0.5, 0.2e-3], [0.5, 0.8e-3], [1.5, 0.2e-3], [0.5, -2e-4], [0.5, 4e-3]];
         let v0 = [[3.0, -40.0], [3.0, 30.0], [0.0, -40.0], [0.0, -1.0], [0.0, -40.0]];
