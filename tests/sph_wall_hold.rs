@@ -118,8 +118,8 @@ fn least_distance(sys: &mut SphSystem<2>, duration: f64) -> Result<Least, Error>
                 }
             }
         }
-        for m in 0..2 {
-            l.held[m] += in_zone[m] as usize;
+        for (held, z) in l.held.iter_mut().zip(in_zone) {
+            *held += z as usize;
         }
     }
     Ok(l)

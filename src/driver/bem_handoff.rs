@@ -206,7 +206,7 @@ pub fn from_text(text: &str) -> Result<BemHandoffFile, OutputError> {
         .and_then(|w| w.trim().parse().ok())
         .filter(|&n| n >= 3)
         .ok_or_else(|| bad("nodes"))?;
-    let mut cols = vec![Vec::with_capacity(n); 14];
+    let mut cols: Vec<Vec<f64>> = (0..14).map(|_| Vec::with_capacity(n)).collect();
     for _ in 0..n {
         let row = numbers(lines.next(), "", 14)?;
         for (c, x) in cols.iter_mut().zip(row) {
