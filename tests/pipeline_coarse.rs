@@ -129,8 +129,14 @@ fn check_case(case: CaseConfig, expect_jet_down: bool) {
     let (jet2, _) = run_stage3_only(&case, base.to_str().unwrap()).expect("stage 3 reruns from the hand-off file");
     assert_eq!(jet2.end_reason, rep.jet.end_reason);
     assert_eq!(jet2.steps, rep.jet.steps);
+    // Bit patterns, so that a gauge without fluid around it (NaN) compares equal to itself.
+    let bits = |h: &[(f64, Vec<f64>)]| -> Vec<u64> {
+        h.iter()
+            .flat_map(|(t, p)| std::iter::once(t.to_bits()).chain(p.iter().map(|x| x.to_bits())))
+            .collect()
+    };
     assert!(
-        jet2.sys.gauge_history == rep.jet.sys.gauge_history,
+        bits(&jet2.sys.gauge_history) == bits(&rep.jet.sys.gauge_history),
         "stage 3 rerun differs"
     );
     let _ = std::fs::remove_dir_all(&base);
