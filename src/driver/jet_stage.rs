@@ -15,7 +15,8 @@
 //!   cavitation floor: the jet's impact sends tension waves that a Tait liquid, which has no floor,
 //!   turns into a tensile blow-up), its energy set so that it has the Bernoulli pressure at that
 //!   density;
-//! * the plate as four layers of dummy particles (seed eqs. 7–9).
+//! * the plate as four layers of dummy particles (seed eqs. 7–9), which no fluid particle crosses
+//!   (`SphParams::wall_surface`: the cells held off it by `walls::hold_off`, a crossing an error).
 //!
 //! **Gas–water contact.** At the jet time of the near-wall bubble the gas is ~1000 times lighter
 //! than the water (ρ_g ≈ 1.4 kg/m³). With the seed's pair terms such light particles next to the
