@@ -328,9 +328,10 @@ fn near_wall_end_to_end_coarse() {
 
 #[test]
 fn free_field_end_to_end_coarse() {
-    // in the tank (default) the free surface and the floor both push the jet down, just more than
-    // buoyancy lifts it (CaseConfig::expects_jet_down); in the unbounded liquid buoyancy wins
+    // in the unbounded liquid (default) buoyancy wins and the jet goes up, as in the experiment; in
+    // the tank (`in_tank`) the free surface and the floor both push it down, just more than buoyancy
+    // lifts it (CaseConfig::expects_jet_down)
     let case = CaseConfig::free_field(Resolution::coarse_test());
-    assert!(case.expects_jet_down() && !case.unbounded().expects_jet_down());
-    check_case(case, true);
+    assert!(!case.expects_jet_down() && case.in_tank().expects_jet_down());
+    check_case(case, false);
 }

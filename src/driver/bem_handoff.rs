@@ -2,21 +2,22 @@
 //! so that stage 3 can be rerun (at another resolution, with other SPH settings) without rerunning
 //! stages 1 and 2 (`cargo run --release --example near_wall -- --stage3-only --sph3-dx 0.002`).
 //!
-//! # Format (version 1)
+//! # Format (version 2)
 //!
 //! UTF-8 text, one record per line, fields separated by blanks; lines starting with `#` are
 //! comments. Numbers are written with Rust's shortest round-trip formatting, so reading gives the
 //! same f64 bit for bit.
 //!
 //! ```text
-//! undex-bem-handoff 1
+//! undex-bem-handoff 2
 //! case <name>                      the case the state belongs to (checked on reading)
 //! t <s>                            hand-off time [s]
 //! t_r_max <s>                      time of the bubble's maximum radius in stage 2 [s]
 //! volume <m3>                      bubble volume [m³]
 //! p_gas <Pa>                       gas pressure [Pa]
-//! params <14 numbers>              BemParams: epsilon lambda delta z_ref v_ref wall_z dphi dt_max
+//! params <19 numbers>              BemParams: epsilon lambda delta z_ref v_ref wall_z dphi dt_max
 //!                                  jet_distance film_gap has_wall smooth_every redistribute_every reserved
+//!                                  energy_tol dt_min surface_z has_surface reserved_tank
 //! scaling <7 numbers>              BemScaling [SI]: length pressure density velocity time p_inf p_vapour
 //! nodes <n>                        then n lines, top pole → bottom pole, of 14 numbers:
 //!   r z phi dphi_dn phi_t dphi_t_dn u_r u_z   (SI: m, m, m²/s, m/s, m²/s², m/s², m/s, m/s)
@@ -36,7 +37,10 @@ use crate::driver::output::OutputError;
 /// File name of the hand-off state inside the case directory.
 pub const FILE_NAME: &str = "bem_handoff.txt";
 
-const MAGIC: &str = "undex-bem-handoff 1";
+/// Numbers on the `params` line.
+const PARAMS: usize = 19;
+
+const MAGIC: &str = "undex-bem-handoff 2";
 
 /// The BEM state at the hand-off with what stage 3 needs beside it.
 #[derive(Debug, Clone)]
@@ -49,7 +53,7 @@ pub struct BemHandoffFile {
     pub state: BemFinal,
 }
 
-fn params_row(p: &BemParams) -> [f64; 14] {
+fn params_row(p: &BemParams) -> [f64; PARAMS] {
     [
         p.epsilon,
         p.lambda,
@@ -65,6 +69,11 @@ fn params_row(p: &BemParams) -> [f64; 14] {
         p.smooth_every as f64,
         p.redistribute_every as f64,
         p.reserved as f64,
+        p.energy_tol,
+        p.dt_min,
+        p.surface_z,
+        p.has_surface as f64,
+        p.reserved_tank as f64,
     ]
 }
 
@@ -166,7 +175,7 @@ pub fn from_text(text: &str) -> Result<BemHandoffFile, OutputError> {
     let t_r_max = numbers(lines.next(), "t_r_max", 1)?[0];
     let volume = numbers(lines.next(), "volume", 1)?[0];
     let p_gas = numbers(lines.next(), "p_gas", 1)?[0];
-    let p = numbers(lines.next(), "params", 14)?;
+    let p = numbers(lines.next(), "params", PARAMS)?;
     let count = |x: f64| {
         if x >= 0.0 && x.fract() == 0.0 && x <= u32::MAX as f64 {
             Ok(x as u32)
@@ -189,6 +198,11 @@ pub fn from_text(text: &str) -> Result<BemHandoffFile, OutputError> {
         smooth_every: count(p[11])?,
         redistribute_every: count(p[12])?,
         reserved: count(p[13])?,
+        energy_tol: p[14],
+        dt_min: p[15],
+        surface_z: p[16],
+        has_surface: count(p[17])?,
+        reserved_tank: count(p[18])?,
     };
     let sc = numbers(lines.next(), "scaling", 7)?;
     let scaling = BemScaling {
@@ -315,7 +329,7 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         let cut = lines[..lines.len() - 1].join("\n");
         assert!(from_text(&cut).is_err());
-        assert!(from_text(&text.replace("undex-bem-handoff 1", "undex-bem-handoff 2")).is_err());
+        assert!(from_text(&text.replace("undex-bem-handoff 2", "undex-bem-handoff 1")).is_err());
         assert!(from_text(&text.replacen("volume 1.234e-4", "volume NaN", 1)).is_err());
         assert!(from_text(&format!("{text}1 2 3\n")).is_err());
     }

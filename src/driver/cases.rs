@@ -254,8 +254,8 @@ pub struct CaseConfig {
     pub ambient: Ambient,
     /// Distance from the charge centre down to a rigid plate [m] (None: free field).
     pub wall_standoff: Option<f64>,
-    /// The tank's free surface and floor in stage 2 (None: unbounded liquid; see
-    /// [`CaseConfig::unbounded`]).
+    /// The tank's free surface and floor in stage 2 (None, the default: unbounded liquid; see
+    /// [`CaseConfig::in_tank`]).
     pub tank: Option<Tank>,
     /// Resolution.
     pub resolution: Resolution,
@@ -271,7 +271,7 @@ impl CaseConfig {
             charge: Charge::seed(),
             ambient: Ambient::seed(),
             wall_standoff: None,
-            tank: Some(Tank::seed(&Ambient::seed())),
+            tank: None,
             resolution,
             references: References {
                 r_max_exp: 0.2705,
@@ -304,7 +304,24 @@ impl CaseConfig {
         .named("near_wall")
     }
 
+    /// The same case in the experiment's tank ([`Tank::seed`]: the linearised free surface H above
+    /// the charge and the floor below it; side walls not modelled). Not the default: with the assumed
+    /// depth H = 1.0 m it turns the free-field jet downward, against the upward jet the experiment
+    /// shows (seed §2.4, conclusion 2), and the unmodelled walls are estimated to lengthen the period
+    /// more than surface and floor shorten it (docs/bem_tank.md).
+    /// The seed cases are renamed `near_wall_tank` / `free_field_tank` (their output folders).
+    pub fn in_tank(mut self) -> Self {
+        self.tank = Some(Tank::seed(&self.ambient));
+        self.name = match self.name {
+            "near_wall" => "near_wall_tank",
+            "free_field" => "free_field_tank",
+            other => other,
+        };
+        self
+    }
+
     /// The same case in an unbounded liquid (no tank: no free surface, no floor; the plate stays).
+    /// This is the default, as in the seed's own computation.
     pub fn unbounded(mut self) -> Self {
         self.tank = None;
         self

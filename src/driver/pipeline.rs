@@ -491,7 +491,8 @@ fn arg_value(args: &[String], flag: &str) -> Result<Option<f64>, Box<dyn std::er
     }
 }
 
-/// The examples' entry point: parses `--fine` / `--coarse` from the command line, and
+/// The examples' entry point: parses `--fine` / `--coarse` (and `--tank`: stage 2 in the
+/// experiment's tank, [`CaseConfig::in_tank`]) from the command line, and
 /// `--sph3-dx <m>` (the stage-3 spacing) and `--sph3-duration <s>` (its length after the hand-off), runs the case made by `make` at that resolution into
 /// `output/`, and prints the comparison table. With `--stage3-only` it reruns stage 3 alone from the
 /// hand-off state of an earlier full run ([`run_stage3_only`]) and prints its wall-centre load.
@@ -511,7 +512,10 @@ pub fn main_for(make: fn(crate::driver::cases::Resolution) -> CaseConfig) -> Res
     if let Some(t) = arg_value(&args, "--sph3-duration")? {
         res.sph3_duration = t;
     }
-    let case = make(res);
+    let mut case = make(res);
+    if args.iter().any(|a| a == "--tank") {
+        case = case.in_tank();
+    }
     if args.iter().any(|a| a == "--stage3-only") {
         let (jet, w) = run_stage3_only(&case, "output")?;
         println!(
