@@ -71,6 +71,34 @@ fn time_median(reps: usize, mut f: impl FnMut()) -> f64 {
     median(t)
 }
 
+/// The order in which the lattice sites (linear index, x fastest) are added: row by row, or with
+/// `SPH_BENCH_ORDER=blocked` in blocks of `B`^D sites (block-major, x-fastest within a block and
+/// among blocks), a cell-like order whose neighbours lie close in memory.
+fn lattice_order<const D: usize>(side: usize) -> Vec<usize> {
+    let total = side.pow(D as u32);
+    if std::env::var("SPH_BENCH_ORDER").as_deref() != Ok("blocked") {
+        return (0..total).collect();
+    }
+    const B: usize = 4;
+    let key = |l: usize| {
+        let (mut r, mut blk, mut within) = (l, 0usize, 0usize);
+        let nb = side.div_ceil(B);
+        let (mut sb, mut sw) = (1usize, 1usize);
+        for _ in 0..D {
+            let c = r % side;
+            r /= side;
+            blk += (c / B) * sb;
+            within += (c % B) * sw;
+            sb *= nb;
+            sw *= B;
+        }
+        (blk, within)
+    };
+    let mut o: Vec<usize> = (0..total).collect();
+    o.sort_by_key(|&l| key(l));
+    o
+}
+
 fn lattice<const D: usize>(side: usize, reconstruct: bool) -> SphSystem<D> {
     let dx = 1e-3;
     let mut p = SphParams::new(Geometry::Cartesian, [-0.01; 3], [side as f64 * dx + 0.01; 3]);
@@ -80,7 +108,8 @@ fn lattice<const D: usize>(side: usize, reconstruct: bool) -> SphSystem<D> {
     let mut sys = SphSystem::<D>::new(p, vec![Material::MieGruneisen(MieGruneisen::water())]);
     let total = side.pow(D as u32);
     let mut s = 12345u64;
-    for l in 0..total {
+    let order = lattice_order::<D>(side);
+    for &l in &order[..total] {
         let mut x = [0.0; D];
         let mut v = [0.0; D];
         let mut r = l;
@@ -117,6 +146,87 @@ fn in_support<const D: usize>(sys: &SphSystem<D>) -> usize {
     count
 }
 
+/// `SPH_BENCH_SYMMETRIC=1` (issue 15 item 4): serial CPU time of the pair sums over the built
+/// lists, one-sided (every pair twice, `rates::pair_one_sided`, one pair at a time) against
+/// symmetric (every pair once, both particles updated, `rates::pair_symmetric`, scattered in list
+/// order), beside the production pass (`SphSystem::evaluate` on one thread: EoS, the gradient pass
+/// with the reconstruction, and the lane-grouped one-sided rate pass). The symmetric form here is the
+/// best case (serial, no write conflicts, no fixed-order merge of the scattered sums); its sums are
+/// not in the production order. Cartesian fluid lattices only (no ghosts, walls, contacts).
+fn symmetric_experiment<const D: usize>(sys: &mut SphSystem<D>) {
+    let production = time_median(5, || sys.evaluate().unwrap());
+    use undex::eos::Eos;
+    use undex::kernel::CubicSpline;
+    use undex::sph::rates::{pair_one_sided, pair_symmetric, Packed, Rate};
+    let params = &sys.params;
+    let n = sys.len();
+    let packed: Vec<Packed<D>> = (0..n)
+        .map(|i| {
+            let mut pk = Packed {
+                x: sys.x[i],
+                v: sys.v[i],
+                vv: sys.v[i],
+                h: sys.h[i],
+                m: sys.m[i],
+                mat: sys.mat[i] as f64,
+                ..Packed::default()
+            };
+            let (p, c) = sys.materials[sys.mat[i] as usize]
+                .pressure_sound_speed(sys.rho[i], sys.e[i])
+                .unwrap();
+            pk.set_thermo(params, sys.rho[i], p, c, sys.m[i]);
+            pk
+        })
+        .collect();
+    let zero = vec![[[0.0; D]; D]; n];
+    let grad = if params.visc_reconstruct {
+        sys.velocity_gradients()
+    } else {
+        &zero[..]
+    };
+    let k = CubicSpline;
+    let mut rate = vec![Rate::<D>::default(); n];
+    let one_sided = time_median(5, || {
+        for i in 0..n {
+            let mut acc = Rate::default();
+            for &e in sys.neighbours_of(i) {
+                let j = e as usize;
+                pair_one_sided(&k, params, &packed[i], &packed[j], &grad[i], &grad[j], &mut acc);
+            }
+            rate[i] = acc;
+        }
+    });
+    let sym = time_median(5, || {
+        rate.fill(Rate::default());
+        for i in 0..n {
+            let (lo, hi) = rate.split_at_mut(i + 1);
+            let acc_i = &mut lo[i];
+            for &e in sys.neighbours_of(i) {
+                let j = e as usize;
+                if j > i {
+                    pair_symmetric(
+                        &k,
+                        params,
+                        &packed[i],
+                        &packed[j],
+                        &grad[i],
+                        &grad[j],
+                        acc_i,
+                        &mut hi[j - i - 1],
+                    );
+                }
+            }
+        }
+    });
+    println!(
+        "D = {D}, reconstruct {}: serial pair sums one-sided {:.1} ms, symmetric {:.1} ms; production evaluate (1 thread) {:.1} ms",
+        params.visc_reconstruct,
+        one_sided * 1e3,
+        sym * 1e3,
+        production * 1e3
+    );
+}
+
 fn bench<const D: usize>(side: usize, threads: usize, reconstruct: bool, out: &mut Vec<Rec>) {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     let mut sys = lattice::<D>(side, reconstruct);
@@ -129,6 +239,10 @@ fn bench<const D: usize>(side: usize, threads: usize, reconstruct: bool, out: &m
             for _ in 0..k {
                 sys.evaluate().unwrap();
             }
+            return;
+        }
+        if std::env::var("SPH_BENCH_SYMMETRIC").is_ok() {
+            symmetric_experiment(&mut sys);
             return;
         }
         let reps = 7;
