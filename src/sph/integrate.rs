@@ -25,7 +25,10 @@ use super::geometry::{ring, smoothing_length};
 use super::neighbours::{
     bin, build, grid_for, h_max, lists_hold, Cells, CellsRef, Grid, ListsRef, NeighbourLists, Verlet,
 };
-use super::rates::{pack_one, particle_rate_with, velocity_gradient_with, Packed, Rate};
+use super::rates::{
+    finish_rate, pack_one, pair_sums_symmetric_with, particle_rate_with, symmetric_block, velocity_gradient_with,
+    Packed, Rate,
+};
 use super::viscosity::VelocityGradient;
 use super::walls::{apply, wall_one, WallAux};
 use super::{Particles, SphParams, WALL};
@@ -292,6 +295,29 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
         })?;
     }
     let grad: &[VelocityGradient<D>] = if params.visc_reconstruct { ws.grad } else { &[] };
+    // The reconstructed viscosity: every pair once where the lists allow it (measured 1.5–2× faster
+    // than its one-sided pass in 3-D; the raw pass, in lane groups, gains nothing from it).
+    let block = if params.visc_reconstruct && range == (0..n) {
+        symmetric_block(&lists, n)
+    } else {
+        None
+    };
+    if let Some(b) = block {
+        let rate = &mut ws.rate[..n];
+        exec.run(rate, 2 * b, |c, out| {
+            out.fill(Rate::default());
+            pair_sums_symmetric_with(avx2, k, params, packed, grad, &lists, 2 * b * c, b, out);
+            Ok(())
+        })?;
+        exec.run(&mut rate[b..], 2 * b, |c, out| {
+            pair_sums_symmetric_with(avx2, k, params, packed, grad, &lists, b + 2 * b * c, b, out);
+            Ok(())
+        })?;
+        return exec.run(rate, 1, |i, out| {
+            out[0] = finish_rate(params, &packed[i], out[0]);
+            Ok(())
+        });
+    }
     let i0 = range.start;
     exec.run(&mut ws.rate[range], 1, |j, out| {
         out[0] = particle_rate_with(avx2, k, params, packed, grad, &lists, i0 + j);

@@ -872,7 +872,6 @@ fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
 ) -> Rate<D> {
     let pi = &packed[i];
     let mut acc = Rate::default();
-    let axi = params.geometry.axi();
     if params.visc_reconstruct && grad.len() == packed.len() {
         pair_loop::<LANES_R, true, K, D>(k, params, packed, grad, lists.of(i), i, &mut acc);
     } else {
@@ -883,6 +882,16 @@ fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
             pair_loop::<LANES, false, K, D>(k, params, packed, &[], lists.of(i), i, &mut acc);
         }
     }
+    finish_rate(params, pi, acc)
+}
+
+/// The rates of particle `pi` from its pair sums `acc`: walls keep only their load; the factor ρ_i
+/// of the continuity sum, gravity, the axisymmetric hoop terms and energy equation, and the density
+/// diffusion. Shared by the one-sided pass ([`particle_rate`]) and the symmetric one
+/// ([`pair_sums_symmetric_with`]).
+#[inline(always)]
+pub fn finish_rate<const D: usize>(params: &SphParams, pi: &Packed<D>, mut acc: Rate<D>) -> Rate<D> {
+    let axi = params.geometry.axi();
     if pi.wall != 0.0 {
         acc.drho = 0.0;
         acc.de = 0.0;
@@ -920,6 +929,117 @@ fn particle_rate_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     // Density diffusion last: in dρ/dt, not in the energy equation ([`super::DensityDiffusion`]).
     acc.drho += acc.drho_diff;
     acc
+}
+
+/// The smallest block of the symmetric pass ([`symmetric_block`]) [particles].
+const SYM_BLOCK_MIN: usize = 1024;
+
+/// The block size B of the symmetric pair pass ([`pair_sums_symmetric_with`]) for these lists, or
+/// `None` where it does not apply: B is the smallest power of two (at least 1024) above the largest
+/// index distance |i − j| of a listed pair (axis ghosts aside), and the pass needs n ≥ 4 B (two
+/// blocks per phase at least). It depends on the lists only, never on the thread count. One serial
+/// sweep over the entries.
+pub fn symmetric_block<N: Neighbours + ?Sized>(lists: &N, n: usize) -> Option<usize> {
+    let mut span = 0usize;
+    for i in 0..n {
+        for &e in lists.of(i) {
+            if e & GHOST == 0 {
+                let j = e as usize;
+                let d = if j > i { j - i } else { i - j };
+                span = if d > span { d } else { span };
+            }
+        }
+    }
+    let b = (span + 1).checked_next_power_of_two()?.max(SYM_BLOCK_MIN);
+    if n / 4 >= b {
+        Some(b)
+    } else {
+        None
+    }
+}
+
+/// One task of the symmetric pair pass (issue 15; measured in `examples/sph_bench.rs`): the pair
+/// sums of every pair once, both particles updated from the same shared quantities
+/// ([`pair_symmetric`]). `out` is the rate slice of particles `base ..`, at most 2 `block` long
+/// (`block` from [`symmetric_block`]); the task takes the pairs (i, j > i) of its first `block`
+/// particles i, whose partners lie inside `out` (the block's span bound); axis-ghost entries are
+/// added to i alone ([`pair_one_sided`]; j sees its own ghost of i). The caller runs the tasks of
+/// the even blocks (chunks of 2 B from 0, `out` zeroed first), then those of the odd blocks (chunks
+/// of 2 B from B), then [`finish_rate`] per particle. No two tasks of a phase write the same
+/// particle and every particle receives its pair terms in a fixed order (its list order within a
+/// task, the even phase first), so the rates are bit-identical for any thread count; the order
+/// differs from the one-sided pass's, so the two agree to round-off. Pairs whose partner lies
+/// outside `out` (none with the block of [`symmetric_block`]) are skipped.
+#[allow(clippy::too_many_arguments)]
+pub fn pair_sums_symmetric_with<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    avx2: Option<Avx2>,
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    lists: &N,
+    base: usize,
+    block: usize,
+    out: &mut [Rate<D>],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2.is_some() {
+        // SAFETY: `Avx2` proves that the CPU supports AVX2.
+        return unsafe { pair_sums_symmetric_avx2(k, params, packed, grad, lists, base, block, out) };
+    }
+    let _ = avx2;
+    pair_sums_symmetric_impl(k, params, packed, grad, lists, base, block, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn pair_sums_symmetric_avx2<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    lists: &N,
+    base: usize,
+    block: usize,
+    out: &mut [Rate<D>],
+) {
+    pair_sums_symmetric_impl(k, params, packed, grad, lists, base, block, out)
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_sums_symmetric_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    lists: &N,
+    base: usize,
+    block: usize,
+    out: &mut [Rate<D>],
+) {
+    let zero = [[0.0; D]; D];
+    let with_grad = params.visc_reconstruct && grad.len() == packed.len();
+    let g = |j: usize| if with_grad { &grad[j] } else { &zero };
+    let own = if block < out.len() { block } else { out.len() };
+    for li in 0..own {
+        let i = base + li;
+        let pi = &packed[i];
+        for &e in lists.of(i) {
+            let j = (e & !GHOST) as usize;
+            if e & GHOST != 0 {
+                let gj = if with_grad { mirrored_gradient(&grad[j]) } else { zero };
+                pair_one_sided(k, params, pi, &packed[j].mirrored(), g(i), &gj, &mut out[li]);
+                continue;
+            }
+            if j <= i || j - base >= out.len() {
+                continue;
+            }
+            let (a, b) = out.split_at_mut(j - base);
+            pair_symmetric(k, params, pi, &packed[j], g(i), g(j), &mut a[li], &mut b[0]);
+        }
+    }
 }
 
 /// The first-order consistent SPH velocity gradient of particle `i` (Randles & Libersky 1996, CMAME
