@@ -25,11 +25,17 @@
 //! evaluations (for CPU-time counts). Side by side with PySPH 1.0b2 on the same lattice and thread
 //! count: `benches/pysph/run.sh` (prints the table of medians and ratios).
 
+use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::time::Instant;
 use undex::driver::sph_par::SphSystem;
+use undex::eos::Eos;
 use undex::eos::{Material, MieGruneisen};
+use undex::kernel::CubicSpline;
 use undex::kernel::SUPPORT;
+use undex::sph::exec::Avx2;
+use undex::sph::rates::{pair_symmetric, particle_rate_with, Packed, Rate};
+use undex::sph::viscosity::VelocityGradient;
 use undex::sph::{Geometry, SphParams, GHOST};
 
 struct Rec {
@@ -146,21 +152,9 @@ fn in_support<const D: usize>(sys: &SphSystem<D>) -> usize {
     count
 }
 
-/// `SPH_BENCH_SYMMETRIC=1` (issue 15 item 4): serial CPU time of the pair sums over the built
-/// lists, one-sided (every pair twice, `rates::pair_one_sided`, one pair at a time) against
-/// symmetric (every pair once, both particles updated, `rates::pair_symmetric`, scattered in list
-/// order), beside the production pass (`SphSystem::evaluate` on one thread: EoS, the gradient pass
-/// with the reconstruction, and the lane-grouped one-sided rate pass). The symmetric form here is the
-/// best case (serial, no write conflicts, no fixed-order merge of the scattered sums); its sums are
-/// not in the production order. Cartesian fluid lattices only (no ghosts, walls, contacts).
-fn symmetric_experiment<const D: usize>(sys: &mut SphSystem<D>) {
-    let production = time_median(5, || sys.evaluate().unwrap());
-    use undex::eos::Eos;
-    use undex::kernel::CubicSpline;
-    use undex::sph::rates::{pair_one_sided, pair_symmetric, Packed, Rate};
-    let params = &sys.params;
-    let n = sys.len();
-    let packed: Vec<Packed<D>> = (0..n)
+/// The packed pair data of a Cartesian fluid system (what the EoS pass of an evaluation builds).
+fn packed_of<const D: usize>(sys: &SphSystem<D>) -> Vec<Packed<D>> {
+    (0..sys.len())
         .map(|i| {
             let mut pk = Packed {
                 x: sys.x[i],
@@ -174,56 +168,121 @@ fn symmetric_experiment<const D: usize>(sys: &mut SphSystem<D>) {
             let (p, c) = sys.materials[sys.mat[i] as usize]
                 .pressure_sound_speed(sys.rho[i], sys.e[i])
                 .unwrap();
-            pk.set_thermo(params, sys.rho[i], p, c, sys.m[i]);
+            pk.set_thermo(&sys.params, sys.rho[i], p, c, sys.m[i]);
             pk
         })
-        .collect();
+        .collect()
+}
+
+/// Particles per block of [`symmetric_blocked`]; it must exceed the largest index distance of a
+/// listed pair.
+const SYM_BLOCK: usize = 8192;
+
+/// The pair sums with every pair once (`rates::pair_symmetric`, both particles updated), in a
+/// fixed order for any thread count: the particles fall into blocks of [`SYM_BLOCK`] consecutive
+/// indices; in a first phase the tasks of the even blocks (one per block, in parallel) take the
+/// pairs (i, j > i) of their particles i, which lie in that block or the next one; then the odd
+/// blocks. No two tasks of a phase write the same particle, and each particle receives its pair
+/// terms in list order, first phase first, whatever the number of threads. Returns false (sums
+/// incomplete) where a pair spans more than one block boundary.
+fn symmetric_blocked<const D: usize>(
+    sys: &SphSystem<D>,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    rate: &mut [Rate<D>],
+) -> bool {
+    let n = packed.len();
+    let k = CubicSpline;
+    let params = &sys.params;
+    rate.fill(Rate::default());
+    let mut ok = true;
+    for phase in 0..2 {
+        let off = phase * SYM_BLOCK;
+        if off >= n {
+            break;
+        }
+        ok &= rate[off..]
+            .par_chunks_mut(2 * SYM_BLOCK)
+            .enumerate()
+            .map(|(c, out)| {
+                let base = off + c * 2 * SYM_BLOCK;
+                let mut fits = true;
+                for li in 0..SYM_BLOCK.min(out.len()) {
+                    let i = base + li;
+                    for &e in sys.neighbours_of(i) {
+                        let j = e as usize;
+                        if j <= i {
+                            continue;
+                        }
+                        if j - base >= out.len() {
+                            fits = false;
+                            continue;
+                        }
+                        let (a, b) = out.split_at_mut(j - base);
+                        pair_symmetric(
+                            &k, params, &packed[i], &packed[j], &grad[i], &grad[j], &mut a[li], &mut b[0],
+                        );
+                    }
+                }
+                fits
+            })
+            .reduce(|| true, |a, b| a && b);
+    }
+    ok
+}
+
+/// `SPH_BENCH_SYMMETRIC=1` (issue 15 item 4): the pair sums over the built lists (no EoS, no
+/// gradient pass, no per-particle terms after the sums), timed on the benchmark's thread count:
+/// the production one-sided pass (`rates::particle_rate_with`, lane groups, AVX2 where the CPU
+/// has it; every pair twice) against [`symmetric_blocked`] (every pair once, one pair at a time),
+/// and whether the blocked sums are bit-identical on one thread and on the benchmark's threads.
+/// Cartesian fluid lattices only (no ghosts, walls, contacts). The summation order differs from the
+/// one-sided pass, so the two agree to round-off, not bit for bit.
+fn symmetric_experiment<const D: usize>(sys: &SphSystem<D>, threads: usize) {
+    let packed = packed_of(sys);
+    let n = packed.len();
     let zero = vec![[[0.0; D]; D]; n];
-    let grad = if params.visc_reconstruct {
+    let grad = if sys.params.visc_reconstruct {
         sys.velocity_gradients()
     } else {
         &zero[..]
     };
-    let k = CubicSpline;
-    let mut rate = vec![Rate::<D>::default(); n];
-    let one_sided = time_median(5, || {
-        for i in 0..n {
-            let mut acc = Rate::default();
-            for &e in sys.neighbours_of(i) {
-                let j = e as usize;
-                pair_one_sided(&k, params, &packed[i], &packed[j], &grad[i], &grad[j], &mut acc);
-            }
-            rate[i] = acc;
-        }
+    let (k, params) = (CubicSpline, &sys.params);
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: detected just now.
+    let avx2 = std::is_x86_feature_detected!("avx2").then(|| unsafe { Avx2::assume() });
+    #[cfg(not(target_arch = "x86_64"))]
+    let avx2 = None;
+    let mut one = vec![Rate::<D>::default(); n];
+    let one_sided = time_median(7, || {
+        one.par_iter_mut()
+            .enumerate()
+            .for_each(|(i, r)| *r = particle_rate_with(avx2, &k, params, &packed, grad, sys, i));
     });
-    let sym = time_median(5, || {
-        rate.fill(Rate::default());
-        for i in 0..n {
-            let (lo, hi) = rate.split_at_mut(i + 1);
-            let acc_i = &mut lo[i];
-            for &e in sys.neighbours_of(i) {
-                let j = e as usize;
-                if j > i {
-                    pair_symmetric(
-                        &k,
-                        params,
-                        &packed[i],
-                        &packed[j],
-                        &grad[i],
-                        &grad[j],
-                        acc_i,
-                        &mut hi[j - i - 1],
-                    );
-                }
-            }
+    let mut sym = vec![Rate::<D>::default(); n];
+    let mut fits = true;
+    let symmetric = time_median(7, || fits = symmetric_blocked(sys, &packed, grad, &mut sym));
+    let serial = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let mut sym1 = vec![Rate::<D>::default(); n];
+    serial.install(|| symmetric_blocked(sys, &packed, grad, &mut sym1));
+    let same = sym1 == sym;
+    let mut dev = 0.0f64;
+    let mut scale = 0.0f64;
+    for i in 0..n {
+        for a in 0..D {
+            dev = dev.max((one[i].dv[a] - sym[i].dv[a]).abs());
+            scale = scale.max(one[i].dv[a].abs());
         }
-    });
+    }
     println!(
-        "D = {D}, reconstruct {}: serial pair sums one-sided {:.1} ms, symmetric {:.1} ms; production evaluate (1 thread) {:.1} ms",
+        "D = {D}, N = {n}, threads = {threads}, reconstruct {}: pair sums one-sided (production pass) {:.1} ms, \
+         symmetric (blocked) {:.1} ms, ratio {:.2}; blocks fit {fits}; symmetric 1 thread == {threads} threads: {same}; \
+         max |dv| difference one-sided vs symmetric {:.1e} of max |dv|",
         params.visc_reconstruct,
         one_sided * 1e3,
-        sym * 1e3,
-        production * 1e3
+        symmetric * 1e3,
+        symmetric / one_sided,
+        dev / scale
     );
 }
 
@@ -242,7 +301,7 @@ fn bench<const D: usize>(side: usize, threads: usize, reconstruct: bool, out: &m
             return;
         }
         if std::env::var("SPH_BENCH_SYMMETRIC").is_ok() {
-            symmetric_experiment(&mut sys);
+            symmetric_experiment(&sys, threads);
             return;
         }
         let reps = 7;

@@ -35,7 +35,7 @@ use crate::error::{Error, Result};
 use crate::sph::burn::lighting_times;
 use crate::sph::exec::Avx2;
 use crate::sph::integrate::{evaluate, rebuild, step_reusing, StepInfo, Workspace};
-use crate::sph::neighbours::{Verlet, VerletState};
+use crate::sph::neighbours::{Neighbours, Verlet, VerletState};
 use crate::sph::rates::{Packed, Rate};
 use crate::sph::viscosity::VelocityGradient;
 use crate::sph::walls::{WallAux, WallPlane};
@@ -577,6 +577,20 @@ impl<const D: usize> SphSystem<D> {
         }
     }
 
+    /// [`Self::evaluate`] with the rates of the particles in `range` only
+    /// ([`crate::sph::integrate::evaluate_range`]; the EoS and wall passes still cover every
+    /// particle): each rate is bit-identical to the one a full evaluation computes.
+    pub fn evaluate_range(&mut self, range: core::ops::Range<usize>) -> Result<()> {
+        let t = self.t;
+        let parallel = self.parallel;
+        let (mut parts, mut ws, params, mats) = self.split();
+        if parallel {
+            crate::sph::integrate::evaluate_range(&Rayon, params, mats, &mut parts, &mut ws, t, range)
+        } else {
+            crate::sph::integrate::evaluate_range(&Serial, params, mats, &mut parts, &mut ws, t, range)
+        }
+    }
+
     /// The rates of the last evaluation (walls: load per unit dummy mass).
     pub fn rates(&self) -> &[Rate<D>] {
         &self.rate
@@ -656,6 +670,16 @@ impl<const D: usize> SphSystem<D> {
         let lists = (self.cap * 4) as f64;
         let cells = (self.cell_start.len() * 4 + self.cell_hmax.len() * 8) as f64 / n;
         state + ws + lists + cells
+    }
+}
+
+/// The system's neighbour lists of the last build, as the core's pair passes read them.
+impl<const D: usize> Neighbours for SphSystem<D> {
+    fn of(&self, i: usize) -> &[u32] {
+        self.neighbours_of(i)
+    }
+    fn n(&self) -> usize {
+        self.len()
     }
 }
 

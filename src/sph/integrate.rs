@@ -23,7 +23,7 @@ use super::exec::Exec;
 use super::gauges::gauge_pressure;
 use super::geometry::{ring, smoothing_length};
 use super::neighbours::{
-    bin, build, grid_for, h_max, lists_hold, Cells, CellsRef, Grid, ListsRef, NeighbourLists, Verlet,
+    bin, build, grid_for, h_max, lists_hold, Cells, CellsRef, Grid, ListsRef, NeighbourLists, Neighbours, Verlet,
 };
 use super::rates::{
     finish_rate, pack_one, pair_sums_symmetric_with, particle_rate_with, symmetric_block, velocity_gradient_with,
@@ -181,10 +181,11 @@ pub fn evaluate<E: Exec, const D: usize>(
 }
 
 /// [`evaluate`] with the rates computed only for the particles in `range` (into `ws.rate[range]`;
-/// the other entries are left as they were). The EoS and wall passes still cover every particle,
-/// since the rates of `range` read the state of every neighbour; each rate is computed by the same
-/// code from the same inputs as in a full evaluation, so it is bit-identical to it. An empty range
-/// runs the EoS and wall passes alone.
+/// with the reconstructed viscosity's symmetric pass, entries of the blocks next to `range` are
+/// overwritten with partial sums, the others are left as they were). The EoS and wall passes still
+/// cover every particle, since the rates of `range` read the state of every neighbour; each rate is
+/// computed by the same code from the same inputs, in the same order, as in a full evaluation, so
+/// it is bit-identical to it. An empty range runs the EoS and wall passes alone.
 pub fn evaluate_range<E: Exec, const D: usize>(
     exec: &E,
     params: &SphParams,
@@ -297,26 +298,13 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
     let grad: &[VelocityGradient<D>] = if params.visc_reconstruct { ws.grad } else { &[] };
     // The reconstructed viscosity: every pair once where the lists allow it (measured 1.5–2× faster
     // than its one-sided pass in 3-D; the raw pass, in lane groups, gains nothing from it).
-    let block = if params.visc_reconstruct && range == (0..n) {
+    let block = if params.visc_reconstruct {
         symmetric_block(&lists, n)
     } else {
         None
     };
     if let Some(b) = block {
-        let rate = &mut ws.rate[..n];
-        exec.run(rate, 2 * b, |c, out| {
-            out.fill(Rate::default());
-            pair_sums_symmetric_with(avx2, k, params, packed, grad, &lists, 2 * b * c, b, out);
-            Ok(())
-        })?;
-        exec.run(&mut rate[b..], 2 * b, |c, out| {
-            pair_sums_symmetric_with(avx2, k, params, packed, grad, &lists, b + 2 * b * c, b, out);
-            Ok(())
-        })?;
-        return exec.run(rate, 1, |i, out| {
-            out[0] = finish_rate(params, &packed[i], out[0]);
-            Ok(())
-        });
+        return symmetric_rates(exec, k, params, packed, grad, &lists, ws.rate, b, range);
     }
     let i0 = range.start;
     exec.run(&mut ws.rate[range], 1, |j, out| {
@@ -324,6 +312,52 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
         Ok(())
     })?;
     Ok(())
+}
+
+/// The rates of `range` by the symmetric pair pass ([`pair_sums_symmetric_with`], block `b`): the
+/// tasks of the even blocks whose chunks (2 `b` particles from 0) overlap `range`, then those of the
+/// odd blocks (chunks from `b`), then [`finish_rate`] on `range`. Each particle of `range` receives
+/// the same pair terms in the same order as in a full evaluation, so its rate is bit-identical to
+/// it; entries of `rate` outside `range` inside the chunks run are overwritten with partial sums.
+#[allow(clippy::too_many_arguments)]
+fn symmetric_rates<E: Exec, K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    exec: &E,
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    lists: &N,
+    rate: &mut [Rate<D>],
+    b: usize,
+    range: core::ops::Range<usize>,
+) -> Result<()> {
+    let n = packed.len();
+    let avx2 = exec.avx2();
+    // The chunks of 2b particles from `first` that overlap `range` (non-empty, `first` ≤ end).
+    let span = |first: usize| {
+        let s = if range.start > first { range.start } else { first };
+        let lo = first + (s - first) / (2 * b) * (2 * b);
+        let hi = first + ((range.end - 1 - first) / (2 * b) + 1) * (2 * b);
+        (lo, if hi < n { hi } else { n })
+    };
+    let (lo, hi) = span(0);
+    exec.run(&mut rate[lo..hi], 2 * b, |c, out| {
+        out.fill(Rate::default());
+        pair_sums_symmetric_with(avx2, k, params, packed, grad, lists, lo + 2 * b * c, b, out);
+        Ok(())
+    })?;
+    if range.end > b {
+        let (lo, hi) = span(b);
+        exec.run(&mut rate[lo..hi], 2 * b, |c, out| {
+            pair_sums_symmetric_with(avx2, k, params, packed, grad, lists, lo + 2 * b * c, b, out);
+            Ok(())
+        })?;
+    }
+    let i0 = range.start;
+    exec.run(&mut rate[range], 1, |j, out| {
+        out[0] = finish_rate(params, &packed[i0 + j], out[0]);
+        Ok(())
+    })
 }
 
 /// Stable time step from the rates at t_n (module docs).

@@ -945,7 +945,7 @@ pub fn symmetric_block<N: Neighbours + ?Sized>(lists: &N, n: usize) -> Option<us
         for &e in lists.of(i) {
             if e & GHOST == 0 {
                 let j = e as usize;
-                let d = if j > i { j - i } else { i - j };
+                let d = j.abs_diff(i);
                 span = if d > span { d } else { span };
             }
         }

@@ -1,0 +1,192 @@
+//! The symmetric pair pass of the reconstructed viscosity (every pair once, both particles updated,
+//! `rates::pair_sums_symmetric_with`), which `SphSystem::evaluate` runs for systems of at least
+//! 4 × 1024 particles: its rates against the one-sided pass (`rates::particle_rate`, every pair
+//! from each side, an independent enumeration and summation order) to round-off, bit-identical for
+//! any thread count, and, with a wall, the balance of fluid forces and wall load (Newton's third law).
+
+use undex::driver::sph_par::SphSystem;
+use undex::eos::{Eos, IdealGas, IdealGasParams, Material};
+use undex::kernel::CubicSpline;
+use undex::sph::rates::{particle_rate, symmetric_block, Packed, Rate};
+use undex::sph::walls::WallPlane;
+use undex::sph::{Geometry, SphParams, FLUID};
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A perturbed 2-D lattice of `side`² gas particles from x = 0 (at the axis in the axisymmetric
+/// mode) with random velocities and densities, the reconstructed viscosity with variable h (the
+/// close-pair factor active).
+fn lattice(side: usize, geo: Geometry) -> SphSystem<2> {
+    let mut rng = Rng(7);
+    let mut p = SphParams::new(geo, [0.0, -0.5, 0.0], [1.5, 1.5, 0.0]);
+    p.beta = 10.0;
+    p.visc_reconstruct = true;
+    p.h_factor = 1.3;
+    let gas = Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap());
+    let mut sys = SphSystem::<2>::new(p, vec![gas]);
+    let dx = 1.0 / side as f64;
+    for l in 0..side * side {
+        let x = [
+            ((l % side) as f64 + 0.5 + 0.3 * (rng.next() - 0.5)) * dx,
+            ((l / side) as f64 + 0.5 + 0.3 * (rng.next() - 0.5)) * dx,
+        ];
+        // A converging flow with noise: most pairs approach, slopes of one sign and of both.
+        let v = [-x[0] + 0.3 * (rng.next() - 0.5), -0.5 * x[1] + 0.3 * (rng.next() - 0.5)];
+        let rho = 1.0 + 0.3 * rng.next();
+        let m = sys.lattice_mass(&x, rho, dx);
+        let h = sys.smoothing_length_for(&x, m, rho, 1.3 * dx);
+        sys.add_fluid(x, v, rho, 1.0 + rng.next(), m, h, 0);
+    }
+    sys
+}
+
+/// The rates of `sys` on `threads` threads (after a rebuild).
+fn rates_on(sys: &mut SphSystem<2>, threads: usize, parallel: bool) -> Vec<Rate<2>> {
+    sys.parallel = parallel;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        sys.rebuild().unwrap();
+        sys.evaluate().unwrap();
+    });
+    sys.rates().to_vec()
+}
+
+#[test]
+fn symmetric_pass_matches_the_one_sided_pass_and_is_thread_independent() {
+    for geo in [Geometry::Cartesian, Geometry::Axisymmetric] {
+        let mut sys = lattice(72, geo);
+        let got = rates_on(&mut sys, 2, true);
+        let n = sys.len();
+        assert!(symmetric_block(&sys, n).is_some(), "the symmetric pass must run here");
+        // The one-sided oracle from the same state: the packed data as the EoS pass builds it.
+        let packed: Vec<Packed<2>> = (0..n)
+            .map(|i| {
+                let mut pk = Packed {
+                    x: sys.x[i],
+                    v: sys.v[i],
+                    vv: sys.v[i],
+                    h: sys.h[i],
+                    m: sys.m[i],
+                    ..Packed::default()
+                };
+                let (p, c) = sys.materials[0].pressure_sound_speed(sys.rho[i], sys.e[i]).unwrap();
+                pk.set_thermo(&sys.params, sys.rho[i], p, c, sys.m[i]);
+                pk
+            })
+            .collect();
+        let grad = sys.velocity_gradients();
+        let mut scale = [0.0f64; 4];
+        let mut dev = [0.0f64; 4];
+        let mut ghosts = 0;
+        for i in 0..n {
+            ghosts += sys
+                .neighbours_of(i)
+                .iter()
+                .filter(|&&e| e & undex::sph::GHOST != 0)
+                .count();
+            let r = particle_rate(&CubicSpline, &sys.params, &packed, grad, &sys, i);
+            let g = &got[i];
+            let pairs = [(r.dv[0], g.dv[0]), (r.dv[1], g.dv[1]), (r.drho, g.drho), (r.de, g.de)];
+            for (k, (a, b)) in pairs.into_iter().enumerate() {
+                scale[k] = scale[k].max(a.abs());
+                dev[k] = dev[k].max((a - b).abs());
+            }
+            assert_eq!(r.mu_max, g.mu_max, "particle {i}: the largest |μ| is a max, not a sum");
+        }
+        println!("{geo:?}: n = {n}, ghost entries {ghosts}, max deviation / scale {dev:?} / {scale:?}");
+        for k in 0..4 {
+            assert!(scale[k] > 0.0, "a test that cannot fail");
+            assert!(
+                dev[k] <= 1e-12 * scale[k],
+                "{geo:?}: component {k}: {} of {}",
+                dev[k],
+                scale[k]
+            );
+        }
+        if geo.axi() {
+            assert!(ghosts > 0, "the axis mirror entries are exercised");
+        }
+        // Bit-identical for the serial executor and 1, 2 and 3 threads.
+        let mut again = lattice(72, geo);
+        for (threads, parallel) in [(1, false), (1, true), (3, true)] {
+            assert!(
+                rates_on(&mut again, threads, parallel) == got,
+                "{geo:?}: rates differ on {threads} threads"
+            );
+        }
+    }
+}
+
+#[test]
+fn symmetric_pass_with_a_wall_balances_forces() {
+    let mut sys = lattice(72, Geometry::Cartesian);
+    sys.params.gravity = [0.0, -1.0, 0.0];
+    let plane = WallPlane {
+        axis: 1,
+        side: 1.0,
+        position: 0.0,
+        lo: [0.0, 0.0],
+        hi: [1.0, 0.0],
+        dx: 1.0 / 72.0,
+        layers: 4,
+    };
+    sys.add_wall_plane(&plane, 1.0, 1.5, 1.3 / 72.0, 0).unwrap();
+    let got = rates_on(&mut sys, 2, true);
+    assert!(symmetric_block(&sys, sys.len()).is_some());
+    // Σ_f m_f (a_f − g) + Σ_w load_w = 0: fluid–fluid forces cancel pair by pair, fluid–wall ones
+    // are equal and opposite.
+    let mut s = [0.0; 2];
+    let mut scale = 0.0;
+    for i in 0..sys.len() {
+        if sys.kind[i] == FLUID {
+            for q in 0..2 {
+                let f = sys.m[i] * (got[i].dv[q] - sys.params.gravity[q]);
+                s[q] += f;
+                scale += f.abs();
+            }
+        }
+    }
+    let wf = sys.wall_force();
+    println!("fluid forces {s:?}, wall load {wf:?}, scale {scale:.3e}");
+    assert!(wf[1].abs() > 1e-6 * scale, "the wall carries a load");
+    for q in 0..2 {
+        assert!((s[q] + wf[q]).abs() < 1e-12 * scale, "axis {q}: {} vs {}", s[q], wf[q]);
+    }
+    let mut again = lattice(72, Geometry::Cartesian);
+    again.params.gravity = [0.0, -1.0, 0.0];
+    again.add_wall_plane(&plane, 1.0, 1.5, 1.3 / 72.0, 0).unwrap();
+    assert!(
+        rates_on(&mut again, 1, false) == got,
+        "rates differ serial vs 2 threads"
+    );
+}
+
+#[test]
+fn split_ranges_of_the_symmetric_pass_are_bit_identical_to_the_full_evaluation() {
+    let mut sys = lattice(72, Geometry::Axisymmetric);
+    let full = rates_on(&mut sys, 2, true);
+    let n = sys.len();
+    assert!(symmetric_block(&sys, n).is_some());
+    // Splits inside a block, at block edges and across several blocks.
+    for split in [1, 1023, 1024, 2048, 3000, n - 1] {
+        let mut got = Vec::new();
+        for range in [0..split, split..n] {
+            sys.evaluate_range(range.clone()).unwrap();
+            got.extend_from_slice(&sys.rates()[range]);
+        }
+        assert!(
+            got == full,
+            "split at {split}: the rates differ from the full evaluation"
+        );
+    }
+}
