@@ -4,6 +4,8 @@
 //! from each side, an independent enumeration and summation order) to round-off, bit-identical for
 //! any thread count, and, with a wall, the balance of fluid forces and wall load (Newton's third law).
 
+#![allow(clippy::needless_range_loop)] // several arrays indexed by particle side by side
+
 use undex::driver::sph_par::SphSystem;
 use undex::eos::{Eos, IdealGas, IdealGasParams, Material};
 use undex::kernel::CubicSpline;
@@ -25,8 +27,10 @@ impl Rng {
 
 /// A perturbed 2-D lattice of `side`² gas particles from x = 0 (at the axis in the axisymmetric
 /// mode) with random velocities and densities, the reconstructed viscosity with variable h (the
-/// close-pair factor active).
-fn lattice(side: usize, geo: Geometry) -> SphSystem<2> {
+/// close-pair factor active). With `wall`, the dummies of a wall plane below y = 0 (and gravity
+/// −1 m/s²) come first, so that the wall–fluid pairs stay close in index (the symmetric pass needs
+/// that; with the dummies last it falls back to the one-sided pass).
+fn lattice(side: usize, geo: Geometry, wall: bool) -> SphSystem<2> {
     let mut rng = Rng(7);
     let mut p = SphParams::new(geo, [0.0, -0.5, 0.0], [1.5, 1.5, 0.0]);
     p.beta = 10.0;
@@ -35,6 +39,19 @@ fn lattice(side: usize, geo: Geometry) -> SphSystem<2> {
     let gas = Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap());
     let mut sys = SphSystem::<2>::new(p, vec![gas]);
     let dx = 1.0 / side as f64;
+    if wall {
+        sys.params.gravity = [0.0, -1.0, 0.0];
+        let plane = WallPlane {
+            axis: 1,
+            side: 1.0,
+            position: 0.0,
+            lo: [0.0, 0.0],
+            hi: [1.0, 0.0],
+            dx,
+            layers: 4,
+        };
+        sys.add_wall_plane(&plane, 1.0, 1.5, 1.3 * dx, 0).unwrap();
+    }
     for l in 0..side * side {
         let x = [
             ((l % side) as f64 + 0.5 + 0.3 * (rng.next() - 0.5)) * dx,
@@ -64,7 +81,7 @@ fn rates_on(sys: &mut SphSystem<2>, threads: usize, parallel: bool) -> Vec<Rate<
 #[test]
 fn symmetric_pass_matches_the_one_sided_pass_and_is_thread_independent() {
     for geo in [Geometry::Cartesian, Geometry::Axisymmetric] {
-        let mut sys = lattice(72, geo);
+        let mut sys = lattice(72, geo, false);
         let got = rates_on(&mut sys, 2, true);
         let n = sys.len();
         assert!(symmetric_block(&sys, n).is_some(), "the symmetric pass must run here");
@@ -117,7 +134,7 @@ fn symmetric_pass_matches_the_one_sided_pass_and_is_thread_independent() {
             assert!(ghosts > 0, "the axis mirror entries are exercised");
         }
         // Bit-identical for the serial executor and 1, 2 and 3 threads.
-        let mut again = lattice(72, geo);
+        let mut again = lattice(72, geo, false);
         for (threads, parallel) in [(1, false), (1, true), (3, true)] {
             assert!(
                 rates_on(&mut again, threads, parallel) == got,
@@ -129,18 +146,7 @@ fn symmetric_pass_matches_the_one_sided_pass_and_is_thread_independent() {
 
 #[test]
 fn symmetric_pass_with_a_wall_balances_forces() {
-    let mut sys = lattice(72, Geometry::Cartesian);
-    sys.params.gravity = [0.0, -1.0, 0.0];
-    let plane = WallPlane {
-        axis: 1,
-        side: 1.0,
-        position: 0.0,
-        lo: [0.0, 0.0],
-        hi: [1.0, 0.0],
-        dx: 1.0 / 72.0,
-        layers: 4,
-    };
-    sys.add_wall_plane(&plane, 1.0, 1.5, 1.3 / 72.0, 0).unwrap();
+    let mut sys = lattice(72, Geometry::Cartesian, true);
     let got = rates_on(&mut sys, 2, true);
     assert!(symmetric_block(&sys, sys.len()).is_some());
     // Σ_f m_f (a_f − g) + Σ_w load_w = 0: fluid–fluid forces cancel pair by pair, fluid–wall ones
@@ -162,9 +168,7 @@ fn symmetric_pass_with_a_wall_balances_forces() {
     for q in 0..2 {
         assert!((s[q] + wf[q]).abs() < 1e-12 * scale, "axis {q}: {} vs {}", s[q], wf[q]);
     }
-    let mut again = lattice(72, Geometry::Cartesian);
-    again.params.gravity = [0.0, -1.0, 0.0];
-    again.add_wall_plane(&plane, 1.0, 1.5, 1.3 / 72.0, 0).unwrap();
+    let mut again = lattice(72, Geometry::Cartesian, true);
     assert!(
         rates_on(&mut again, 1, false) == got,
         "rates differ serial vs 2 threads"
@@ -173,7 +177,7 @@ fn symmetric_pass_with_a_wall_balances_forces() {
 
 #[test]
 fn split_ranges_of_the_symmetric_pass_are_bit_identical_to_the_full_evaluation() {
-    let mut sys = lattice(72, Geometry::Axisymmetric);
+    let mut sys = lattice(72, Geometry::Axisymmetric, false);
     let full = rates_on(&mut sys, 2, true);
     let n = sys.len();
     assert!(symmetric_block(&sys, n).is_some());
