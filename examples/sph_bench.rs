@@ -26,11 +26,17 @@
 //! kernel-gradient correction (`SphParams::gradient_correction`). Side by side with PySPH 1.0b2 on the same lattice and thread
 //! count: `benches/pysph/run.sh` (prints the table of medians and ratios).
 
+use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::time::Instant;
 use undex::driver::sph_par::SphSystem;
+use undex::eos::Eos;
 use undex::eos::{Material, MieGruneisen};
+use undex::kernel::CubicSpline;
 use undex::kernel::SUPPORT;
+use undex::sph::exec::Avx2;
+use undex::sph::rates::{pair_symmetric, particle_rate_with, Packed, Rate};
+use undex::sph::viscosity::VelocityGradient;
 use undex::sph::{Geometry, GradientCorrection, SphParams, GHOST};
 
 struct Rec {
@@ -72,6 +78,34 @@ fn time_median(reps: usize, mut f: impl FnMut()) -> f64 {
     median(t)
 }
 
+/// The order in which the lattice sites (linear index, x fastest) are added: row by row, or with
+/// `SPH_BENCH_ORDER=blocked` in blocks of `B`^D sites (block-major, x-fastest within a block and
+/// among blocks), a cell-like order whose neighbours lie close in memory.
+fn lattice_order<const D: usize>(side: usize) -> Vec<usize> {
+    let total = side.pow(D as u32);
+    if std::env::var("SPH_BENCH_ORDER").as_deref() != Ok("blocked") {
+        return (0..total).collect();
+    }
+    const B: usize = 4;
+    let key = |l: usize| {
+        let (mut r, mut blk, mut within) = (l, 0usize, 0usize);
+        let nb = side.div_ceil(B);
+        let (mut sb, mut sw) = (1usize, 1usize);
+        for _ in 0..D {
+            let c = r % side;
+            r /= side;
+            blk += (c / B) * sb;
+            within += (c % B) * sw;
+            sb *= nb;
+            sw *= B;
+        }
+        (blk, within)
+    };
+    let mut o: Vec<usize> = (0..total).collect();
+    o.sort_by_key(|&l| key(l));
+    o
+}
+
 fn lattice<const D: usize>(side: usize, reconstruct: bool) -> SphSystem<D> {
     let dx = 1e-3;
     let mut p = SphParams::new(Geometry::Cartesian, [-0.01; 3], [side as f64 * dx + 0.01; 3]);
@@ -87,7 +121,8 @@ fn lattice<const D: usize>(side: usize, reconstruct: bool) -> SphSystem<D> {
     let mut sys = SphSystem::<D>::new(p, vec![Material::MieGruneisen(MieGruneisen::water())]);
     let total = side.pow(D as u32);
     let mut s = 12345u64;
-    for l in 0..total {
+    let order = lattice_order::<D>(side);
+    for &l in &order[..total] {
         let mut x = [0.0; D];
         let mut v = [0.0; D];
         let mut r = l;
@@ -124,6 +159,140 @@ fn in_support<const D: usize>(sys: &SphSystem<D>) -> usize {
     count
 }
 
+/// The packed pair data of a Cartesian fluid system (what the EoS pass of an evaluation builds).
+fn packed_of<const D: usize>(sys: &SphSystem<D>) -> Vec<Packed<D>> {
+    (0..sys.len())
+        .map(|i| {
+            let mut pk = Packed {
+                x: sys.x[i],
+                v: sys.v[i],
+                vv: sys.v[i],
+                h: sys.h[i],
+                m: sys.m[i],
+                mat: sys.mat[i] as f64,
+                ..Packed::default()
+            };
+            let (p, c) = sys.materials[sys.mat[i] as usize]
+                .pressure_sound_speed(sys.rho[i], sys.e[i])
+                .unwrap();
+            pk.set_thermo(&sys.params, sys.rho[i], p, c, sys.m[i]);
+            pk
+        })
+        .collect()
+}
+
+/// Particles per block of [`symmetric_blocked`]; it must exceed the largest index distance of a
+/// listed pair.
+const SYM_BLOCK: usize = 8192;
+
+/// The pair sums with every pair once (`rates::pair_symmetric`, both particles updated), in a
+/// fixed order for any thread count: the particles fall into blocks of [`SYM_BLOCK`] consecutive
+/// indices; in a first phase the tasks of the even blocks (one per block, in parallel) take the
+/// pairs (i, j > i) of their particles i, which lie in that block or the next one; then the odd
+/// blocks. No two tasks of a phase write the same particle, and each particle receives its pair
+/// terms in list order, first phase first, whatever the number of threads. Returns false (sums
+/// incomplete) where a pair spans more than one block boundary.
+fn symmetric_blocked<const D: usize>(
+    sys: &SphSystem<D>,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    rate: &mut [Rate<D>],
+) -> bool {
+    let n = packed.len();
+    let k = CubicSpline;
+    let params = &sys.params;
+    rate.fill(Rate::default());
+    let mut ok = true;
+    for phase in 0..2 {
+        let off = phase * SYM_BLOCK;
+        if off >= n {
+            break;
+        }
+        ok &= rate[off..]
+            .par_chunks_mut(2 * SYM_BLOCK)
+            .enumerate()
+            .map(|(c, out)| {
+                let base = off + c * 2 * SYM_BLOCK;
+                let mut fits = true;
+                for li in 0..SYM_BLOCK.min(out.len()) {
+                    let i = base + li;
+                    for &e in sys.neighbours_of(i) {
+                        let j = e as usize;
+                        if j <= i {
+                            continue;
+                        }
+                        if j - base >= out.len() {
+                            fits = false;
+                            continue;
+                        }
+                        let (a, b) = out.split_at_mut(j - base);
+                        pair_symmetric(
+                            &k, params, &packed[i], &packed[j], &grad[i], &grad[j], &mut a[li], &mut b[0],
+                        );
+                    }
+                }
+                fits
+            })
+            .reduce(|| true, |a, b| a && b);
+    }
+    ok
+}
+
+/// `SPH_BENCH_SYMMETRIC=1` (issue 15 item 4): the pair sums over the built lists (no EoS, no
+/// gradient pass, no per-particle terms after the sums), timed on the benchmark's thread count:
+/// the production one-sided pass (`rates::particle_rate_with`, lane groups, AVX2 where the CPU
+/// has it; every pair twice) against [`symmetric_blocked`] (every pair once, one pair at a time),
+/// and whether the blocked sums are bit-identical on one thread and on the benchmark's threads.
+/// Cartesian fluid lattices only (no ghosts, walls, contacts). The summation order differs from the
+/// one-sided pass, so the two agree to round-off, not bit for bit.
+fn symmetric_experiment<const D: usize>(sys: &SphSystem<D>, threads: usize) {
+    let packed = packed_of(sys);
+    let n = packed.len();
+    let zero = vec![[[0.0; D]; D]; n];
+    let grad = if sys.params.visc_reconstruct {
+        sys.velocity_gradients()
+    } else {
+        &zero[..]
+    };
+    let (k, params) = (CubicSpline, &sys.params);
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: detected just now.
+    let avx2 = std::is_x86_feature_detected!("avx2").then(|| unsafe { Avx2::assume() });
+    #[cfg(not(target_arch = "x86_64"))]
+    let avx2 = None;
+    let mut one = vec![Rate::<D>::default(); n];
+    let one_sided = time_median(7, || {
+        one.par_iter_mut()
+            .enumerate()
+            .for_each(|(i, r)| *r = particle_rate_with(avx2, &k, params, &packed, grad, &[], sys, i));
+    });
+    let mut sym = vec![Rate::<D>::default(); n];
+    let mut fits = true;
+    let symmetric = time_median(7, || fits = symmetric_blocked(sys, &packed, grad, &mut sym));
+    let serial = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let mut sym1 = vec![Rate::<D>::default(); n];
+    serial.install(|| symmetric_blocked(sys, &packed, grad, &mut sym1));
+    let same = sym1 == sym;
+    let mut dev = 0.0f64;
+    let mut scale = 0.0f64;
+    for i in 0..n {
+        for a in 0..D {
+            dev = dev.max((one[i].dv[a] - sym[i].dv[a]).abs());
+            scale = scale.max(one[i].dv[a].abs());
+        }
+    }
+    println!(
+        "D = {D}, N = {n}, threads = {threads}, reconstruct {}: pair sums one-sided (production pass) {:.1} ms, \
+         symmetric (blocked) {:.1} ms, ratio {:.2}; blocks fit {fits}; symmetric 1 thread == {threads} threads: {same}; \
+         max |dv| difference one-sided vs symmetric {:.1e} of max |dv|",
+        params.visc_reconstruct,
+        one_sided * 1e3,
+        symmetric * 1e3,
+        symmetric / one_sided,
+        dev / scale
+    );
+}
+
 fn bench<const D: usize>(side: usize, threads: usize, reconstruct: bool, out: &mut Vec<Rec>) {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     let mut sys = lattice::<D>(side, reconstruct);
@@ -136,6 +305,10 @@ fn bench<const D: usize>(side: usize, threads: usize, reconstruct: bool, out: &m
             for _ in 0..k {
                 sys.evaluate().unwrap();
             }
+            return;
+        }
+        if std::env::var("SPH_BENCH_SYMMETRIC").is_ok() {
+            symmetric_experiment(&sys, threads);
             return;
         }
         let reps = 7;

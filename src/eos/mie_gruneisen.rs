@@ -175,7 +175,7 @@ impl MieGruneisen {
             None => f64::INFINITY,
         };
         // A Hugoniot denominator with a root at (or rounding to) η = 0 admits no compression at all.
-        if !(mu_max > 0.0) {
+        if mu_max.is_nan() || mu_max <= 0.0 {
             return Err(Error::InvalidParameter {
                 what: "Mie-Grueneisen S1, S2, S3 leave no admissible compression (mu_max = 0)",
             });
