@@ -223,6 +223,60 @@ pub fn jet_spacing(case: &CaseConfig, bem: &BemFinal) -> f64 {
         .min(0.1 * meridian::equivalent_radius(bem.volume))
 }
 
+/// The stage-3 solver parameters for the lattice box `b` of spacing `dx` with `margin` of water.
+fn jet_params(case: &CaseConfig, b: &MeridianBox, dx: f64, margin: f64) -> SphParams {
+    let amb = case.ambient;
+    let mut params = SphParams::new(
+        Geometry::Axisymmetric,
+        // The solver's domain box (leaving it is an error) leaves room for the free edges to move.
+        [0.0, b.z_min - 8.0 * dx - 2.0 * margin, 0.0],
+        [b.r_max + 3.0 * margin, b.z_max + 3.0 * margin, 0.0],
+    );
+    params.alpha = 0.1;
+    params.beta = 1.0;
+    params.h_factor = 1.3;
+    params.cfl = 0.3;
+    params.gravity = [0.0, -amb.g, 0.0];
+    params.p_background = amb.p_inf();
+    params.wall_density = WallDensity::Tait;
+    params.wall_p_default = amb.p_inf();
+    params.contact_riemann = true;
+    // δ-SPH density diffusion for the acoustic noise of the jet impact (Molteni & Colagrossi 2009
+    // with the hydrostatic correction of Fourtakas et al. 2019, δ = 0.1), the Riemann wall so that
+    // the plate holds the 100 m/s jet (Zhang, Hu & Adams 2017), and the no-leak check of the plate
+    // (set with the plate below).
+    params.density_diffusion = DensityDiffusion::Fourtakas { delta: 0.1 };
+    params.wall_riemann = true;
+    params
+}
+
+/// Turns the gas lattice points within 1.5 spacings of the plate into water (see [`build_jet`]);
+/// returns how many and their volume [m³].
+fn unresolved_film(
+    case: &CaseConfig,
+    bem: &BemFinal,
+    pos: &[[f64; 2]],
+    sample: &mut [Option<WaterSample>],
+    dx: f64,
+) -> (usize, f64) {
+    let vel_nodes = &bem.velocity;
+    let mut film = 0usize;
+    let mut film_vol = 0.0;
+    for (x, smp) in pos.iter().zip(sample.iter_mut()) {
+        if smp.is_none() && case.wall_standoff.is_some_and(|s| x[1] + s < 1.5 * dx) {
+            *smp = Some(WaterSample {
+                phi: f64::NAN,
+                phi_t: f64::NAN,
+                velocity: nearest_node_velocity(&bem.r, &bem.z, vel_nodes, *x),
+                pressure: bem.p_gas,
+            });
+            film += 1;
+            film_vol += ring_volume(x[0], dx);
+        }
+    }
+    (film, film_vol)
+}
+
 /// Builds the stage-3 particle set from the BEM state (see the module docs); returns it with the
 /// hand-off record and the gauge names.
 #[allow(clippy::type_complexity)]
@@ -275,33 +329,12 @@ pub fn build_jet(
     let e_g = gas.energy_from_density_pressure(rho_g, pg).in_stage(HANDOFF2)?;
     let tait = Tait::water();
 
-    let mut params = SphParams::new(
-        Geometry::Axisymmetric,
-        // The solver's domain box (leaving it is an error) leaves room for the free edges to move.
-        [0.0, b.z_min - 8.0 * dx - 2.0 * margin, 0.0],
-        [b.r_max + 3.0 * margin, b.z_max + 3.0 * margin, 0.0],
-    );
-    params.alpha = 0.1;
-    params.beta = 1.0;
-    params.h_factor = 1.3;
-    params.cfl = 0.3;
-    params.gravity = [0.0, -amb.g, 0.0];
-    params.p_background = amb.p_inf();
-    params.wall_density = WallDensity::Tait;
-    params.wall_p_default = amb.p_inf();
-    params.contact_riemann = true;
-    // δ-SPH density diffusion for the acoustic noise of the jet impact (Molteni & Colagrossi 2009
-    // with the hydrostatic correction of Fourtakas et al. 2019, δ = 0.1), the Riemann wall so that
-    // the plate holds the 100 m/s jet (Zhang, Hu & Adams 2017), and the no-leak check of the plate
-    // (set with the plate below).
-    params.density_diffusion = DensityDiffusion::Fourtakas { delta: 0.1 };
-    params.wall_riemann = true;
+    let params = jet_params(case, &b, dx, margin);
     // Materials: index PRODUCTS = gas, WATER = Tait water (the ids of stage 1).
     let water = MieGruneisen::water();
     let mut sys = SphSystem::<2>::new(params, vec![Material::IdealGas(gas), Material::MieGruneisen(water)]);
     let h = 1.3 * dx;
     let (mut vg_p, mut m_g, mut vw_p, mut pz) = (0.0, 0.0, 0.0, 0.0);
-    let vel_nodes = &bem.velocity;
     // Each lattice point's water sample: Some for water, None for gas.
     let pos: Vec<[f64; 2]> = lattice.iter().map(|q| [q.r, q.z]).collect();
     let mut sample: Vec<Option<WaterSample>> = lattice
@@ -320,20 +353,7 @@ pub fn build_jet(
     // than the particles; otherwise single light gas particles sit against the dummy wall). They
     // take the surface velocity above them and the gas pressure (pressure is continuous across the
     // bubble surface).
-    let mut film = 0usize;
-    let mut film_vol = 0.0;
-    for (x, smp) in pos.iter().zip(sample.iter_mut()) {
-        if smp.is_none() && case.wall_standoff.is_some_and(|s| x[1] + s < 1.5 * dx) {
-            *smp = Some(WaterSample {
-                phi: f64::NAN,
-                phi_t: f64::NAN,
-                velocity: nearest_node_velocity(&bem.r, &bem.z, vel_nodes, *x),
-                pressure: bem.p_gas,
-            });
-            film += 1;
-            film_vol += ring_volume(x[0], dx);
-        }
-    }
+    let (film, film_vol) = unresolved_film(case, bem, &pos, &mut sample, dx);
     let n_gas = sample.iter().filter(|s| s.is_none()).count();
     let n_water = sample.len() - n_gas;
     for ((x, smp), q) in pos.iter().zip(&sample).zip(&lattice) {

@@ -65,21 +65,7 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     let wall = std::time::Instant::now();
     let dir = CaseDir::create(output_base, case.name)?;
     let log = dir.log()?;
-    log.log(
-        "pipeline",
-        format_args!(
-            "case {}: {}, depth {} m, p_atm {} Pa (P_inf = {:.0} Pa), {}, resolution '{}'",
-            case.name,
-            case.charge.name,
-            case.ambient.depth,
-            case.ambient.p_atm,
-            case.ambient.p_inf(),
-            case.wall_standoff.map_or("free field".to_string(), |s| format!(
-                "rigid plate {s} m below the charge"
-            )),
-            case.resolution.name
-        ),
-    )?;
+    log_case(case, &log)?;
 
     // Stage 1.
     let det = run_detonation(case, Some((&dir, &log)))?;
@@ -87,27 +73,7 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     // Hand-off 1.
     let h1 = sph_to_bem(&det.sys, PRODUCTS, case.resolution.bem_nodes)?;
     let p0 = (LAMBDA - 1.0) * h1.products_internal_energy / h1.state.v0;
-    log.log(
-        "hand-off SPH->BEM",
-        format_args!(
-            "t = {:.4} ms: V0 = {:.4e} m³ inside the interface (R_eq {:.2} mm), products particle volume {:.4e} m³; \
-             P0 = {:.4e} Pa (energy-consistent; mass-weighted products pressure {:.4e} Pa); products mass {:.5} g \
-             (charge {:.5} g); mean outward speed {:.2} m/s; energies: products internal {:.1} J, products kinetic \
-             {:.1} J, water kinetic {:.1} J",
-            h1.t * 1e3,
-            h1.state.v0,
-            1e3 * crate::coupling::meridian::equivalent_radius(h1.state.v0),
-            h1.state.v_particles,
-            p0,
-            h1.state.p0,
-            h1.state.gas_mass * 1e3,
-            det.products_mass * 1e3,
-            h1.state.mean_normal_speed,
-            h1.products_internal_energy,
-            h1.products_kinetic_energy,
-            h1.water_kinetic_energy
-        ),
-    )?;
+    log_sph_to_bem(&log, &h1, p0, det.products_mass)?;
     let mut bem_cfg = BemStageConfig::for_case(case);
     let phi = potential_from_normal_velocity_in(&h1.r, &h1.z, bem_cfg.wall_si(), &h1.un_outward)?;
     let start = BemStart {
@@ -121,25 +87,7 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     // Stage 2.
     bem_cfg.field_points = bem_points(case);
     let bem = run_bem_stage(&bem_cfg, &start, Some((&dir, &log)))?;
-    log.log(
-        "stage 2",
-        format_args!(
-            "{}: R_max = {:.4} m at {:.3} ms, jet {} , peak pole speed {:.1} m/s",
-            bem.end_reason,
-            bem.r_max,
-            bem.t_r_max * 1e3,
-            match (bem.t_jet, bem.jet_speed) {
-                (Some(t), Some(u)) => format!(
-                    "at {:.3} ms, {:.1} m/s, {}",
-                    t * 1e3,
-                    u,
-                    if bem.jet_direction < 0 { "downwards" } else { "upwards" }
-                ),
-                _ => "not formed".to_string(),
-            },
-            bem.peak_pole_speed
-        ),
-    )?;
+    log_bem(&log, &bem)?;
 
     // Stage 3, from the BEM state at the jet (or wherever stage 2 ended, as its log says); the state
     // is kept in `bem_handoff.txt` so that stage 3 can be rerun alone ([`run_stage3_only`]).
@@ -179,7 +127,119 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
         );
     }
     summary.wall_time_s = wall.elapsed().as_secs_f64();
-    let within = |x: f64, target: f64, tol: f64| (x / target - 1.0).abs() <= tol;
+    summary.extra.insert("comparison", comparison_json(case, &bem));
+    let (wall_rec, wall_centre) = wall_load_outputs(case, &dir, &det, &bem, &jet)?;
+    summary
+        .extra
+        .insert("wall_centre", wall_centre_json(case, &jet, &wall_centre));
+    summary.extra.insert("wall_centre_noise", wall_centre.noise);
+    summary
+        .extra
+        .insert("handoff_sph_to_bem_detail", sph_to_bem_json(&h1, det.products_mass));
+    if refs.wall_pressure_exp.is_finite() && summary.peak_wall_pressure_mpa.is_finite() {
+        summary.extra.insert(
+            "wall_pressure_within_25pct_of_experiment",
+            within(summary.peak_wall_pressure_mpa * 1e6, refs.wall_pressure_exp, 0.25),
+        );
+    }
+    let jet_peak = jet.gauges.iter().map(|g| g.peak).fold(f64::NEG_INFINITY, f64::max);
+    summary.extra.insert("peak_stage3_gauge_pressure_mpa", jet_peak / 1e6);
+    summary.extra.insert("bem_end", bem.end_reason.as_str());
+    summary.extra.insert("boundaries", case.boundaries());
+    summary.extra.insert("handoff_bem_to_sph_detail", bem_to_sph_json(h2));
+    summary.extra.insert("stage3", stage3_json(&jet));
+    summary.wall_time_s = wall.elapsed().as_secs_f64();
+    summary.write(dir.file("summary.json"))?;
+    Ok(PipelineReport {
+        summary,
+        detonation: det,
+        sph_to_bem: h1,
+        p0_bem: p0,
+        bem,
+        jet,
+        wall: wall_rec,
+        wall_centre,
+    })
+}
+
+/// Whether `x` is within the relative tolerance `tol` of `target`.
+fn within(x: f64, target: f64, tol: f64) -> bool {
+    (x / target - 1.0).abs() <= tol
+}
+
+/// The run log's first line: the case, its ambient, its wall and its resolution.
+fn log_case(case: &CaseConfig, log: &crate::driver::output::RunLog) -> RunResult<()> {
+    log.log(
+        "pipeline",
+        format_args!(
+            "case {}: {}, depth {} m, p_atm {} Pa (P_inf = {:.0} Pa), {}, resolution '{}'",
+            case.name,
+            case.charge.name,
+            case.ambient.depth,
+            case.ambient.p_atm,
+            case.ambient.p_inf(),
+            case.wall_standoff.map_or("free field".to_string(), |s| format!(
+                "rigid plate {s} m below the charge"
+            )),
+            case.resolution.name
+        ),
+    )?;
+    Ok(())
+}
+
+/// The SPH → BEM hand-off in the run log.
+fn log_sph_to_bem(log: &crate::driver::output::RunLog, h1: &SphToBem, p0: f64, charge_mass: f64) -> RunResult<()> {
+    log.log(
+        "hand-off SPH->BEM",
+        format_args!(
+            "t = {:.4} ms: V0 = {:.4e} m³ inside the interface (R_eq {:.2} mm), products particle volume {:.4e} m³; \
+             P0 = {:.4e} Pa (energy-consistent; mass-weighted products pressure {:.4e} Pa); products mass {:.5} g \
+             (charge {:.5} g); mean outward speed {:.2} m/s; energies: products internal {:.1} J, products kinetic \
+             {:.1} J, water kinetic {:.1} J",
+            h1.t * 1e3,
+            h1.state.v0,
+            1e3 * crate::coupling::meridian::equivalent_radius(h1.state.v0),
+            h1.state.v_particles,
+            p0,
+            h1.state.p0,
+            h1.state.gas_mass * 1e3,
+            charge_mass * 1e3,
+            h1.state.mean_normal_speed,
+            h1.products_internal_energy,
+            h1.products_kinetic_energy,
+            h1.water_kinetic_energy
+        ),
+    )?;
+    Ok(())
+}
+
+/// The end of stage 2 in the run log.
+fn log_bem(log: &crate::driver::output::RunLog, bem: &BemStageResult) -> RunResult<()> {
+    log.log(
+        "stage 2",
+        format_args!(
+            "{}: R_max = {:.4} m at {:.3} ms, jet {} , peak pole speed {:.1} m/s",
+            bem.end_reason,
+            bem.r_max,
+            bem.t_r_max * 1e3,
+            match (bem.t_jet, bem.jet_speed) {
+                (Some(t), Some(u)) => format!(
+                    "at {:.3} ms, {:.1} m/s, {}",
+                    t * 1e3,
+                    u,
+                    if bem.jet_direction < 0 { "downwards" } else { "upwards" }
+                ),
+                _ => "not formed".to_string(),
+            },
+            bem.peak_pole_speed
+        ),
+    )?;
+    Ok(())
+}
+
+/// `comparison` of the summary: R_max and the jet against the experiment and the seed.
+fn comparison_json(case: &CaseConfig, bem: &BemStageResult) -> JsonObject {
+    let refs = case.references;
     let mut cmp = JsonObject::new()
         .with("r_max_experiment_m", refs.r_max_exp)
         .with("r_max_seed_m", refs.r_max_seed)
@@ -195,82 +255,58 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
         cmp.insert("jet_direction", if bem.jet_direction < 0 { "down" } else { "up" });
         cmp.insert("jet_direction_as_expected", (bem.jet_direction < 0) == expect_down);
     }
-    summary.extra.insert("comparison", cmp);
-    let (wall_rec, wall_centre) = wall_load_outputs(case, &dir, &det, &bem, &jet)?;
-    summary
-        .extra
-        .insert("wall_centre", wall_centre_json(case, &jet, &wall_centre));
-    summary.extra.insert("wall_centre_noise", wall_centre.noise);
-    summary.extra.insert(
-        "handoff_sph_to_bem_detail",
-        JsonObject::new()
-            .with("p0_mass_weighted_pa", h1.state.p0)
-            .with("products_particle_volume_m3", h1.state.v_particles)
-            .with("products_mass_kg", h1.state.gas_mass)
-            .with("charge_mass_kg", det.products_mass)
-            .with("products_internal_energy_j", h1.products_internal_energy)
-            .with("mean_outward_speed_mps", h1.state.mean_normal_speed)
-            .with("water_kinetic_energy_j", h1.water_kinetic_energy)
-            .with(
-                "afterflow_kinetic_energy_j",
-                afterflow_kinetic_energy(h1.state.v0, h1.state.mean_normal_speed, 1000.0),
-            ),
-    );
-    if refs.wall_pressure_exp.is_finite() && summary.peak_wall_pressure_mpa.is_finite() {
-        summary.extra.insert(
-            "wall_pressure_within_25pct_of_experiment",
-            within(summary.peak_wall_pressure_mpa * 1e6, refs.wall_pressure_exp, 0.25),
-        );
-    }
-    let jet_peak = jet.gauges.iter().map(|g| g.peak).fold(f64::NEG_INFINITY, f64::max);
-    summary.extra.insert("peak_stage3_gauge_pressure_mpa", jet_peak / 1e6);
-    summary.extra.insert("bem_end", bem.end_reason.as_str());
-    summary.extra.insert("boundaries", case.boundaries());
-    summary.extra.insert(
-        "handoff_bem_to_sph_detail",
-        JsonObject::new()
-            .with("gas_particle_volume_m3", h2.vg_particles)
-            .with("rho_g_kg_m3", h2.rho_g)
-            .with("gas_mass_kg", h2.gas_mass)
-            .with("n_gas", h2.n_gas as f64)
-            .with("n_water", h2.n_water as f64)
-            .with("water_volume_particles_m3", h2.water_volume_particles)
-            .with("water_volume_exact_m3", h2.water_volume_exact)
-            .with("water_momentum_particles_kg_m_s", h2.water_momentum_particles)
-            .with("water_momentum_potential_kg_m_s", h2.water_momentum_potential),
-    );
-    summary.extra.insert(
-        "stage3",
-        JsonObject::new()
-            .with("end", jet.end_reason.as_str())
-            .with("max_axis_speed_mps", jet.max_axis_speed)
-            .with("steps", jet.steps as f64)
-            .with("plate_leak", plate_leak_json(jet.plate_leak))
-            .with(
-                "gauges",
-                jet.gauges
-                    .iter()
-                    .map(|g| {
-                        JsonObject::new()
-                            .with("name", g.name.as_str())
-                            .with("peak_mpa", g.peak / 1e6)
-                            .with("t_ms", g.t_peak * 1e3)
-                    })
-                    .collect::<Vec<_>>(),
-            ),
-    );
-    summary.wall_time_s = wall.elapsed().as_secs_f64();
-    summary.write(dir.file("summary.json"))?;
-    Ok(PipelineReport {
-        summary,
-        detonation: det,
-        sph_to_bem: h1,
-        p0_bem: p0,
-        bem,
-        jet,
-        wall: wall_rec,
-        wall_centre,
-    })
+    cmp
+}
+
+/// `handoff_sph_to_bem_detail` of the summary.
+fn sph_to_bem_json(h1: &SphToBem, charge_mass: f64) -> JsonObject {
+    JsonObject::new()
+        .with("p0_mass_weighted_pa", h1.state.p0)
+        .with("products_particle_volume_m3", h1.state.v_particles)
+        .with("products_mass_kg", h1.state.gas_mass)
+        .with("charge_mass_kg", charge_mass)
+        .with("products_internal_energy_j", h1.products_internal_energy)
+        .with("mean_outward_speed_mps", h1.state.mean_normal_speed)
+        .with("water_kinetic_energy_j", h1.water_kinetic_energy)
+        .with(
+            "afterflow_kinetic_energy_j",
+            afterflow_kinetic_energy(h1.state.v0, h1.state.mean_normal_speed, 1000.0),
+        )
+}
+
+/// `handoff_bem_to_sph_detail` of the summary.
+fn bem_to_sph_json(h2: &crate::driver::jet_stage::BemToSph) -> JsonObject {
+    JsonObject::new()
+        .with("gas_particle_volume_m3", h2.vg_particles)
+        .with("rho_g_kg_m3", h2.rho_g)
+        .with("gas_mass_kg", h2.gas_mass)
+        .with("n_gas", h2.n_gas as f64)
+        .with("n_water", h2.n_water as f64)
+        .with("water_volume_particles_m3", h2.water_volume_particles)
+        .with("water_volume_exact_m3", h2.water_volume_exact)
+        .with("water_momentum_particles_kg_m_s", h2.water_momentum_particles)
+        .with("water_momentum_potential_kg_m_s", h2.water_momentum_potential)
+}
+
+/// `stage3` of the summary: how stage 3 ended, its leak record and its gauges' peaks.
+fn stage3_json(jet: &JetResult) -> JsonObject {
+    JsonObject::new()
+        .with("end", jet.end_reason.as_str())
+        .with("max_axis_speed_mps", jet.max_axis_speed)
+        .with("steps", jet.steps as f64)
+        .with("plate_leak", plate_leak_json(jet.plate_leak))
+        .with(
+            "gauges",
+            jet.gauges
+                .iter()
+                .map(|g| {
+                    JsonObject::new()
+                        .with("name", g.name.as_str())
+                        .with("peak_mpa", g.peak / 1e6)
+                        .with("t_ms", g.t_peak * 1e3)
+                })
+                .collect::<Vec<_>>(),
+        )
 }
 
 /// `stage3.plate_leak` of the summary: what crossed the plate (empty in free field).
