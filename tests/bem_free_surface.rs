@@ -183,12 +183,11 @@ fn energy_with_gravity_includes_the_surface_potential_energy() {
 #[test]
 #[ignore = "slow: 50 s on 2 cores; cargo test --test bem_free_surface -- --ignored"]
 fn seed_bubble_nonlinear_against_linearised_surface() {
-    let v_charge = std::f64::consts::PI * 0.0075 * 0.0075 * 0.015;
-    let gas = undex::eos::AdiabaticGasParams::SEED_BUBBLE;
+    let seed = undex::driver::bem_stage::SeedGasSphere::new();
     let dp = 101_325.0 + 1000.0 * 9.81 * 1.0;
-    let eps = gas.k * (0.004 / v_charge).powf(gas.gamma) / dp;
+    let eps = seed.p_gas / dp;
     let r0 = 1.0 / rp_volume_ratio(eps, 1.25).cbrt();
-    let r_max_si = (3.0 * v_charge / (4.0 * std::f64::consts::PI)).cbrt() / r0;
+    let r_max_si = seed.radius / r0;
     let h = 1.0 / r_max_si;
     let mut p = BemParams::near_wall(eps, 1.25, r0, h, 0.155);
     p.smooth_every = 2;

@@ -252,13 +252,9 @@ fn water_state_around_a_pulsating_sphere_matches_closed_forms_in_si() {
 fn seed_near_wall_bubble_in_si_jets_toward_the_plate() {
     // the seed's 4 g PETN bubble (gas sphere of the charge volume at rest, seed eq. 15 pressure),
     // charge 0.19 m above the plate, 1 m deep: the run reaches the jet detector, jet downward
-    let v_charge = std::f64::consts::PI * 0.0075 * 0.0075 * 0.015;
-    let gas = undex::eos::AdiabaticGasParams::SEED_BUBBLE;
-    let p_gas = gas.k * (0.004 / v_charge).powf(gas.gamma);
-    let r0 = (3.0 * v_charge / (4.0 * std::f64::consts::PI)).cbrt();
     let mut cfg = BemStageConfig::new(Ambient::seed(), Some(0.19), 41);
     cfg.frames = 0;
-    let res = run_bem_stage(&cfg, &BemStart::sphere(r0, p_gas, 0.0, 41), None).unwrap();
+    let res = run_bem_stage(&cfg, &BemStart::seed_gas_sphere(41), None).unwrap();
     println!(
         "near wall (SI, 41 nodes): {} at {:.2} ms, R_max {:.4} m at {:.2} ms, jet {:?} ms {:?} m/s direction {}, \
          min gap {:.2e} m, {} steps",

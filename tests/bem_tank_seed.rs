@@ -12,16 +12,12 @@ fn run(standoff: Option<f64>, surface: Option<f64>, floor: Option<f64>) -> BemSt
 }
 
 fn run_with(standoff: Option<f64>, surface: Option<f64>, floor: Option<f64>, walls: Option<f64>) -> BemStageResult {
-    let v_charge = std::f64::consts::PI * 0.0075 * 0.0075 * 0.015;
-    let gas = undex::eos::AdiabaticGasParams::SEED_BUBBLE;
-    let p_gas = gas.k * (0.004 / v_charge).powf(gas.gamma);
-    let r0 = (3.0 * v_charge / (4.0 * std::f64::consts::PI)).cbrt();
     let mut cfg = BemStageConfig::new(Ambient::seed(), standoff, 41);
     cfg.frames = 0;
     cfg.free_surface_height = surface;
     cfg.floor_depth = floor;
     cfg.side_wall_radius = walls;
-    let res = run_bem_stage(&cfg, &BemStart::sphere(r0, p_gas, 0.0, 41), None).unwrap();
+    let res = run_bem_stage(&cfg, &BemStart::seed_gas_sphere(41), None).unwrap();
     println!(
         "standoff {standoff:?}, surface {surface:?}, floor {floor:?}, walls {walls:?}: {}; R_max {:.4} m at {:.2} ms, jet {:?} ms, direction {}, {} steps",
         res.end_reason,

@@ -15,9 +15,7 @@ use undex::bem::*;
 use undex::Error;
 
 fn seed_params() -> (BemParams, f64) {
-    let v_charge = std::f64::consts::PI * 0.0075 * 0.0075 * 0.015; // 15 mm × 15 mm cylinder [m³]
-    let gas = undex::eos::AdiabaticGasParams::SEED_BUBBLE;
-    let p_gas0 = gas.k * (0.004 / v_charge).powf(gas.gamma); // seed eq. 15 [Pa]
+    let p_gas0 = undex::driver::bem_stage::SeedGasSphere::new().p_gas; // seed eq. 15 [Pa]
     let dp = 101_325.0 + 1000.0 * 9.81 * 1.0; // p∞ at 1 m depth [Pa]
     let eps = p_gas0 / dp;
     let r0 = 1.0 / rp_volume_ratio(eps, 1.25).cbrt();

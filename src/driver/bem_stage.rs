@@ -88,15 +88,44 @@ impl BemStart {
         }
     }
 
-    /// The seed's bubble started by hand (`examples/bubble.rs`, docs/physics.md §0) with `n` nodes: a
-    /// gas sphere at rest with the volume of the 15 mm × 15 mm charge column (2.651 cm³) and the seed
-    /// eq. 15 pressure of its 4 g, P_g = k (W/V)^γ (`AdiabaticGasParams::SEED_BUBBLE`, W/V =
-    /// 1509 kg/m³); expand it with λ = γ = 1.25 ([`BemStageConfig::lambda`]).
+    /// The seed's bubble started by hand ([`SeedGasSphere`]) with `n` nodes, at rest; expand it with
+    /// λ = γ = 1.25 ([`BemStageConfig::lambda`]).
     pub fn seed_gas_sphere(n: usize) -> Self {
-        let v_charge = PI * 0.0075 * 0.0075 * 0.015;
+        let s = SeedGasSphere::new();
+        Self::sphere(s.radius, s.p_gas, 0.0, n)
+    }
+}
+
+/// The seed's hand-started bubble (`examples/bubble.rs`, docs/physics.md §0): a gas sphere at rest
+/// with the volume of the 15 mm × 15 mm charge column (2.651 cm³) and the seed eq. 15 pressure of its
+/// 4 g, P_g = k (W/V)^γ (`AdiabaticGasParams::SEED_BUBBLE`, W/V = 1509 kg/m³). One source for the
+/// stage-2 runs, the nondimensional BEM tests (ε = P_g / Δp) and the 3-D bubble.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedGasSphere {
+    /// Volume of the charge column [m³].
+    pub volume: f64,
+    /// Radius of the sphere of that volume [m].
+    pub radius: f64,
+    /// Gas pressure at that volume [Pa].
+    pub p_gas: f64,
+}
+
+impl SeedGasSphere {
+    /// The seed's values (see the type).
+    pub fn new() -> Self {
+        let volume = PI * 0.0075 * 0.0075 * 0.015;
         let gas = crate::eos::AdiabaticGasParams::SEED_BUBBLE;
-        let p_gas = gas.k * (0.004 / v_charge).powf(gas.gamma);
-        Self::sphere((3.0 * v_charge / (4.0 * PI)).cbrt(), p_gas, 0.0, n)
+        SeedGasSphere {
+            volume,
+            radius: (3.0 * volume / (4.0 * PI)).cbrt(),
+            p_gas: gas.k * (0.004 / volume).powf(gas.gamma),
+        }
+    }
+}
+
+impl Default for SeedGasSphere {
+    fn default() -> Self {
+        Self::new()
     }
 }
 
