@@ -186,9 +186,18 @@ static void test_neighbours_and_overflow(void) {
         if (bf != count[i]) mismatches++;
     }
     CHECK_MSG(mismatches == 0, "%d particles with a neighbour count different from brute force", mismatches);
-    /* Capacity too small: overflow status. */
+    /* Capacity too small: overflow status, and the outputs of the last good call untouched (all or
+       nothing: the overflow is found by a counting pass before anything is written). */
+    uint32_t *nbr_before = malloc(n * cap * sizeof(uint32_t));
+    uint32_t *count_before = malloc(n * sizeof(uint32_t));
+    memcpy(nbr_before, nbr, n * cap * sizeof(uint32_t));
+    memcpy(count_before, count, n * sizeof(uint32_t));
     CHECK_STATUS(undex_sph_neighbours(&cfg, 2, n, x, h, kind, 4, nbr, count, cells, iw, cells + 1 + n, dw, cells),
                  UNDEX_STATUS_NEIGHBOUR_OVERFLOW);
+    CHECK_MSG(memcmp(nbr_before, nbr, n * cap * sizeof(uint32_t)) == 0 &&
+                  memcmp(count_before, count, n * sizeof(uint32_t)) == 0,
+              "an overflowing neighbour build wrote its outputs");
+    free(nbr_before), free(count_before);
     /* Cell buffers too short: workspace status. */
     CHECK_STATUS(undex_sph_neighbours(&cfg, 2, n, x, h, kind, cap, nbr, count, cells, iw, cells, dw, cells),
                  UNDEX_STATUS_WORKSPACE_TOO_SMALL);

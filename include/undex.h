@@ -2912,7 +2912,8 @@ UndexStatus undex_sph_workspace_len(uint32_t dim,
  * `h`, finite and > 0; kinds `kind`) into `nbr` (n × cap entries, axis ghosts flagged with bit
  * 31) and `count` (n). `iwork` needs `cells + 1 + n` entries and `dwork` `cells` doubles. Overflow
  * of a list is `UNDEX_STATUS_NEIGHBOUR_OVERFLOW` (`undex_last_error` gives the lowest overflowing
- * particle and the largest count of any particle, the capacity a retry needs; `count` is then zero), a cell buffer too short `UNDEX_STATUS_CELL_OVERFLOW`; outputs that overlap
+ * particle and the largest count of any particle, the capacity a retry needs; `nbr` and `count` are then untouched: a
+ * counting pass runs first, so the search is done twice), a cell buffer too short `UNDEX_STATUS_CELL_OVERFLOW`; outputs that overlap
  * each other or the inputs are `UNDEX_STATUS_OVERLAP`.
  *
  * # Safety

@@ -15,7 +15,7 @@ use crate::eos::{
 };
 use crate::error::{Error, Result};
 use crate::sph::integrate::{evaluate_detached, step, Constants, ParticlesRef, Workspace};
-use crate::sph::neighbours::{build, grid_for, Cells, NeighbourLists};
+use crate::sph::neighbours::{bin, build, grid_for, h_max, visit_neighbours, Cells, CellsRef, Grid, NeighbourLists};
 use crate::sph::rates::{Packed, Rate};
 use crate::sph::walls::{WallAux, WallSurface};
 use crate::sph::{Correction, DensityDiffusion, Geometry, GradientCorrection, Particles, Serial, SphParams};
@@ -625,11 +625,58 @@ pub unsafe extern "C" fn undex_sph_workspace_len(
     })
 }
 
+/// The counting pass of [`undex_sph_neighbours`]: bins the particles (into the caller's workspace)
+/// and counts every particle's neighbours without writing an output, so that an overflow is
+/// reported before `nbr` or `count` is touched (all or nothing, at the price of a second search).
+/// The error names the lowest overflowing particle and the largest count of all.
+fn lists_fit<const D: usize>(
+    grid: &Grid<D>,
+    x: &[[f64; D]],
+    h: &[f64],
+    kind: &[u32],
+    params: &SphParams,
+    cap: usize,
+    c: &mut Cells<'_>,
+) -> Result<()> {
+    if kind.len() != x.len() {
+        return Err(Error::LengthMismatch {
+            what: "kind",
+            expected: x.len(),
+            got: kind.len(),
+        });
+    }
+    bin(grid, x, h, c)?;
+    let cref = CellsRef {
+        grid,
+        start: c.start,
+        hmax: c.hmax,
+        sorted: c.sorted,
+        h_all: h_max(h),
+    };
+    let (mut first, mut needed) = (None, 0usize);
+    for i in 0..x.len() {
+        let k = visit_neighbours(i, x, h, kind, &cref, params.skin, params.geometry.axi(), |_| {});
+        if k > cap {
+            first.get_or_insert(i);
+            needed = needed.max(k);
+        }
+    }
+    match first {
+        None => Ok(()),
+        Some(particle) => Err(Error::NeighbourOverflow {
+            particle,
+            needed,
+            capacity: cap,
+        }),
+    }
+}
+
 /// Builds the neighbour lists of `n` particles (positions `x`, n × dim, finite; smoothing lengths
 /// `h`, finite and > 0; kinds `kind`) into `nbr` (n × cap entries, axis ghosts flagged with bit
 /// 31) and `count` (n). `iwork` needs `cells + 1 + n` entries and `dwork` `cells` doubles. Overflow
 /// of a list is `UNDEX_STATUS_NEIGHBOUR_OVERFLOW` (`undex_last_error` gives the lowest overflowing
-/// particle and the largest count of any particle, the capacity a retry needs; `count` is then zero), a cell buffer too short `UNDEX_STATUS_CELL_OVERFLOW`; outputs that overlap
+/// particle and the largest count of any particle, the capacity a retry needs; `nbr` and `count` are then untouched: a
+/// counting pass runs first, so the search is done twice), a cell buffer too short `UNDEX_STATUS_CELL_OVERFLOW`; outputs that overlap
 /// each other or the inputs are `UNDEX_STATUS_OVERLAP`.
 ///
 /// # Safety
@@ -674,6 +721,7 @@ pub unsafe extern "C" fn undex_sph_neighbours(
             hmax: &mut dw[..cells],
             sorted,
         };
+        lists_fit(&grid, x, h, kind, params, lists.cap, &mut c)?;
         build(
             &Serial,
             &grid,
