@@ -902,8 +902,12 @@ impl<'a> Outputs<'a> {
         if let Some(f) = frame {
             self.frame(s.t, f)?;
         }
-        self.progress
-            .update(s.t, format_args!("R_eq {:.4} m, gap {:.2e} m", s.r_eq, s.wall_gap));
+        if s.wall_gap.is_finite() {
+            self.progress
+                .update(s.t, format_args!("R_eq {:.4} m, gap {:.2e} m", s.r_eq, s.wall_gap));
+        } else {
+            self.progress.update(s.t, format_args!("R_eq {:.4} m", s.r_eq));
+        }
         Ok(())
     }
 }
@@ -939,6 +943,22 @@ struct March {
     end_reason: String,
     error: Option<Error>,
     field_pressure: Vec<Vec<f64>>,
+}
+
+/// When the progress bar expects the stage to end: `t_max` until the bubble is past its maximum,
+/// then at the jet, estimated as t0 + 2.2 (t(R_max) − t0) (the collapse takes about as long as the
+/// expansion, Rayleigh; the seed's cases jet at 1.96–2.0 t(R_max)), and `t_max` again once that is
+/// passed. Only the bar's fraction and time left use it: the run still stops at the jet or `t_max`.
+/// Without it the time left, taken at the recent rate over all of [t, t_max], reads hours during
+/// the violent collapse, whose steps are short, although the jet is then milliseconds away.
+fn expected_end(cfg: &BemStageConfig, t0: f64, res: &March, t: f64) -> f64 {
+    let past_max = res.r_max > 0.0 && res.t_r_max > t0 && t > res.t_r_max + 0.05 * (res.t_r_max - t0);
+    let jet = t0 + 2.2 * (res.t_r_max - t0);
+    if past_max && t < jet && jet < cfg.t_max {
+        jet
+    } else {
+        cfg.t_max
+    }
 }
 
 /// The time loop: a sample (history, field pressures, frames) per step until the jet, `t_max` or
@@ -986,6 +1006,7 @@ fn march(cfg: &BemStageConfig, m: &mut Marcher, outs: &mut Option<Outputs<'_>>) 
         }
         res.min_gap = res.min_gap.min(s.wall_gap);
         if let Some(o) = outs.as_mut() {
+            o.progress.set_end(expected_end(cfg, m.t0, &res, s.t));
             let last = m.st.jet_fired != 0 || s.t >= cfg.t_max;
             let frame = if s.t >= next_frame || last {
                 while next_frame <= s.t {

@@ -165,6 +165,15 @@ impl StageProgress {
         }
     }
 
+    /// Moves the end of the stage to simulated time `t_end` [s] (e.g. a stage that ends on an event,
+    /// once a better estimate of when is known). The bar's fraction and the time left follow it; a
+    /// non-positive or non-finite `t_end` is ignored.
+    pub fn set_end(&mut self, t_end: f64) {
+        if t_end > 0.0 && t_end.is_finite() {
+            self.t_end = t_end;
+        }
+    }
+
     /// Ends the stage with a closing message; returns the stage's wall time.
     pub fn finish(mut self, msg: impl Display) -> Duration {
         self.close(&format!("{msg}"))
