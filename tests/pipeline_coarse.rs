@@ -11,12 +11,13 @@
 //!   particles' axial momentum Σ m u_z against ρ ∮ φ n_z dS over the water's boundary (divergence
 //!   theorem, from the BEM potential);
 //! * the plate holds: stage 3 reaches its end with the no-leak check on and nothing behind the plate;
-//! * restart: stage 3 rerun alone from `bem_handoff.txt` reproduces the pipeline's stage 3 bit for bit;
+//! * restart: stage 2 rerun alone from `sph_handoff.txt` and stage 3 from `bem_handoff.txt` reproduce
+//!   the pipeline's stages 2 and 3 bit for bit;
 //! * jet direction: toward the plate near the wall (γδ ≈ 0.1 < 0.442, Blake et al. 1986), upward in
 //!   free field (buoyancy).
 
 use undex::driver::cases::{CaseConfig, Resolution};
-use undex::driver::pipeline::{run_case, run_stage3_only, LAMBDA};
+use undex::driver::pipeline::{run_case, run_stage2_only, run_stage3_only, LAMBDA};
 
 fn check_case(case: CaseConfig, expect_jet_down: bool) {
     let base = std::env::temp_dir().join(format!("undex_pipeline_{}_{}", case.name, std::process::id()));
@@ -139,6 +140,17 @@ fn check_case(case: CaseConfig, expect_jet_down: bool) {
         bits(&jet2.sys.gauge_history) == bits(&rep.jet.sys.gauge_history),
         "stage 3 rerun differs"
     );
+    // Stage 2 rerun alone from `sph_handoff.txt`: the same BEM run, bit for bit (the file carries
+    // the stage-2 start in round-trip form and the BEM is deterministic).
+    let bem2 = run_stage2_only(&case, base.to_str().unwrap()).expect("stage 2 reruns from the hand-off file");
+    assert_eq!((bem2.steps, &bem2.end_reason), (bem.steps, &bem.end_reason));
+    let radius_bits = |b: &undex::driver::bem_stage::BemStageResult| -> Vec<u64> {
+        b.history
+            .iter()
+            .flat_map(|s| [s.t.to_bits(), s.r_eq.to_bits(), s.p_gas.to_bits()])
+            .collect()
+    };
+    assert!(radius_bits(&bem2) == radius_bits(bem), "stage 2 rerun differs");
     let _ = std::fs::remove_dir_all(&base);
 }
 

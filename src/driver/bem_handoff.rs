@@ -91,7 +91,9 @@ fn scaling_row(s: &BemScaling) -> [f64; 7] {
     [s.length, s.pressure, s.density, s.velocity, s.time, s.p_inf, s.p_vapour]
 }
 
-fn push_row(out: &mut String, key: &str, v: &[f64]) {
+/// Appends a line: `key` then the numbers of `v` in round-trip form (shared with
+/// [`crate::driver::sph_handoff`]).
+pub(crate) fn push_row(out: &mut String, key: &str, v: &[f64]) {
     out.push_str(key);
     for x in v {
         let _ = write!(out, " {x:e}");
@@ -149,14 +151,27 @@ pub fn write(path: &Path, case: &str, t_r_max: f64, s: &BemFinal) -> RunResult<(
 }
 
 fn bad(what: &str) -> OutputError {
-    OutputError::invalid(
-        format!("BEM hand-off file: {what}"),
-        "malformed (see driver::bem_handoff)",
-    )
+    malformed("BEM hand-off file", "driver::bem_handoff", what)
+}
+
+/// The error for a malformed line `what` of the text file `file` whose format module is `module`.
+pub(crate) fn malformed(file: &str, module: &str, what: &str) -> OutputError {
+    OutputError::invalid(format!("{file}: {what}"), format!("malformed (see {module})"))
 }
 
 /// The numbers of line `line` after its key `key`, exactly `n` of them.
 fn numbers(line: Option<&str>, key: &str, n: usize) -> Result<Vec<f64>, OutputError> {
+    numbers_or(line, key, n, bad)
+}
+
+/// The numbers of line `line` after its key `key`, exactly `n` finite ones, or the error `bad(key)`
+/// (shared with [`crate::driver::sph_handoff`]).
+pub(crate) fn numbers_or(
+    line: Option<&str>,
+    key: &str,
+    n: usize,
+    bad: fn(&str) -> OutputError,
+) -> Result<Vec<f64>, OutputError> {
     let line = line.ok_or_else(|| bad(key))?;
     let mut it = line.split_whitespace();
     if !key.is_empty() && it.next() != Some(key) {

@@ -10,6 +10,8 @@
 //! * [`wall_load`] — the plate stations, the transducer model, `wall_pressure.csv` / `.png`.
 //! * [`bem_handoff`] — the BEM state at the BEM → SPH hand-off as a text file, so that stage 3
 //!   can be rerun (at another resolution) without stages 1–2.
+//! * [`sph_handoff`] — the stage-2 start at the SPH → BEM hand-off as a text file, so that stage 2
+//!   can be rerun (in the tank, with the nonlinear surface) without stage 1.
 //! * [`step_limits`] — what set the SPH time step over a stage (criterion, material, particle).
 //! * [`bubble3d`] — a 3-D BEM bubble run held in `Vec`s (the set-up of `examples/bubble3d.rs`).
 //! * [`sph_par`] — the rayon executor and the `Vec`-owning [`sph_par::SphSystem`].
@@ -24,6 +26,7 @@ pub mod handoff;
 pub mod jet_stage;
 pub mod output;
 pub mod pipeline;
+pub mod sph_handoff;
 pub mod sph_par;
 pub mod sph_stage;
 pub mod sphere1d;

@@ -31,6 +31,7 @@ use crate::driver::handoff::{afterflow_kinetic_energy, sph_to_bem, SphToBem};
 use crate::driver::jet_stage::{run_jet_stage, JetResult};
 use crate::driver::output::json::{Handoff, JsonObject, PipelineSummary};
 use crate::driver::output::{CaseDir, CsvWriter};
+use crate::driver::sph_handoff::{self, SphHandoffFile};
 use crate::driver::sph_stage::{run_detonation, DetonationResult, PRODUCTS};
 use crate::driver::wall_load::{
     bem_points, plate_plane, record_load, transducer_signal, wall_centre_load, write_wall_pressure, WallCentreLoad,
@@ -74,15 +75,20 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
     let h1 = sph_to_bem(&det.sys, PRODUCTS, case.resolution.bem_nodes)?;
     let p0 = (LAMBDA - 1.0) * h1.products_internal_energy / h1.state.v0;
     log_sph_to_bem(&log, &h1, p0, det.products_mass)?;
-    let mut bem_cfg = BemStageConfig::for_case(case);
-    let phi = potential_from_normal_velocity_in(&h1.r, &h1.z, bem_cfg.wall_si(), &h1.un_outward)?;
-    let start = BemStart {
-        t0: h1.t,
+    let saved = SphHandoffFile {
+        case: case.name.to_string(),
+        t: h1.t,
+        volume: h1.state.v0,
+        p_gas: p0,
+        products_energy: h1.products_internal_energy,
         r: h1.r.clone(),
         z: h1.z.clone(),
-        phi,
-        p_gas: p0,
+        un_outward: h1.un_outward.clone(),
     };
+    // kept so that stage 2 can be rerun alone ([`run_stage2_only`])
+    sph_handoff::write(&dir.file(sph_handoff::FILE_NAME), &saved)?;
+    let mut bem_cfg = BemStageConfig::for_case(case);
+    let start = stage2_start(&bem_cfg, &saved)?;
 
     // Stage 2.
     bem_cfg.field_points = bem_points(case);
@@ -163,6 +169,77 @@ pub fn run_case(case: &CaseConfig, output_base: &str) -> RunResult<PipelineRepor
         wall: wall_rec,
         wall_centre,
     })
+}
+
+/// Stage 2's start from the SPH hand-off: the potential of the wall's normal speed (with the
+/// case's wall and its image) and the energy-consistent gas pressure.
+fn stage2_start(cfg: &BemStageConfig, h: &SphHandoffFile) -> RunResult<BemStart> {
+    let phi = potential_from_normal_velocity_in(&h.r, &h.z, cfg.wall_si(), &h.un_outward)?;
+    Ok(BemStart {
+        t0: h.t,
+        r: h.r.clone(),
+        z: h.z.clone(),
+        phi,
+        p_gas: h.p_gas,
+    })
+}
+
+/// Stage 2 alone, restarted from the SPH hand-off `output_base/<case>/sph_handoff.txt` that a full
+/// run wrote ([`sph_handoff`]), with the case's liquid (unbounded, `--tank`, `--tank-walls`,
+/// `--nonlinear-surface`) and BEM nodes: for studies of the bubble stage without rerunning
+/// stage 1. Writes into `output_base/<case>/stage2_<boundaries>/` (log, VTK, `bem_history.csv`, the
+/// plots, and `summary.json` with R_max, t(R_max), the jet, the boundaries and the stage's end).
+pub fn run_stage2_only(case: &CaseConfig, output_base: &str) -> RunResult<BemStageResult> {
+    let src = CaseDir::create(output_base, case.name)?;
+    let file = sph_handoff::read(&src.file(sph_handoff::FILE_NAME))?;
+    if file.case != case.name {
+        return Err(crate::driver::output::OutputError::invalid(
+            format!("{} of case {:?}", sph_handoff::FILE_NAME, file.case),
+            format!("is not case {:?}", case.name),
+        )
+        .into());
+    }
+    let boundaries = case.boundaries();
+    let tag = if boundaries.is_empty() {
+        "unbounded".to_string()
+    } else {
+        boundaries.join("+")
+    };
+    let dir = CaseDir::create(output_base, &format!("{}/stage2_{tag}", case.name))?;
+    let log = dir.log()?;
+    log.log(
+        "pipeline",
+        format_args!(
+            "case {}: stage 2 only, from {} (t = {:.3} ms, V0 = {:.4e} m³, p_gas = {:.4e} Pa), boundaries [{}]",
+            case.name,
+            sph_handoff::FILE_NAME,
+            file.t * 1e3,
+            file.volume,
+            file.p_gas,
+            boundaries.join(", ")
+        ),
+    )?;
+    let mut cfg = BemStageConfig::for_case(case);
+    cfg.field_points = bem_points(case);
+    let bem = run_bem_stage(&cfg, &stage2_start(&cfg, &file)?, Some((&dir, &log)))?;
+    log_bem(&log, &bem)?;
+    let mut json = JsonObject::new()
+        .with("case", case.name)
+        .with("handoff_t_ms", file.t * 1e3)
+        .with("bem_nodes", cfg.n_nodes as f64)
+        .with("boundaries", boundaries)
+        .with("r_max_m", bem.r_max)
+        .with("t_r_max_ms", bem.t_r_max * 1e3)
+        .with("t_jet_ms", bem.t_jet.map_or(f64::NAN, |t| t * 1e3))
+        .with("jet_speed_mps", bem.jet_speed.unwrap_or(f64::NAN))
+        .with("bem_end", bem.end_reason.as_str())
+        .with("steps", bem.steps as f64)
+        .with("comparison", comparison_json(case, &bem));
+    if let Some(fs) = &bem.free_surface {
+        json = json.with("free_surface_nonlinear", fs.summary_json());
+    }
+    json.write(dir.file("summary.json"))?;
+    Ok(bem)
 }
 
 /// Whether `x` is within the relative tolerance `tol` of `target`.
@@ -580,8 +657,10 @@ fn arg_value(args: &[String], flag: &str) -> Result<Option<f64>, Box<dyn std::er
 /// `--nonlinear-surface` with `--tank`: stage 2 also below the nonlinear free surface,
 /// [`crate::driver::bem_free_surface`]) from the command line, and
 /// `--sph3-dx <m>` (the stage-3 spacing) and `--sph3-duration <s>` (its length after the hand-off), runs the case made by `make` at that resolution into
-/// `output/`, and prints the comparison table. With `--stage3-only` it reruns stage 3 alone from the
-/// hand-off state of an earlier full run ([`run_stage3_only`]) and prints its wall-centre load.
+/// `output/`, and prints the comparison table. With `--stage2-only` it reruns stage 2 alone from the
+/// SPH hand-off of an earlier full run ([`run_stage2_only`]); with `--stage3-only` stage 3 alone from
+/// the BEM hand-off state of an earlier full run ([`run_stage3_only`]) and prints its wall-centre
+/// load.
 pub fn main_for(make: fn(crate::driver::cases::Resolution) -> CaseConfig) -> Result<(), Box<dyn std::error::Error>> {
     use crate::driver::cases::Resolution;
     let args: Vec<String> = std::env::args().collect();
@@ -611,6 +690,20 @@ pub fn main_for(make: fn(crate::driver::cases::Resolution) -> CaseConfig) -> Res
             .as_mut()
             .ok_or("--nonlinear-surface needs the tank's free surface: add --tank")?;
         t.nonlinear_surface = true;
+    }
+    if args.iter().any(|a| a == "--stage2-only") {
+        let bem = run_stage2_only(&case, "output")?;
+        println!(
+            "stage 2 only, {} nodes, boundaries [{}]: {}; R_max {:.4} m at {:.2} ms, jet {} ms, {} steps",
+            case.resolution.bem_nodes,
+            case.boundaries().join(", "),
+            bem.end_reason,
+            bem.r_max,
+            bem.t_r_max * 1e3,
+            cell(bem.t_jet.map_or(f64::NAN, |t| t * 1e3), 2),
+            bem.steps
+        );
+        return Ok(());
     }
     if args.iter().any(|a| a == "--stage3-only") {
         let (jet, w) = run_stage3_only(&case, "output")?;
