@@ -10,6 +10,7 @@
 //!   dense solve.
 //! * [`bubble`]: bubble dynamics (state, RK4 step, gas law, gravity, wall by images, tangential
 //!   smoothing, jet detector, volume / centroid / energy / Kelvin impulse).
+//! * [`field`]: the flow at host points (φ, ∇φ, ∂φ/∂t, pressure) from a bubble state.
 //! * [`mesh`]: icosahedral and octahedral sphere meshes on caller buffers.
 //!
 //! Linear elements with collocation at the nodes are the discretisation of the seed's ref. 48 (Zhang,
@@ -36,6 +37,7 @@
 
 pub mod assemble;
 pub mod bubble;
+pub mod field;
 pub mod mesh;
 pub mod panel;
 
