@@ -1008,6 +1008,44 @@ typedef struct UndexBubble3dState {
 } UndexBubble3dState;
 
 /**
+ * φ, ∇φ, ∂φ/∂t and the pressure at one point: nondimensional from [`Flow3d::at`] (pressure as
+ * (p − p_v)/Δp), SI from [`Flow3d::at_si`].
+ */
+typedef struct UndexField3dSample {
+    /**
+     * Velocity potential φ [m²/s].
+     */
+    double phi;
+    /**
+     * Velocity ∇φ [m/s].
+     */
+    double velocity[3];
+    /**
+     * ∂φ/∂t [m²/s²].
+     */
+    double phi_t;
+    /**
+     * Pressure p∞ − ρ (φ_t + ½|∇φ|² + g (x − x_ref)·up) [Pa].
+     */
+    double pressure;
+} UndexField3dSample;
+
+/**
+ * Gradients with respect to the point `x` of a panel's single- and double-layer coefficients
+ * ([`PanelInfluence`]): `slp[j]` = ∇S_j [1], `dlp[j]` = ∇D_j [1/m], j the panel's vertex.
+ */
+typedef struct UndexPanelGradient {
+    /**
+     * ∇S_j, j = vertex 0, 1, 2 of the panel.
+     */
+    double slp[3][3];
+    /**
+     * ∇D_j, j = vertex 0, 1, 2 of the panel.
+     */
+    double dlp[3][3];
+} UndexPanelGradient;
+
+/**
  * The state handed from SPH to the BEM, and what was measured to check it (plain scalars, shared
  * with the C ABI).
  */
@@ -2107,6 +2145,111 @@ UndexStatus undex_bem3d_bubble_step(const struct UndexBubble3dParams *params,
  */
 UndexStatus undex_bem3d_bubble_diagnostics(const struct UndexBubble3dState *state,
                                            struct UndexBubble3dDiagnostics *out);
+
+/**
+ * Re-solves the velocity and diagnostics of a 3-D bubble after the host set its nodes or φ by hand
+ * (`undex::bem3d::bubble::refresh`): the nodes `vertices` (3 n_nodes doubles) and `phi` are read,
+ * not changed; `*state` (whose `n_nodes` must equal `n_nodes`) and the velocity held by `ws` are
+ * written only on success.
+ *
+ * # Safety
+ * `params` readable, `triangles` 3 n_triangles readable `uint32_t`, `vertices` 3 n_nodes and `phi`
+ * n_nodes readable doubles, `ws` ws_len writable doubles, `state` readable and writable.
+ */
+UndexStatus undex_bem3d_bubble_refresh(const struct UndexBubble3dParams *params,
+                                       struct UndexBubble3dState *state,
+                                       const uint32_t *triangles,
+                                       size_t n_triangles,
+                                       const double *vertices,
+                                       const double *phi,
+                                       size_t n_nodes,
+                                       double *ws,
+                                       size_t ws_len);
+
+/**
+ * ∂φ/∂n (outward from the bubble) at the current nodes of a 3-D bubble into `q_out` (`n_nodes`
+ * doubles), from the velocity held by `ws` (`undex::bem3d::bubble::normal_derivative`).
+ *
+ * # Safety
+ * `state` readable, `ws` `ws_len` readable doubles, `q_out` `n_nodes` writable doubles.
+ */
+UndexStatus undex_bem3d_bubble_normal_derivative(const struct UndexBubble3dState *state,
+                                                 const double *ws,
+                                                 size_t ws_len,
+                                                 double *q_out,
+                                                 size_t n_nodes);
+
+/**
+ * The node velocities (`velocity_out`, 3 n_nodes doubles, x y z per node) and Dφ/Dt
+ * (`dphidt_out`, n_nodes doubles) of the current nodes of a 3-D bubble, from the velocity held by
+ * `ws` (`undex::bem3d::bubble::node_rates`; nondimensional). ∂φ/∂t at a node is
+ * Dφ/Dt − |velocity|².
+ *
+ * # Safety
+ * `state` readable, `ws` `ws_len` readable doubles, the outputs writable.
+ */
+UndexStatus undex_bem3d_bubble_node_rates(const struct UndexBubble3dState *state,
+                                          const double *ws,
+                                          size_t ws_len,
+                                          double *velocity_out,
+                                          double *dphidt_out,
+                                          size_t n_nodes);
+
+/**
+ * Writes the workspace length (doubles) of [`undex_bem3d_field`] for `n_nodes` nodes and
+ * `n_points` host points (about 2 n² + 55 n + 6 n_points).
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem3d_field_workspace_len(size_t n_nodes, size_t n_points, size_t *out_len);
+
+/**
+ * The flow of a 3-D bubble state at the host's points, SI: φ [m²/s], velocity ∇φ [m/s],
+ * ∂φ/∂t [m²/s²] and the pressure p = p∞ − ρ (∂φ/∂t + ½|∇φ|² + g (x − x_ref)·up) [Pa] at
+ * `n_points` points `points` (x y z each, [m]: the state's frame times `scaling->length`), into
+ * `out[0..n_points]` (see `undex::bem3d::field`). The state is the nondimensional one of
+ * [`undex_bem3d_bubble_step`] (`vertices`, `phi`, `triangles`, `params`); `scaling` (e.g. from
+ * `undex_bem_setup_si`; a unit scaling, ρ = p∞ = length = 1 and p_v = 0, gives the nondimensional
+ * values with the pressure as (p − p_v)/Δp) converts to SI. ∂φ/∂t comes from the second boundary
+ * problem, solved here in `ws` (`undex_bem3d_field_workspace_len`, scratch: the stepping workspace
+ * is not touched). Statuses: `OUT_OF_RANGE` for a point inside the bubble or behind the wall,
+ * `NON_FINITE` for a non-finite point or result (a point on the surface), `FILM_CLOSED` and the
+ * other statuses of `undex_bem3d_bubble_refresh` for a bad state, `OVERLAP` when `out` or `ws`
+ * overlaps anything. `out` is written only on success.
+ *
+ * # Safety
+ * `params`, `scaling` readable; `triangles` 3 n_triangles readable `uint32_t`; `vertices`
+ * 3 n_nodes, `phi` n_nodes and `points` 3 n_points readable doubles; `out` n_points writable
+ * samples; `ws` ws_len writable doubles.
+ */
+UndexStatus undex_bem3d_field(const struct UndexBubble3dParams *params,
+                              const struct UndexBemScaling *scaling,
+                              const uint32_t *triangles,
+                              size_t n_triangles,
+                              const double *vertices,
+                              const double *phi,
+                              size_t n_nodes,
+                              size_t n_points,
+                              const double *points,
+                              struct UndexField3dSample *out,
+                              double *ws,
+                              size_t ws_len);
+
+/**
+ * Single- and double-layer coefficients of one panel (`vertices`: 9 doubles) at the point `x`
+ * (3 doubles, off the panel) and their gradients with respect to `x`: `grad_out->slp[j]` = ∇S_j,
+ * `grad_out->dlp[j]` = ∇D_j (closed form within 30 panel sizes, the 7-point rule beyond; see
+ * `undex::bem3d::field`). A point on the panel gives `UNDEX_STATUS_NON_FINITE`.
+ *
+ * # Safety
+ * `x` 3 and `vertices` 9 readable doubles, `out` a writable `UndexPanelInfluence`, `grad_out` a
+ * writable `UndexPanelGradient`.
+ */
+UndexStatus undex_bem3d_panel_gradient(const double *x,
+                                       const double *vertices,
+                                       struct UndexPanelInfluence *out,
+                                       struct UndexPanelGradient *grad_out);
 
 /**
  * Volume [m³] enclosed by the surface of revolution of the meridian (r, z) of `n` nodes, top pole

@@ -325,3 +325,63 @@ fn field_derivatives_match_differences_in_space_and_time() {
     println!("time-difference mismatch order 180 → 320 triangles: {order:.2}");
     assert!(order > 1.5 && mismatch[1] < 1.5e-2, "{mismatch:?}");
 }
+
+/// The C harness's set-up (ffi-tests/test_bem3d_field.c): a spherical bubble (R = 0.5, φ0 = −0.1,
+/// ε = 2, 320 triangles) in SI (ρ = 1000 kg/m³, p∞ = 1.5 bar, p_v = 2340 Pa, R_max = 0.3 m): the
+/// pressure at two host points against the Rayleigh–Plesset field, printed for the C harness's
+/// comparison with this Rust value.
+#[test]
+fn c_harness_reference_field() {
+    let (r, phi0, eps) = (0.5f64, -0.1, 2.0);
+    let p = Bubble3dParams::benchmark(eps, 1.4, 4.0 / 3.0 * PI * r * r * r);
+    let (tri, x, phi, _, _) = sphere_state(&p, 4, r, phi0);
+    let sc = BemScaling::from_si(1000.0, 1.5e5, 2340.0, 0.3).unwrap();
+    let pts = [[0.6 * 0.3, -0.3 * 0.3, 0.5 * 0.3], [-1.0 * 0.3, 0.4 * 0.3, 0.2 * 0.3]];
+    let mut out = [Field3dSample::default(); 2];
+    let mut ws = vec![0.0; field_workspace_len(phi.len(), 2)];
+    field_at_si(&p, &sc, &tri, &x, &phi, &pts, &mut out, &mut ws).unwrap();
+    let (rs, rds) = (r * sc.length, -phi0 / r * sc.velocity);
+    let rdds = (eps - 1.0 - 1.5 * (phi0 / r).powi(2)) / r * sc.velocity * sc.velocity / sc.length;
+    for (y, s) in pts.iter().zip(&out) {
+        let d = norm(y);
+        let rp = sc.p_inf + sc.density * (rs * rs * rdds + 2.0 * rs * rds * rds) / d
+            - sc.density * rs.powi(4) * rds * rds / (2.0 * d.powi(4));
+        println!(
+            "C harness reference: pressure at {y:?} m = {:.17e} Pa (Rayleigh–Plesset {rp:.6e}, p − p∞ {:+.3} %)",
+            s.pressure,
+            100.0 * ((s.pressure - sc.p_inf) / (rp - sc.p_inf) - 1.0)
+        );
+        assert!(((s.pressure - sc.p_inf) / (rp - sc.p_inf) - 1.0).abs() < 1e-2);
+    }
+}
+
+/// The views of `field::surface_blocks` (the C ABI's finiteness check before its getters copy)
+/// equal what `normal_derivative` and `node_rates` copy, after a start and after steps.
+#[test]
+fn surface_blocks_are_what_the_getters_copy() {
+    use undex::bem3d::bubble::{node_rates, normal_derivative};
+    use undex::bem3d::field::surface_blocks;
+    let r0 = 0.1651;
+    let mut p = Bubble3dParams::near_wall(100.0, 1.4, r0, 1.5, 0.3, unit([0.2, 0.1, 1.0]), [0.0, 0.0, 1.0]);
+    p.dphi = 0.05;
+    let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 2).unwrap();
+    let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+    sphere_mesh(SphereBase::Icosahedron, 2, r0, [0.0; 3], &mut x, &mut tri).unwrap();
+    let mut phi = vec![0.0; nn];
+    let mut ws = vec![0.0; workspace_len(nn)];
+    let mut st = Bubble3dState::default();
+    start(&p, &tri, r0, [0.0; 3], 0.0, &mut st, &mut x, &mut phi, &mut ws).unwrap();
+    for it in 0..7 {
+        let (mut q, mut vel, mut dp) = (vec![0.0; nn], vec![0.0; 3 * nn], vec![0.0; nn]);
+        normal_derivative(&st, &ws, &mut q).unwrap();
+        node_rates(&st, &ws, &mut vel, &mut dp).unwrap();
+        let (bq, br) = surface_blocks(&st, &ws).unwrap();
+        assert_eq!(bq, &q[..], "step {it}");
+        assert_eq!(&br[..3 * nn], &vel[..], "step {it}");
+        assert_eq!(&br[3 * nn..], &dp[..], "step {it}");
+        assert!(it == 0 || q.iter().any(|&v| v != q[0]), "a non-uniform state");
+        step(&p, &mut st, &tri, &mut x, &mut phi, &mut ws).unwrap();
+    }
+    st.velocity_valid = 0;
+    assert!(surface_blocks(&st, &ws).is_err());
+}

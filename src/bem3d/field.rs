@@ -565,3 +565,29 @@ pub fn field_at_si(
     }
     Ok(())
 }
+
+/// The stepping workspace's blocks that [`normal_derivative`] (∂φ/∂n, n) and [`node_rates`]
+/// (velocity 3n, then Dφ/Dt n) copy, as read-only views: `(q, rates)`, for a caller that must check
+/// them before copying (the C ABI writes its outputs only when they are finite). The offsets follow
+/// the workspace layout of [`super::bubble`] (`tests/bem3d_field.rs` checks that these views equal
+/// what the two getters copy). Errors as the getters.
+pub fn surface_blocks<'w>(st: &Bubble3dState, ws: &'w [f64]) -> Result<(&'w [f64], &'w [f64])> {
+    let n = st.n_nodes;
+    if st.velocity_valid != 1 {
+        return Err(Error::InvalidState {
+            what: "no velocity in the workspace (call refresh)",
+        });
+    }
+    let need = bubble_workspace_len(n);
+    if n < 4 || ws.len() < need {
+        return Err(Error::WorkspaceTooSmall {
+            needed: need,
+            got: ws.len(),
+        });
+    }
+    // s (n²), piv (n), K rows (16 n), q of the evaluated state (n), q (n), normals and gradients
+    // (6 n), area sums (n), y0 (4 n), acc (4 n), k1 (4 n: velocity, Dφ/Dt)
+    let q0 = n * n + 18 * n;
+    let k1 = n * n + 34 * n;
+    Ok((&ws[q0..q0 + n], &ws[k1..k1 + 4 * n]))
+}

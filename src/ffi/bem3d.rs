@@ -35,7 +35,14 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::{disjoint, guard, in_ref, mul, out_mut, slice_mut, slice_ref, Buf};
-use crate::bem3d::bubble::{start as bubble_start, step as bubble_step, workspace_len as bubble_workspace_len};
+use crate::bem::BemScaling;
+use crate::bem3d::bubble::{
+    node_rates, normal_derivative, refresh as bubble_refresh, start as bubble_start, step as bubble_step,
+    workspace_len as bubble_workspace_len,
+};
+use crate::bem3d::field::{
+    field_at_si, field_workspace_len, influence_gradient, surface_blocks, Field3dSample, PanelGradient,
+};
 use crate::bem3d::{
     assemble_rows, influence, influence_block, neumann_from_dirichlet, solve_workspace_len, sphere_counts, sphere_mesh,
     Bem3dRules, Bubble3dDiagnostics, Bubble3dParams, Bubble3dState, Mesh, PanelInfluence, SphereBase,
@@ -694,6 +701,308 @@ pub unsafe extern "C" fn undex_bem3d_bubble_diagnostics(
             });
         }
         *unsafe { out_mut(out, "out") }? = d;
+        Ok(())
+    })
+}
+
+/// Re-solves the velocity and diagnostics of a 3-D bubble after the host set its nodes or φ by hand
+/// (`undex::bem3d::bubble::refresh`): the nodes `vertices` (3 n_nodes doubles) and `phi` are read,
+/// not changed; `*state` (whose `n_nodes` must equal `n_nodes`) and the velocity held by `ws` are
+/// written only on success.
+///
+/// # Safety
+/// `params` readable, `triangles` 3 n_triangles readable `uint32_t`, `vertices` 3 n_nodes and `phi`
+/// n_nodes readable doubles, `ws` ws_len writable doubles, `state` readable and writable.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_bubble_refresh(
+    params: *const Bubble3dParams,
+    state: *mut Bubble3dState,
+    triangles: *const u32,
+    n_triangles: usize,
+    vertices: *const f64,
+    phi: *const f64,
+    n_nodes: usize,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        check_count(n_triangles, "n_triangles")?;
+        let n3 = mul(3, n_nodes, "3 n_nodes")?;
+        let t3 = mul(3, n_triangles, "3 n_triangles")?;
+        disjoint(
+            &[&[
+                Buf::of("params", params, 1),
+                Buf::of("triangles", triangles, t3),
+                Buf::of("vertices", vertices, n3),
+                Buf::of("phi", phi, n_nodes),
+            ]],
+            &[&[Buf::of("ws", ws, ws_len), Buf::of("state", state, 1)]],
+        )?;
+        // SAFETY: caller contract; lengths are checked products, the writable ranges disjoint.
+        let p = unsafe { in_ref(params, "params") }?;
+        let t = unsafe { slice_ref(triangles, t3, "triangles") }?;
+        let v = unsafe { slice_ref(vertices, n3, "vertices") }?;
+        let f = unsafe { slice_ref(phi, n_nodes, "phi") }?;
+        let w = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        let st = unsafe { out_mut(state, "state") }?;
+        check_coords(v, "vertices")?;
+        if st.n_nodes != n_nodes {
+            return Err(Error::LengthMismatch {
+                what: "state n_nodes",
+                expected: st.n_nodes,
+                got: n_nodes,
+            });
+        }
+        bubble_refresh(p, st, t, v, f, w)
+    })
+}
+
+/// Views the state and the stepping workspace of a 3-D bubble for the getters: `state->n_nodes`
+/// must equal `n_nodes`, the workspace hold the velocity of the current nodes (after
+/// `undex_bem3d_bubble_start`, `_refresh` or `_step`: else `UNDEX_STATUS_INVALID_STATE`), and the
+/// blocks to be copied must be finite.
+///
+/// # Safety
+/// `state` readable, `ws` `ws_len` readable doubles.
+unsafe fn getter_view<'a>(
+    state: *const Bubble3dState,
+    ws: *const f64,
+    ws_len: usize,
+    n_nodes: usize,
+) -> Result<(&'a Bubble3dState, &'a [f64])> {
+    // SAFETY: caller contract.
+    let st = unsafe { in_ref(state, "state") }?;
+    let w = unsafe { slice_ref(ws, ws_len, "ws") }?;
+    if st.n_nodes != n_nodes {
+        return Err(Error::LengthMismatch {
+            what: "state n_nodes",
+            expected: st.n_nodes,
+            got: n_nodes,
+        });
+    }
+    let (q, rates) = surface_blocks(st, w)?;
+    all_finite(q)?;
+    all_finite(rates)?;
+    Ok((st, w))
+}
+
+/// ∂φ/∂n (outward from the bubble) at the current nodes of a 3-D bubble into `q_out` (`n_nodes`
+/// doubles), from the velocity held by `ws` (`undex::bem3d::bubble::normal_derivative`).
+///
+/// # Safety
+/// `state` readable, `ws` `ws_len` readable doubles, `q_out` `n_nodes` writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_bubble_normal_derivative(
+    state: *const Bubble3dState,
+    ws: *const f64,
+    ws_len: usize,
+    q_out: *mut f64,
+    n_nodes: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        disjoint(
+            &[&[Buf::of("state", state, 1), Buf::of("ws", ws, ws_len)]],
+            &[&[Buf::of("q_out", q_out, n_nodes)]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let (st, w) = unsafe { getter_view(state, ws, ws_len, n_nodes) }?;
+        let q = unsafe { slice_mut(q_out, n_nodes, "q_out") }?;
+        normal_derivative(st, w, q)
+    })
+}
+
+/// The node velocities (`velocity_out`, 3 n_nodes doubles, x y z per node) and Dφ/Dt
+/// (`dphidt_out`, n_nodes doubles) of the current nodes of a 3-D bubble, from the velocity held by
+/// `ws` (`undex::bem3d::bubble::node_rates`; nondimensional). ∂φ/∂t at a node is
+/// Dφ/Dt − |velocity|².
+///
+/// # Safety
+/// `state` readable, `ws` `ws_len` readable doubles, the outputs writable.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_bubble_node_rates(
+    state: *const Bubble3dState,
+    ws: *const f64,
+    ws_len: usize,
+    velocity_out: *mut f64,
+    dphidt_out: *mut f64,
+    n_nodes: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        let n3 = mul(3, n_nodes, "3 n_nodes")?;
+        disjoint(
+            &[&[Buf::of("state", state, 1), Buf::of("ws", ws, ws_len)]],
+            &[&[
+                Buf::of("velocity_out", velocity_out, n3),
+                Buf::of("dphidt_out", dphidt_out, n_nodes),
+            ]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let (st, w) = unsafe { getter_view(state, ws, ws_len, n_nodes) }?;
+        let vel = unsafe { slice_mut(velocity_out, n3, "velocity_out") }?;
+        let dp = unsafe { slice_mut(dphidt_out, n_nodes, "dphidt_out") }?;
+        node_rates(st, w, vel, dp)
+    })
+}
+
+/// Largest number of host points per call of [`undex_bem3d_field`].
+const MAX_FIELD_POINTS: usize = 1 << 24;
+
+fn check_points(n_points: usize) -> Result<()> {
+    if n_points == 0 || n_points > MAX_FIELD_POINTS {
+        return Err(Error::OutOfRange {
+            what: "n_points",
+            value: n_points as f64,
+            min: 1.0,
+            max: MAX_FIELD_POINTS as f64,
+        });
+    }
+    Ok(())
+}
+
+/// Workspace length (doubles) of [`undex_bem3d_field`] with checked arithmetic.
+fn field_len(n_nodes: usize, n_points: usize) -> Result<usize> {
+    check_count(n_nodes, "n_nodes")?;
+    check_points(n_points)?;
+    // every term is a product of n_nodes² at most; the core's lengths saturate, so an overflow
+    // shows as usize::MAX
+    mul(n_nodes, n_nodes, "n_nodes²")?;
+    let len = field_workspace_len(n_nodes, n_points);
+    if len == usize::MAX {
+        return Err(Error::OutOfRange {
+            what: "field workspace length",
+            value: n_nodes as f64,
+            min: 1.0,
+            max: MAX_COUNT as f64,
+        });
+    }
+    Ok(len)
+}
+
+/// Writes the workspace length (doubles) of [`undex_bem3d_field`] for `n_nodes` nodes and
+/// `n_points` host points (about 2 n² + 55 n + 6 n_points).
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_field_workspace_len(n_nodes: usize, n_points: usize, out_len: *mut usize) -> Status {
+    guard(|| {
+        let len = field_len(n_nodes, n_points)?;
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out_len, "out_len") }? = len;
+        Ok(())
+    })
+}
+
+/// The flow of a 3-D bubble state at the host's points, SI: φ [m²/s], velocity ∇φ [m/s],
+/// ∂φ/∂t [m²/s²] and the pressure p = p∞ − ρ (∂φ/∂t + ½|∇φ|² + g (x − x_ref)·up) [Pa] at
+/// `n_points` points `points` (x y z each, [m]: the state's frame times `scaling->length`), into
+/// `out[0..n_points]` (see `undex::bem3d::field`). The state is the nondimensional one of
+/// [`undex_bem3d_bubble_step`] (`vertices`, `phi`, `triangles`, `params`); `scaling` (e.g. from
+/// `undex_bem_setup_si`; a unit scaling, ρ = p∞ = length = 1 and p_v = 0, gives the nondimensional
+/// values with the pressure as (p − p_v)/Δp) converts to SI. ∂φ/∂t comes from the second boundary
+/// problem, solved here in `ws` (`undex_bem3d_field_workspace_len`, scratch: the stepping workspace
+/// is not touched). Statuses: `OUT_OF_RANGE` for a point inside the bubble or behind the wall,
+/// `NON_FINITE` for a non-finite point or result (a point on the surface), `FILM_CLOSED` and the
+/// other statuses of `undex_bem3d_bubble_refresh` for a bad state, `OVERLAP` when `out` or `ws`
+/// overlaps anything. `out` is written only on success.
+///
+/// # Safety
+/// `params`, `scaling` readable; `triangles` 3 n_triangles readable `uint32_t`; `vertices`
+/// 3 n_nodes, `phi` n_nodes and `points` 3 n_points readable doubles; `out` n_points writable
+/// samples; `ws` ws_len writable doubles.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_field(
+    params: *const Bubble3dParams,
+    scaling: *const BemScaling,
+    triangles: *const u32,
+    n_triangles: usize,
+    vertices: *const f64,
+    phi: *const f64,
+    n_nodes: usize,
+    n_points: usize,
+    points: *const f64,
+    out: *mut Field3dSample,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        field_len(n_nodes, n_points)?;
+        check_count(n_triangles, "n_triangles")?;
+        let n3 = mul(3, n_nodes, "3 n_nodes")?;
+        let t3 = mul(3, n_triangles, "3 n_triangles")?;
+        let p3 = mul(3, n_points, "3 n_points")?;
+        disjoint(
+            &[&[
+                Buf::of("params", params, 1),
+                Buf::of("scaling", scaling, 1),
+                Buf::of("triangles", triangles, t3),
+                Buf::of("vertices", vertices, n3),
+                Buf::of("phi", phi, n_nodes),
+                Buf::of("points", points, p3),
+            ]],
+            &[&[Buf::of("out", out, n_points), Buf::of("ws", ws, ws_len)]],
+        )?;
+        // SAFETY: caller contract; lengths are checked products, the writable ranges disjoint.
+        let p = unsafe { in_ref(params, "params") }?;
+        let sc = unsafe { in_ref(scaling, "scaling") }?;
+        let mesh = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
+        let t = unsafe { slice_ref(triangles, t3, "triangles") }?;
+        let v = unsafe { slice_ref(vertices, n3, "vertices") }?;
+        let f = unsafe { slice_ref(phi, n_nodes, "phi") }?;
+        let pts = unsafe { slice_ref(points, p3, "points") }?;
+        let o = unsafe { slice_mut(out, n_points, "out") }?;
+        let w = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        debug_assert_eq!(mesh.n_nodes(), n_nodes);
+        check_coords(pts, "points")?;
+        // SAFETY: [f64; 3] has the size and alignment of three f64 and no padding.
+        let pts = unsafe { core::slice::from_raw_parts(pts.as_ptr() as *const [f64; 3], n_points) };
+        field_at_si(p, sc, t, v, f, pts, o, w)
+    })
+}
+
+/// Single- and double-layer coefficients of one panel (`vertices`: 9 doubles) at the point `x`
+/// (3 doubles, off the panel) and their gradients with respect to `x`: `grad_out->slp[j]` = ∇S_j,
+/// `grad_out->dlp[j]` = ∇D_j (closed form within 30 panel sizes, the 7-point rule beyond; see
+/// `undex::bem3d::field`). A point on the panel gives `UNDEX_STATUS_NON_FINITE`.
+///
+/// # Safety
+/// `x` 3 and `vertices` 9 readable doubles, `out` a writable `UndexPanelInfluence`, `grad_out` a
+/// writable `UndexPanelGradient`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_panel_gradient(
+    x: *const f64,
+    vertices: *const f64,
+    out: *mut PanelInfluence,
+    grad_out: *mut PanelGradient,
+) -> Status {
+    guard(|| {
+        disjoint(
+            &[&[Buf::of("x", x, 3), Buf::of("vertices", vertices, 9)]],
+            &[&[Buf::of("out", out, 1), Buf::of("grad_out", grad_out, 1)]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let xs = unsafe { slice_ref(x, 3, "x") }?;
+        let vs = unsafe { slice_ref(vertices, 9, "vertices") }?;
+        check_coords(xs, "x")?;
+        check_coords(vs, "vertices")?;
+        let a = [[vs[0], vs[1], vs[2]], [vs[3], vs[4], vs[5]], [vs[6], vs[7], vs[8]]];
+        check_panel(&a)?;
+        let (f, g) = influence_gradient(&[xs[0], xs[1], xs[2]], &crate::bem3d::PanelGeom::new(&a));
+        all_finite(&f.slp)?;
+        all_finite(&f.dlp)?;
+        for j in 0..3 {
+            all_finite(&g.slp[j])?;
+            all_finite(&g.dlp[j])?;
+        }
+        let o = unsafe { out_mut(out, "out") }?;
+        let go = unsafe { out_mut(grad_out, "grad_out") }?;
+        *o = f;
+        *go = g;
         Ok(())
     })
 }
