@@ -883,7 +883,7 @@ fn field_len(n_nodes: usize, n_points: usize) -> Result<usize> {
 }
 
 /// Writes the workspace length (doubles) of [`undex_bem3d_field`] for `n_nodes` nodes and
-/// `n_points` host points (about 2 n² + 55 n + 6 n_points).
+/// `n_points` host points (n² + 55 n + 6 n_points: the stepping workspace, 7 n, 6 per point).
 ///
 /// # Safety
 /// `out_len` must be NULL or point to a writable `size_t`.
