@@ -39,21 +39,56 @@ fn panel_gradients_match_finite_differences() {
     let e01 = unit(std::array::from_fn(|d| a[1][d] - a[0][d]));
     let out01 = unit(std::array::from_fn(|d| mid01[d] - c[d] - (0.0)));
     let pts: Vec<([f64; 3], f64, &str)> = vec![
-        (std::array::from_fn(|d| c[d] + 0.01 * h * n[d]), 0.01 * h, "1 % above the centroid"),
-        (std::array::from_fn(|d| c[d] - 0.01 * h * n[d]), 0.01 * h, "1 % below the centroid"),
-        (std::array::from_fn(|d| mid01[d] + 0.01 * h * n[d]), 0.01 * h, "1 % above an edge midpoint"),
-        (std::array::from_fn(|d| a[2][d] + 0.01 * h * (n[d] + 0.3 * e01[d])), 0.01 * h, "near a vertex"),
-        (std::array::from_fn(|d| mid01[d] + 0.2 * h * (out01[d] - n[d] * 0.0)), 0.05 * h, "in the plane beyond an edge"),
-        (std::array::from_fn(|d| a[0][d] - 0.5 * h * e01[d]), 0.05 * h, "in the plane on an edge's line"),
-        (std::array::from_fn(|d| c[d] + 0.7 * h * n[d] + 0.4 * h * e01[d]), 0.1 * h, "0.7 above"),
-        (std::array::from_fn(|d| c[d] + 12.0 * h * unit([0.3, -1.0, 0.5])[d]), h, "12 sizes away"),
+        (
+            std::array::from_fn(|d| c[d] + 0.01 * h * n[d]),
+            0.01 * h,
+            "1 % above the centroid",
+        ),
+        (
+            std::array::from_fn(|d| c[d] - 0.01 * h * n[d]),
+            0.01 * h,
+            "1 % below the centroid",
+        ),
+        (
+            std::array::from_fn(|d| mid01[d] + 0.01 * h * n[d]),
+            0.01 * h,
+            "1 % above an edge midpoint",
+        ),
+        (
+            std::array::from_fn(|d| a[2][d] + 0.01 * h * (n[d] + 0.3 * e01[d])),
+            0.01 * h,
+            "near a vertex",
+        ),
+        (
+            std::array::from_fn(|d| mid01[d] + 0.2 * h * (out01[d] - n[d] * 0.0)),
+            0.05 * h,
+            "in the plane beyond an edge",
+        ),
+        (
+            std::array::from_fn(|d| a[0][d] - 0.5 * h * e01[d]),
+            0.05 * h,
+            "in the plane on an edge's line",
+        ),
+        (
+            std::array::from_fn(|d| c[d] + 0.7 * h * n[d] + 0.4 * h * e01[d]),
+            0.1 * h,
+            "0.7 above",
+        ),
+        (
+            std::array::from_fn(|d| c[d] + 12.0 * h * unit([0.3, -1.0, 0.5])[d]),
+            h,
+            "12 sizes away",
+        ),
     ];
     let mut worst: f64 = 0.0;
     for (x, scale, what) in &pts {
         let (f, gr) = influence_gradient_exact(x, &a);
         let e = influence_exact(x, &a, false);
         for j in 0..3 {
-            assert!((f.slp[j] - e.slp[j]).abs() <= 1e-13 * e.slp[j].abs().max(1e-3), "{what}: slp value");
+            assert!(
+                (f.slp[j] - e.slp[j]).abs() <= 1e-13 * e.slp[j].abs().max(1e-3),
+                "{what}: slp value"
+            );
             assert!((f.dlp[j] - e.dlp[j]).abs() <= 1e-13, "{what}: dlp value");
         }
         let dh = 1e-4 * scale;
@@ -77,9 +112,16 @@ fn panel_gradients_match_finite_differences() {
                 md = md.max(fd[1][j][d].abs());
             }
         }
-        println!("{what:32}: |∇S − FD|/|∇S| = {:.2e}, |∇D − FD|/|∇D| = {:.2e}", es / ms, ed / md);
+        println!(
+            "{what:32}: |∇S − FD|/|∇S| = {:.2e}, |∇D − FD|/|∇D| = {:.2e}",
+            es / ms,
+            ed / md
+        );
         worst = worst.max(es / ms).max(ed / md);
-        assert!(es <= 1e-6 * ms && ed <= 1e-6 * md, "{what}: slp {es:e} of {ms:e}, dlp {ed:e} of {md:e}");
+        assert!(
+            es <= 1e-6 * ms && ed <= 1e-6 * md,
+            "{what}: slp {es:e} of {ms:e}, dlp {ed:e} of {md:e}"
+        );
     }
     // the 7-point path beyond FAR_RATIO against the closed forms
     for ratio in [FAR_RATIO * 1.01, 100.0] {
@@ -88,10 +130,19 @@ fn panel_gradients_match_finite_differences() {
         let (fe, ge) = influence_gradient_exact(&x, &a);
         let m = ge.slp.iter().flatten().fold(0.0f64, |s, v| s.max(v.abs()));
         let md = ge.dlp.iter().flatten().fold(0.0f64, |s, v| s.max(v.abs()));
-        let es = (0..9).map(|k| (gq.slp[k / 3][k % 3] - ge.slp[k / 3][k % 3]).abs()).fold(0.0, f64::max);
-        let ed = (0..9).map(|k| (gq.dlp[k / 3][k % 3] - ge.dlp[k / 3][k % 3]).abs()).fold(0.0, f64::max);
+        let es = (0..9)
+            .map(|k| (gq.slp[k / 3][k % 3] - ge.slp[k / 3][k % 3]).abs())
+            .fold(0.0, f64::max);
+        let ed = (0..9)
+            .map(|k| (gq.dlp[k / 3][k % 3] - ge.dlp[k / 3][k % 3]).abs())
+            .fold(0.0, f64::max);
         let ev = (0..3).map(|j| (fq.slp[j] / fe.slp[j] - 1.0).abs()).fold(0.0, f64::max);
-        println!("7-point rule at {ratio:.1} sizes: ∇S {:.2e}, ∇D {:.2e}, S {:.2e}", es / m, ed / md, ev);
+        println!(
+            "7-point rule at {ratio:.1} sizes: ∇S {:.2e}, ∇D {:.2e}, S {:.2e}",
+            es / m,
+            ed / md,
+            ev
+        );
         assert!(es < 1e-8 * m && ed < 1e-8 * md && ev < 1e-9);
     }
     println!("worst near/far closed-form gradient error against finite differences: {worst:.2e}");
@@ -99,7 +150,12 @@ fn panel_gradients_match_finite_differences() {
 
 /// A bubble of radius `r` at the origin with φ = `phi0` on a `k`-division icosphere, started by
 /// the stepper (the polyhedron holds exactly 4/3 π r³).
-fn sphere_state(p: &Bubble3dParams, k: usize, r: f64, phi0: f64) -> (Vec<u32>, Vec<f64>, Vec<f64>, Bubble3dState, Vec<f64>) {
+fn sphere_state(
+    p: &Bubble3dParams,
+    k: usize,
+    r: f64,
+    phi0: f64,
+) -> (Vec<u32>, Vec<f64>, Vec<f64>, Bubble3dState, Vec<f64>) {
     let (nn, nt) = sphere_counts(SphereBase::Icosahedron, k).unwrap();
     let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
     sphere_mesh(SphereBase::Icosahedron, k, r, [0.0; 3], &mut x, &mut tri).unwrap();
@@ -122,7 +178,11 @@ fn spherical_bubble_field_against_rayleigh_plesset() {
     let p = Bubble3dParams::benchmark(eps, 1.4, 4.0 / 3.0 * PI * r * r * r);
     let rd = -phi0 / r;
     let rdd = (eps - 1.0 - 1.5 * rd * rd) / r;
-    let dirs = [unit([0.3, -0.5, 0.81]), unit([-0.9, 0.2, -0.33]), unit([0.1, 0.7, -0.6])];
+    let dirs = [
+        unit([0.3, -0.5, 0.81]),
+        unit([-0.9, 0.2, -0.33]),
+        unit([0.1, 0.7, -0.6]),
+    ];
     let radii = [0.75, 1.2, 3.0];
     let mut errs = Vec::new();
     for k in [3usize, 4, 6] {
@@ -158,8 +218,13 @@ fn spherical_bubble_field_against_rayleigh_plesset() {
     }
     for w in errs.windows(2) {
         let ((k0, a), (k1, b)) = (w[0], w[1]);
-        let order: Vec<f64> = (0..4).map(|q| (a[q] / b[q]).ln() / (k1 as f64 / k0 as f64).ln()).collect();
-        println!("orders k = {k0} → {k1}: φ {:.2}, u {:.2}, φ_t {:.2}, p {:.2}", order[0], order[1], order[2], order[3]);
+        let order: Vec<f64> = (0..4)
+            .map(|q| (a[q] / b[q]).ln() / (k1 as f64 / k0 as f64).ln())
+            .collect();
+        println!(
+            "orders k = {k0} → {k1}: φ {:.2}, u {:.2}, φ_t {:.2}, p {:.2}",
+            order[0], order[1], order[2], order[3]
+        );
         assert!(order.iter().all(|&o| o > 1.7), "orders {order:?}");
     }
     let fine = errs.last().unwrap().1;
@@ -194,12 +259,7 @@ fn spherical_bubble_field_against_rayleigh_plesset() {
 fn wall_image_field_matches_source_and_image() {
     let nw = unit([0.3, -0.4, 0.866]);
     let x0 = [0.2, -0.1, 0.15];
-    let pts = [
-        [1.3, 0.2, -0.1],
-        [-0.5, 0.9, 0.6],
-        [0.1, -0.2, 1.25],
-        [0.9, 1.1, -0.7],
-    ];
+    let pts = [[1.3, 0.2, -0.1], [-0.5, 0.9, 0.6], [0.1, -0.2, 1.25], [0.9, 1.1, -0.7]];
     let mut errs = Vec::new();
     for k in [4usize, 8] {
         let (nn, nt) = sphere_counts(SphereBase::Icosahedron, k).unwrap();
@@ -246,7 +306,9 @@ fn wall_image_field_matches_source_and_image() {
         // behind the wall: refused
         let behind: [f64; 3] = std::array::from_fn(|q| p.wall_point[q] - 0.1 * nw[q]);
         assert!(flow.at(&behind).is_err());
-        println!("wall image, {nt:4} triangles: max rel. error φ {ep:.3e}, ∇φ {eu:.3e}; |u·n|/|u| on the wall {un_wall:.1e}");
+        println!(
+            "wall image, {nt:4} triangles: max rel. error φ {ep:.3e}, ∇φ {eu:.3e}; |u·n|/|u| on the wall {un_wall:.1e}"
+        );
         assert!(un_wall < 1e-12);
         errs.push((ep, eu));
     }
@@ -302,7 +364,10 @@ fn field_derivatives_match_differences_in_space_and_time() {
                 let du: Vec<f64> = (0..3).map(|d| s.velocity[d] - fd[d]).collect();
                 worst = worst.max(norm(&du) / norm(&s.velocity));
             }
-            println!("{nt} triangles, t = {:.4}, R_eq = {:.3}: |∇φ − FD(φ)|/|∇φ| = {worst:.2e}", st.t, st.diag.r_eq);
+            println!(
+                "{nt} triangles, t = {:.4}, R_eq = {:.3}: |∇φ − FD(φ)|/|∇φ| = {worst:.2e}",
+                st.t, st.diag.r_eq
+            );
             assert!(worst < 1e-6);
             pts.iter().map(|y| flow.at(y).unwrap()).collect()
         };

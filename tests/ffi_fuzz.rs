@@ -1173,3 +1173,208 @@ fn bem3d_bubble_entry_points() {
         );
     }
 }
+
+/// The 3-D bubble's refresh, getters and field at host points (`undex_bem3d_bubble_refresh`,
+/// `_normal_derivative`, `_node_rates`, `undex_bem3d_field`, `undex_bem3d_panel_gradient`): a
+/// started bubble, then perturbed parameters, scales, points (inside the bubble, behind a wall,
+/// non-finite, huge), lengths, a stale state and a corrupted workspace. The three properties, and
+/// an OK field call equals the core's `field_at_si` bit for bit.
+#[test]
+fn bem3d_field_entry_points() {
+    use undex::bem::BemScaling;
+    use undex::bem3d::field::{field_at_si, field_workspace_len, Field3dSample, PanelGradient};
+    use undex::bem3d::{Bubble3dParams, Bubble3dState, PanelInfluence};
+    use undex::ffi::bem3d as b;
+    let mut rng = Rng(seed() ^ 25);
+    let total = (cases() / 100).max(4);
+    let (mut ok_field, mut ok_get, mut ok_grad) = (0, 0, 0);
+    for case in 0..total {
+        let k = 1 + rng.below(2) as usize;
+        let (mut nn, mut nt) = (0, 0);
+        // SAFETY: valid outputs.
+        assert_eq!(
+            unsafe { b::undex_bem3d_sphere_counts(0, k, &mut nn, &mut nt) },
+            Status::Ok
+        );
+        let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+        // SAFETY: buffers of the counted sizes.
+        let s =
+            unsafe { b::undex_bem3d_sphere_mesh(0, k, 0.2, [0.0; 3].as_ptr(), v.as_mut_ptr(), nn, t.as_mut_ptr(), nt) };
+        assert_eq!(s, Status::Ok);
+        let p0 = Bubble3dParams::benchmark(100.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * 0.008);
+        let ws_len = nn * nn + 48 * nn;
+        let mut ws = vec![0.0; ws_len];
+        let mut phi = vec![0.0; nn];
+        let mut st = Bubble3dState::default();
+        // SAFETY: buffers of the stated lengths.
+        let s = unsafe {
+            b::undex_bem3d_bubble_start(
+                &p0,
+                t.as_ptr(),
+                nt,
+                0.2,
+                [0.0; 3].as_ptr(),
+                -0.05,
+                v.as_mut_ptr(),
+                phi.as_mut_ptr(),
+                nn,
+                ws.as_mut_ptr(),
+                ws_len,
+                &mut st,
+            )
+        };
+        assert_eq!(s, Status::Ok, "case {case}");
+        let mut p = p0;
+        match rng.below(8) {
+            0 => p.epsilon = rng.any(),
+            1 => p.delta = rng.near(0.3),
+            2 => {
+                p.has_wall = rng.below(3) as u32;
+                p.wall_point = [0.0, 0.0, -rng.near(0.5)];
+            }
+            3 => p.up = [rng.near(1.0), 0.0, 0.0],
+            _ => {}
+        }
+        if rng.below(8) == 0 {
+            let i = rng.below(phi.len() as u64) as usize;
+            phi[i] = rng.any();
+        }
+        // refresh (perturbed parameters): the state only on success
+        let st0 = st;
+        // SAFETY: buffers of the stated lengths.
+        let s = unsafe {
+            b::undex_bem3d_bubble_refresh(
+                &p,
+                &mut st,
+                t.as_ptr(),
+                nt,
+                v.as_ptr(),
+                phi.as_ptr(),
+                nn,
+                ws.as_mut_ptr(),
+                ws_len,
+            )
+        };
+        assert_ne!(s, Status::Panic, "refresh, case {case}");
+        if s != Status::Ok {
+            assert_eq!(st, st0, "refresh wrote the state on failure, case {case}");
+        }
+        // getters, with a stale state or a corrupted workspace now and then
+        let mut stg = st;
+        if rng.below(6) == 0 {
+            stg.velocity_valid = rng.below(3) as u32;
+        }
+        if rng.below(6) == 0 {
+            let i = rng.below(ws_len as u64) as usize;
+            ws[i] = rng.any();
+        }
+        let n_arg = if rng.below(10) == 0 { nn - 1 } else { nn };
+        let wl = if rng.below(8) == 0 { ws_len - 1 } else { ws_len };
+        let (mut q, mut vel, mut dp) = (vec![SENTINEL; nn], vec![SENTINEL; 3 * nn], vec![SENTINEL; nn]);
+        // SAFETY: outputs of at least n_arg (3 n_arg) doubles.
+        let s = unsafe { b::undex_bem3d_bubble_normal_derivative(&stg, ws.as_ptr(), wl, q.as_mut_ptr(), n_arg) };
+        check("bem3d normal_derivative", case, s, &q[..n_arg]);
+        let s2 = unsafe {
+            b::undex_bem3d_bubble_node_rates(&stg, ws.as_ptr(), wl, vel.as_mut_ptr(), dp.as_mut_ptr(), n_arg)
+        };
+        check(
+            "bem3d node_rates",
+            case,
+            s2,
+            &[&vel[..3 * n_arg], &dp[..n_arg]].concat(),
+        );
+        ok_get += (s == Status::Ok && s2 == Status::Ok) as usize;
+        // the field at 1 to 3 host points [m]
+        let mut sc = BemScaling::from_si(1000.0, 1.5e5, 2340.0, 0.3).unwrap();
+        if rng.below(8) == 0 {
+            sc.velocity = rng.near(sc.velocity);
+        }
+        let m = 1 + rng.below(3) as usize;
+        let mut pts: Vec<f64> = (0..3 * m).map(|_| 0.3 * (rng.unit() - 0.5)).collect();
+        for i in 0..m {
+            pts[3 * i] += 0.12; // outside the bubble (radius 0.2 · 0.3 m = 0.06 m)
+        }
+        if rng.below(6) == 0 {
+            let i = rng.below(pts.len() as u64) as usize;
+            pts[i] = rng.any();
+        }
+        let want = field_workspace_len(nn, m);
+        let fl = if rng.below(8) == 0 { want - 1 } else { want };
+        let mut fws = vec![0.0; want];
+        let mut out = vec![
+            Field3dSample {
+                phi: SENTINEL,
+                velocity: [SENTINEL; 3],
+                phi_t: SENTINEL,
+                pressure: SENTINEL
+            };
+            m
+        ];
+        // SAFETY: buffers of the stated lengths.
+        let s = unsafe {
+            b::undex_bem3d_field(
+                &p,
+                &sc,
+                t.as_ptr(),
+                nt,
+                v.as_ptr(),
+                phi.as_ptr(),
+                nn,
+                m,
+                pts.as_ptr(),
+                out.as_mut_ptr(),
+                fws.as_mut_ptr(),
+                fl,
+            )
+        };
+        let flat: Vec<f64> = out
+            .iter()
+            .flat_map(|o| [o.phi, o.velocity[0], o.velocity[1], o.velocity[2], o.phi_t, o.pressure])
+            .collect();
+        check("bem3d field", case, s, &flat);
+        if s == Status::Ok {
+            ok_field += 1;
+            let pp: Vec<[f64; 3]> = pts.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+            let mut core = vec![Field3dSample::default(); m];
+            field_at_si(&p, &sc, &t, &v, &phi, &pp, &mut core, &mut fws).unwrap();
+            assert_eq!(core, out, "C ABI and core differ, case {case}");
+        }
+        // a panel against a random point
+        let a: Vec<f64> = v[..9]
+            .iter()
+            .map(|&c| if rng.below(12) == 0 { rng.any() } else { c })
+            .collect();
+        let x = [
+            rng.near(0.3),
+            rng.near(-0.1),
+            if rng.below(10) == 0 { rng.any() } else { rng.near(0.2) },
+        ];
+        let mut f = PanelInfluence {
+            slp: [SENTINEL; 3],
+            dlp: [SENTINEL; 3],
+        };
+        let mut g = PanelGradient {
+            slp: [[SENTINEL; 3]; 3],
+            dlp: [[SENTINEL; 3]; 3],
+        };
+        // SAFETY: valid pointers.
+        let s = unsafe { b::undex_bem3d_panel_gradient(x.as_ptr(), a.as_ptr(), &mut f, &mut g) };
+        let all: Vec<f64> = f
+            .slp
+            .iter()
+            .chain(&f.dlp)
+            .chain(g.slp.iter().flatten())
+            .chain(g.dlp.iter().flatten())
+            .copied()
+            .collect();
+        check("bem3d panel_gradient", case, s, &all);
+        ok_grad += (s == Status::Ok) as usize;
+    }
+    println!("bem3d field: {total} cases, {ok_get} getter pairs, {ok_field} field calls, {ok_grad} panel gradients OK");
+    if total >= 20 {
+        assert!(
+            ok_get > 0 && ok_field > 0 && ok_grad > 0,
+            "the fuzzer never reached a successful call"
+        );
+    }
+}

@@ -472,7 +472,13 @@ fn reflect_vec(p: &Bubble3dParams, v: &[f64; 3]) -> [f64; 3] {
 /// The exterior Dirichlet → Neumann problem of the bubble's equation (the matrices of
 /// [`super::bubble`]: S and K at the nodes with the wall image, the free term `c_i = 1 + Σ_j K⁰_ij`
 /// from the direct part): `S qt = (K − diag c) u`, in `scratch` (n² + 17 n).
-fn neumann_with_image(p: &Bubble3dParams, mesh: &Mesh<'_>, u: &[f64], scratch: &mut [f64], qt: &mut [f64]) -> Result<()> {
+fn neumann_with_image(
+    p: &Bubble3dParams,
+    mesh: &Mesh<'_>,
+    u: &[f64],
+    scratch: &mut [f64],
+    qt: &mut [f64],
+) -> Result<()> {
     let n = mesh.n_nodes();
     let rules = Bem3dRules::DEFAULT;
     let (s, rest) = scratch.split_at_mut(n * n);

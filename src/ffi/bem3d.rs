@@ -888,7 +888,11 @@ fn field_len(n_nodes: usize, n_points: usize) -> Result<usize> {
 /// # Safety
 /// `out_len` must be NULL or point to a writable `size_t`.
 #[no_mangle]
-pub unsafe extern "C" fn undex_bem3d_field_workspace_len(n_nodes: usize, n_points: usize, out_len: *mut usize) -> Status {
+pub unsafe extern "C" fn undex_bem3d_field_workspace_len(
+    n_nodes: usize,
+    n_points: usize,
+    out_len: *mut usize,
+) -> Status {
     guard(|| {
         let len = field_len(n_nodes, n_points)?;
         // SAFETY: caller contract.
