@@ -2197,7 +2197,7 @@ UndexStatus undex_bem3d_bubble_node_rates(const struct UndexBubble3dState *state
 
 /**
  * Writes the workspace length (doubles) of [`undex_bem3d_field`] for `n_nodes` nodes and
- * `n_points` host points (about 2 n² + 55 n + 6 n_points).
+ * `n_points` host points (n² + 55 n + 6 n_points: the stepping workspace, 7 n, 6 per point).
  *
  * # Safety
  * `out_len` must be NULL or point to a writable `size_t`.

@@ -4,6 +4,9 @@
 //! source + image flow, ∇φ against finite differences of the field's own φ in space, ∂φ/∂t against
 //! a difference in time of two stepped states. Numbers are printed (`--nocapture`).
 
+// Index loops mirror the formulas.
+#![allow(clippy::needless_range_loop)]
+
 use undex::bem::BemScaling;
 use undex::bem3d::bubble::{start, step, workspace_len};
 use undex::bem3d::field::{
@@ -37,7 +40,7 @@ fn panel_gradients_match_finite_differences() {
     let (n, c) = (g.n, g.c);
     let mid01: [f64; 3] = std::array::from_fn(|d| 0.5 * (a[0][d] + a[1][d]));
     let e01 = unit(std::array::from_fn(|d| a[1][d] - a[0][d]));
-    let out01 = unit(std::array::from_fn(|d| mid01[d] - c[d] - (0.0)));
+    let out01 = unit(std::array::from_fn(|d| mid01[d] - c[d]));
     let pts: Vec<([f64; 3], f64, &str)> = vec![
         (
             std::array::from_fn(|d| c[d] + 0.01 * h * n[d]),
@@ -60,7 +63,7 @@ fn panel_gradients_match_finite_differences() {
             "near a vertex",
         ),
         (
-            std::array::from_fn(|d| mid01[d] + 0.2 * h * (out01[d] - n[d] * 0.0)),
+            std::array::from_fn(|d| mid01[d] + 0.2 * h * out01[d]),
             0.05 * h,
             "in the plane beyond an edge",
         ),
@@ -401,7 +404,7 @@ fn c_harness_reference_field() {
     let p = Bubble3dParams::benchmark(eps, 1.4, 4.0 / 3.0 * PI * r * r * r);
     let (tri, x, phi, _, _) = sphere_state(&p, 4, r, phi0);
     let sc = BemScaling::from_si(1000.0, 1.5e5, 2340.0, 0.3).unwrap();
-    let pts = [[0.6 * 0.3, -0.3 * 0.3, 0.5 * 0.3], [-1.0 * 0.3, 0.4 * 0.3, 0.2 * 0.3]];
+    let pts = [[0.6 * 0.3, -0.3 * 0.3, 0.5 * 0.3], [-0.3, 0.4 * 0.3, 0.2 * 0.3]];
     let mut out = [Field3dSample::default(); 2];
     let mut ws = vec![0.0; field_workspace_len(phi.len(), 2)];
     field_at_si(&p, &sc, &tri, &x, &phi, &pts, &mut out, &mut ws).unwrap();

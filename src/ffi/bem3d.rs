@@ -28,6 +28,17 @@
 //! UndexBubble3dDiagnostics d; undex_bem3d_bubble_diagnostics(&st, &d);
 //! ```
 //!
+//! The flow at the host's points (φ, velocity, ∂φ/∂t, pressure in SI; `undex::bem3d::field`), and
+//! the surface motion of the current state:
+//!
+//! ```c
+//! size_t fl; undex_bem3d_field_workspace_len(nn, m, &fl);           // nn² + 55 nn + 6 m doubles
+//! UndexField3dSample out[m];                                          // points: 3 m doubles [m]
+//! undex_bem3d_field(&p, &scaling, t, nt, v, phi, nn, m, points, out, fws, fl);
+//! undex_bem3d_bubble_normal_derivative(&st, ws, wl, q, nn);          // after start / refresh / step
+//! undex_bem3d_bubble_node_rates(&st, ws, wl, velocity, dphidt, nn);
+//! ```
+//!
 //! Every function checks its pointers, lengths and size products, refuses overlapping outputs
 //! (`UNDEX_STATUS_OVERLAP`), returns a status and writes its outputs only on success.
 
