@@ -38,6 +38,25 @@
 //! [`field_at_si`] take the points in metres (the state's frame times the length scale) and return
 //! SI with a [`BemScaling`] (a unit scaling, `BemScaling::from_si(1, 1, 0, 1)`, returns the
 //! nondimensional values with the pressure as (p − p_v)/Δp).
+//!
+//! ```
+//! use undex::bem3d::bubble::{start, workspace_len};
+//! use undex::bem3d::field::{flow_workspace_len, Flow3d};
+//! use undex::bem3d::{sphere_counts, sphere_mesh, Bubble3dParams, Bubble3dState, SphereBase};
+//! let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 4).unwrap();
+//! let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+//! sphere_mesh(SphereBase::Icosahedron, 4, 0.5, [0.0; 3], &mut x, &mut tri).unwrap();
+//! // a bubble of radius 0.5 at rest, gas at ε = 2 (Rayleigh–Plesset: R R̈ = p_g − 1)
+//! let p = Bubble3dParams::benchmark(2.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * 0.125);
+//! let (mut phi, mut st) = (vec![0.0; nn], Bubble3dState::default());
+//! let mut ws = vec![0.0; workspace_len(nn)];
+//! start(&p, &tri, 0.5, [0.0; 3], 0.0, &mut st, &mut x, &mut phi, &mut ws).unwrap();
+//! let mut fws = vec![0.0; flow_workspace_len(nn)];
+//! let flow = Flow3d::new(&p, &tri, &x, &phi, &mut fws).unwrap();
+//! let s = flow.at(&[0.0, 0.6, 0.8]).unwrap(); // r = 1
+//! // at rest: p − p∞ = R² R̈ / r = 0.5 (p_g − 1), p∞ = 1
+//! assert!((s.pressure - 1.5).abs() < 1e-2 * 0.5);
+//! ```
 
 use super::assemble::Mesh;
 use super::bubble::{node_rates, normal_derivative, refresh, workspace_len as bubble_workspace_len};
