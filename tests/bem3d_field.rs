@@ -453,3 +453,57 @@ fn surface_blocks_are_what_the_getters_copy() {
     st.velocity_valid = 0;
     assert!(surface_blocks(&st, &ws).is_err());
 }
+
+/// The wall load, the quantity an FSI host asks for: a bubble growing near a wall below it with
+/// gravity along the wall normal (an axisymmetric problem), R = 0.5, φ0 = −0.1, ε = 2, γ = 1.5,
+/// δ = 0.3: the pressure on the wall (and at two points of the water) from the 3-D field against
+/// the axisymmetric BEM's field of the same state (`bem::field_pressure`, 81 nodes, its own second
+/// boundary problem and image), its dynamic part −ρ(φ_t + ½|u|²), on three icospheres (order ≈ 2).
+#[test]
+fn wall_pressure_against_the_axisymmetric_field() {
+    use undex::bem::{field_pressure, field_pressure_workspace_len, init_sphere, BemFieldSample, BemParams};
+    let (r0, phi0, eps, gamma, delta) = (0.5f64, -0.1, 2.0, 1.5, 0.3);
+    let sc = BemScaling::from_si(1.0, 1.0, 0.0, 1.0).unwrap(); // nondimensional
+                                                               // (r, z): the wall below the centre and off it, and two points of the water
+    let rz = [[0.0, -gamma], [0.6, -gamma], [1.5, -gamma], [0.9, 0.4], [0.0, 1.2]];
+    let pa = BemParams::near_wall(eps, 1.4, r0, gamma, delta);
+    let na = 81;
+    let (mut r, mut z, mut ph) = (vec![0.0; na], vec![0.0; na], vec![0.0; na]);
+    init_sphere(r0, 0.0, phi0, &mut r, &mut z, &mut ph).unwrap();
+    let mut axi = [BemFieldSample::default(); 5];
+    let mut wsa = vec![0.0; field_pressure_workspace_len(na, rz.len())];
+    field_pressure(&pa, &sc, &r, &z, &ph, &rz, &mut axi, &mut wsa).unwrap();
+    let p3 = Bubble3dParams::near_wall(eps, 1.4, r0, gamma, delta, [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]);
+    let az = 0.7f64; // the meridian plane's azimuth (along no mesh axis)
+    let pts: Vec<[f64; 3]> = rz.iter().map(|q| [q[0] * az.cos(), q[0] * az.sin(), q[1]]).collect();
+    let mut errs = Vec::new();
+    for k in [3usize, 4, 6] {
+        let (tri, x, phi, _, _) = sphere_state(&p3, k, r0, phi0);
+        let mut out = vec![Field3dSample::default(); pts.len()];
+        let mut ws = vec![0.0; field_workspace_len(phi.len(), pts.len())];
+        field_at_si(&p3, &sc, &tri, &x, &phi, &pts, &mut out, &mut ws).unwrap();
+        let mut e: f64 = 0.0;
+        for (i, (s, a)) in out.iter().zip(&axi).enumerate() {
+            // the dynamic part, without the hydrostatic −δ² z both add alike
+            let hyd = -delta * delta * rz[i][1];
+            let ds = s.pressure - 1.0 - hyd;
+            let da = a.pressure - 1.0 - hyd;
+            e = e.max((ds / da - 1.0).abs());
+            if k == 6 {
+                println!(
+                    "  (r, z) = ({:.1}, {:.1}): p − p∞ − ρg(z_ref − z), 3-D {ds:.6}, axisymmetric {da:.6}; u_z {:.5} / {:.5}",
+                    rz[i][0], rz[i][1], s.velocity[2], a.u_z
+                );
+            }
+        }
+        println!(
+            "wall load, {:4} triangles: max rel. error of the dynamic p − p∞ {e:.3e}",
+            tri.len() / 3
+        );
+        errs.push(e);
+    }
+    let o1 = (errs[0] / errs[1]).ln() / (4.0f64 / 3.0).ln();
+    let o2 = (errs[1] / errs[2]).ln() / (6.0f64 / 4.0).ln();
+    println!("orders: {o1:.2}, {o2:.2}");
+    assert!(o1 > 1.5 && o2 > 1.5 && errs[2] < 1e-2, "{errs:?}");
+}
