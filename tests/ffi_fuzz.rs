@@ -1189,7 +1189,8 @@ fn bem3d_field_entry_points() {
     let total = (cases() / 100).max(4);
     let (mut ok_field, mut ok_get, mut ok_grad) = (0, 0, 0);
     for case in 0..total {
-        let k = 1 + rng.below(2) as usize;
+        // Miri: the 12-node icosahedron only
+        let k = if cfg!(miri) { 1 } else { 1 + rng.below(2) as usize };
         let (mut nn, mut nt) = (0, 0);
         // SAFETY: valid outputs.
         assert_eq!(
