@@ -298,6 +298,322 @@ pub fn oriented_icosphere(
     Ok(())
 }
 
+// ---------------------------------------------------------------------------------------------
+// Local refinement: conforming longest-edge bisection (Rivara 1984)
+// ---------------------------------------------------------------------------------------------
+
+/// Where the node that bisects an edge is placed ([`refine_marked`]).
+#[derive(Debug, Clone, Copy)]
+pub enum EdgeSplit<'a> {
+    /// The edge midpoint: the refined polyhedron is the old one (same surface, same volume to
+    /// round-off), φ linear along the edge is carried exactly.
+    Midpoint,
+    /// The midpoint of the cubic edge curve of the PN triangles (Vlachos, Peters, Boyd & Mitchell
+    /// 2001, "Curved PN triangles", I3D, eq. 3: control points `(2a + b − ((b − a)·n_a) n_a)/3`),
+    /// from unit node normals `normals` (3 per node, e.g. [`node_normals`]):
+    /// `m = (a + b)/2 − (((b − a)·n_a) n_a + ((a − b)·n_b) n_b)/8`. On a sphere with exact normals the
+    /// new node is off the sphere by O(h⁴) instead of the midpoint's h²/(8R).
+    Curved(&'a [f64]),
+}
+
+/// Scratch length (entries of each of the two scratch slices) [`refine_marked`] needs for
+/// `n_triangles` triangles: one per half-edge, `3 n_triangles`.
+pub const fn refine_scratch_len(n_triangles: usize) -> usize {
+    n_triangles.saturating_mul(3)
+}
+
+/// Area-weighted unit node normals (3 per node) of the first `n_tri` triangles of `tri` on the
+/// first `n_nodes` nodes of `x` into `out[..3 n_nodes]` (a node in no triangle gets a zero normal).
+pub fn node_normals(x: &[f64], n_nodes: usize, tri: &[u32], n_tri: usize, out: &mut [f64]) -> Result<()> {
+    check_refine_mesh(x, n_nodes, tri, n_tri)?;
+    if out.len() < 3 * n_nodes {
+        return Err(Error::LengthMismatch {
+            what: "node normals (3 per node)",
+            expected: 3 * n_nodes,
+            got: out.len(),
+        });
+    }
+    let out = &mut out[..3 * n_nodes];
+    out.fill(0.0);
+    for t in tri[..3 * n_tri].chunks_exact(3) {
+        let p = [0, 1, 2].map(|m| node3(x, t[m] as usize));
+        let nn = cross3(sub3(p[1], p[0]), sub3(p[2], p[0])); // 2 A n
+        for &i in t {
+            for k in 0..3 {
+                out[3 * i as usize + k] += nn[k];
+            }
+        }
+    }
+    for v in out.chunks_exact_mut(3) {
+        let l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        if l > 0.0 {
+            v.iter_mut().for_each(|c| *c /= l);
+        }
+    }
+    Ok(())
+}
+
+#[inline]
+fn node3(x: &[f64], i: usize) -> [f64; 3] {
+    [x[3 * i], x[3 * i + 1], x[3 * i + 2]]
+}
+
+#[inline]
+fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+#[inline]
+fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline]
+fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn check_refine_mesh(x: &[f64], n_nodes: usize, tri: &[u32], n_tri: usize) -> Result<()> {
+    if n_nodes.checked_mul(3).is_none_or(|l| l > x.len()) || n_tri.checked_mul(3).is_none_or(|l| l > tri.len()) {
+        return Err(Error::LengthMismatch {
+            what: "refinement mesh (x: 3 per node, tri: 3 per triangle, within the buffers)",
+            expected: n_nodes.saturating_mul(3),
+            got: x.len(),
+        });
+    }
+    if n_nodes > u32::MAX as usize / 2 {
+        return Err(Error::InvalidParameter {
+            what: "refinement mesh: too many nodes for u32 indices",
+        });
+    }
+    for t in tri[..3 * n_tri].chunks_exact(3) {
+        if t.iter().any(|&i| i as usize >= n_nodes) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            return Err(Error::InvalidParameter {
+                what: "refinement mesh: node index out of range or repeated in a triangle",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Key of the undirected edge {a, b}.
+#[inline]
+fn edge_key(a: u32, b: u32) -> u64 {
+    ((a.min(b) as u64) << 32) | a.max(b) as u64
+}
+
+/// No node on this edge yet / the edge is to be bisected (node not numbered yet).
+const UNMARKED: u32 = u32::MAX;
+const MARKED: u32 = u32::MAX - 1;
+
+/// Index of the edge {a, b} in the sorted unique keys.
+#[inline]
+fn edge_id(keys: &[u64], a: u32, b: u32) -> usize {
+    keys.binary_search(&edge_key(a, b)).unwrap_or(usize::MAX)
+}
+
+/// The local index `e` (edge from corner e to corner e + 1) of the longest edge of triangle `t`,
+/// ties broken by the edge key so that the choice is the same however the triangle is numbered.
+fn longest_edge(x: &[f64], t: &[u32]) -> usize {
+    let mut best = (f64::NEG_INFINITY, 0u64, 0usize);
+    for e in 0..3 {
+        let (a, b) = (t[e], t[(e + 1) % 3]);
+        let d = sub3(node3(x, a as usize), node3(x, b as usize));
+        let cand = (dot3(d, d), edge_key(a, b), e);
+        if cand.0 > best.0 || (cand.0 == best.0 && cand.1 > best.1) {
+            best = cand;
+        }
+    }
+    best.2
+}
+
+/// Conforming local refinement by longest-edge bisection (Rivara 1984, "Algorithms for refining
+/// triangular grids suitable for adaptive and multigrid techniques", IJNME 20, the 2T/3T/4T-LE
+/// partitions), one pass:
+///
+/// 1. every triangle `t` with `mark(t, corners)` has its three edges marked;
+/// 2. closure: every triangle with a marked edge has its longest edge marked too, repeated until
+///    nothing changes (longest-edge propagation; terminates, each pass marks at least one edge);
+/// 3. each marked edge gets one new node ([`EdgeSplit`]), φ the mean of its end values (the linear
+///    element on the edge);
+/// 4. each triangle with marked edges is bisected at the midpoint `m` of its longest edge, and each
+///    half whose other edge is marked is bisected again from `m` (1, 2, 3 marked edges → 2, 3, 4
+///    triangles). Both triangles of an edge split it at the same node, so the mesh stays conforming,
+///    closed and consistently oriented (each child keeps its parent's orientation); the smallest
+///    angle of repeated longest-edge bisection stays above half the initial one (Rivara 1984).
+///
+/// The mesh is the first `n_nodes` nodes of `x` (3 per node) and `phi`, the first `n_tri`
+/// triangles of `tri`; the buffers' spare capacity takes the new nodes (numbered after the old ones
+/// in the order of their edge keys) and triangles (the first child of a triangle replaces it, the
+/// others are appended). `keys` and `mids` are scratch of [`refine_scratch_len`] entries. Returns
+/// the new `(n_nodes, n_tri)`. All or nothing: errors (with `WorkspaceTooSmall { needed, got }` in
+/// elements of `x` (3 per node), `phi` or `tri` when the capacity runs out, `needed` the length
+/// this pass needs) write nothing but the scratch.
+#[allow(clippy::too_many_arguments)]
+pub fn refine_marked(
+    x: &mut [f64],
+    phi: &mut [f64],
+    n_nodes: usize,
+    tri: &mut [u32],
+    n_tri: usize,
+    split: EdgeSplit<'_>,
+    keys: &mut [u64],
+    mids: &mut [u32],
+    mut mark: impl FnMut(usize, &[[f64; 3]; 3]) -> bool,
+) -> Result<(usize, usize)> {
+    check_refine_mesh(x, n_nodes, tri, n_tri)?;
+    let need = refine_scratch_len(n_tri);
+    for got in [keys.len(), mids.len()] {
+        if got < need {
+            return Err(Error::WorkspaceTooSmall { needed: need, got });
+        }
+    }
+    if phi.len() < n_nodes {
+        return Err(Error::LengthMismatch {
+            what: "refinement phi (1 per node)",
+            expected: n_nodes,
+            got: phi.len(),
+        });
+    }
+    if let EdgeSplit::Curved(nrm) = split {
+        if nrm.len() < 3 * n_nodes || nrm[..3 * n_nodes].iter().any(|v| !v.is_finite()) {
+            return Err(Error::LengthMismatch {
+                what: "refinement node normals (3 finite values per node)",
+                expected: 3 * n_nodes,
+                got: nrm.len(),
+            });
+        }
+    }
+    // the unique edges, sorted
+    let t_old = &tri[..3 * n_tri];
+    for (k, t) in t_old.chunks_exact(3).enumerate() {
+        for e in 0..3 {
+            keys[3 * k + e] = edge_key(t[e], t[(e + 1) % 3]);
+        }
+    }
+    let keys = &mut keys[..need];
+    keys.sort_unstable();
+    let mut n_edges = 0;
+    for i in 0..need {
+        if i == 0 || keys[i] != keys[n_edges - 1] {
+            keys[n_edges] = keys[i];
+            n_edges += 1;
+        }
+    }
+    let (keys, mids) = (&keys[..n_edges], &mut mids[..n_edges]);
+    mids.fill(UNMARKED);
+    mark_edges(x, t_old, keys, mids, &mut mark);
+    // counts and capacity
+    let n_new = mids.iter().filter(|&&m| m == MARKED).count();
+    let mut t_new = n_tri;
+    for t in t_old.chunks_exact(3) {
+        t_new += (0..3)
+            .filter(|&e| mids[edge_id(keys, t[e], t[(e + 1) % 3])] == MARKED)
+            .count();
+    }
+    let nodes = n_nodes + n_new;
+    if nodes > u32::MAX as usize / 2 {
+        return Err(Error::InvalidParameter {
+            what: "refinement: too many nodes for u32 indices",
+        });
+    }
+    for (needed, got) in [(3 * nodes, x.len()), (nodes, phi.len()), (3 * t_new, tri.len())] {
+        if needed > got {
+            return Err(Error::WorkspaceTooSmall { needed, got });
+        }
+    }
+    // new nodes (nothing fails from here on)
+    let mut next = n_nodes;
+    for (e, m) in mids.iter_mut().enumerate() {
+        if *m != MARKED {
+            continue;
+        }
+        let (a, b) = ((keys[e] >> 32) as usize, (keys[e] & 0xffff_ffff) as usize);
+        let (pa, pb) = (node3(x, a), node3(x, b));
+        let mut pm: [f64; 3] = core::array::from_fn(|k| 0.5 * (pa[k] + pb[k]));
+        if let EdgeSplit::Curved(nrm) = split {
+            let (na, nb) = (node3(nrm, a), node3(nrm, b));
+            let (wa, wb) = (dot3(sub3(pb, pa), na), dot3(sub3(pa, pb), nb));
+            for k in 0..3 {
+                pm[k] -= (wa * na[k] + wb * nb[k]) / 8.0;
+            }
+        }
+        x[3 * next..3 * next + 3].copy_from_slice(&pm);
+        phi[next] = 0.5 * (phi[a] + phi[b]);
+        *m = next as u32;
+        next += 1;
+    }
+    // the partitions
+    let mut tn = n_tri;
+    for k in 0..n_tri {
+        let t = [tri[3 * k], tri[3 * k + 1], tri[3 * k + 2]];
+        let mid_of = |e: usize| mids[edge_id(keys, t[e], t[(e + 1) % 3])];
+        if (0..3).all(|e| mid_of(e) == UNMARKED) {
+            continue;
+        }
+        let l = longest_edge(x, &t);
+        let (a, b, c) = (t[l], t[(l + 1) % 3], t[(l + 2) % 3]);
+        let (m, p, q) = (mid_of(l), mid_of((l + 1) % 3), mid_of((l + 2) % 3));
+        let mut put = |k_out: usize, v: [u32; 3]| tri[3 * k_out..3 * k_out + 3].copy_from_slice(&v);
+        // (a, b, c) → (a, m, c) + (m, b, c); then b–c at p and c–a at q, each from m
+        if q == UNMARKED {
+            put(k, [a, m, c]);
+        } else {
+            put(k, [a, m, q]);
+            put(tn, [m, c, q]);
+            tn += 1;
+        }
+        if p == UNMARKED {
+            put(tn, [m, b, c]);
+            tn += 1;
+        } else {
+            put(tn, [m, b, p]);
+            put(tn + 1, [m, p, c]);
+            tn += 2;
+        }
+    }
+    debug_assert_eq!((next, tn), (nodes, t_new));
+    Ok((nodes, t_new))
+}
+
+/// Steps 1–2 of [`refine_marked`]: the user's marks and the longest-edge closure.
+fn mark_edges(
+    x: &[f64],
+    t_old: &[u32],
+    keys: &[u64],
+    mids: &mut [u32],
+    mark: &mut impl FnMut(usize, &[[f64; 3]; 3]) -> bool,
+) {
+    for (k, t) in t_old.chunks_exact(3).enumerate() {
+        let corners = [0, 1, 2].map(|m| node3(x, t[m] as usize));
+        if mark(k, &corners) {
+            for e in 0..3 {
+                mids[edge_id(keys, t[e], t[(e + 1) % 3])] = MARKED;
+            }
+        }
+    }
+    loop {
+        let mut changed = false;
+        for t in t_old.chunks_exact(3) {
+            let ids = [0, 1, 2].map(|e| edge_id(keys, t[e], t[(e + 1) % 3]));
+            if ids.iter().any(|&i| mids[i] == MARKED) {
+                let l = ids[longest_edge(x, t)];
+                if mids[l] != MARKED {
+                    mids[l] = MARKED;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -43,7 +43,10 @@ pub use assemble::{
     assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh, MIN_ASPECT,
 };
 pub use bubble::{Bubble3dDiagnostics, Bubble3dParams, Bubble3dState};
-pub use mesh::{oriented_icosphere, sphere_counts, sphere_mesh, SphereBase, MAX_DIVISIONS};
+pub use mesh::{
+    node_normals, oriented_icosphere, refine_marked, refine_scratch_len, sphere_counts, sphere_mesh, EdgeSplit, SphereBase,
+    MAX_DIVISIONS,
+};
 pub use panel::{
     influence, influence_exact, influence_geom, normal_area, solid_angle, Bem3dRules, PanelGeom, PanelInfluence,
 };
