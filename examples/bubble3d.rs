@@ -27,7 +27,7 @@
 use std::f64::consts::PI;
 use undex::bem::scaling::{setup_si, BemScaling, SiBubbleParams};
 use undex::bem3d::bubble::{node_rates, normal_derivative};
-use undex::bem3d::Bubble3dParams;
+use undex::bem3d::{Bubble3dParams, WallRefine};
 use undex::driver::bubble3d::Bubble3dRun;
 use undex::driver::cases::{CaseConfig, Resolution};
 use undex::driver::output::plot::write_panels;
@@ -35,9 +35,85 @@ use undex::driver::output::{CaseDir, CsvWriter, FrameSeries, JsonObject, LinePlo
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
-/// Wall normal (into the water) and "up" of the run's frame.
-const WALL_NORMAL: [f64; 3] = [0.0, 1.0, 0.0];
+/// "Up" of the run's frame (gravity along −z).
 const UP: [f64; 3] = [0.0, 0.0, 1.0];
+/// Wall normal (into the water) of the vertical wall (the plane y = −standoff) and of the wall
+/// below the charge (`--wall-below`: the plane z = −standoff, the axisymmetric BEM's geometry).
+const WALL_VERTICAL: [f64; 3] = [0.0, 1.0, 0.0];
+const WALL_BELOW: [f64; 3] = [0.0, 0.0, 1.0];
+/// Default local refinement next to the wall (`bem3d::WallRefine`): longest edge down to
+/// `H_MIN` R_max where the wall gap is small, at most `ALPHA` × the gap elsewhere.
+const H_MIN: f64 = 0.2;
+const ALPHA: f64 = 3.0;
+
+/// Command line: `[k] [standoff_m] [--wall-below] [--h-min <R_max>] [--alpha <a>] [--jet-distance <R_max>]`.
+#[derive(Debug, Clone, Copy)]
+struct Opts {
+    k: usize,
+    standoff: f64,
+    wall_below: bool,
+    h_min: f64,
+    alpha: f64,
+    jet_distance: f64,
+}
+
+impl Opts {
+    fn parse(seed: f64) -> Res<Opts> {
+        let args: Vec<String> = std::env::args().skip(1).collect();
+        let flag = |name: &str| -> Res<Option<f64>> {
+            match args.iter().position(|a| a == name) {
+                Some(i) => Ok(Some(args.get(i + 1).ok_or(format!("{name} needs a value"))?.parse()?)),
+                None => Ok(None),
+            }
+        };
+        let wall_below = args.iter().any(|a| a == "--wall-below");
+        let mut pos = vec![];
+        let mut i = 0;
+        while i < args.len() {
+            if args[i] == "--wall-below" {
+                i += 1;
+            } else if args[i].starts_with("--") {
+                i += 2;
+            } else {
+                pos.push(args[i].clone());
+                i += 1;
+            }
+        }
+        Ok(Opts {
+            k: pos.first().map(|a| a.parse()).transpose()?.unwrap_or(4),
+            standoff: pos.get(1).map(|a| a.parse()).transpose()?.unwrap_or(seed),
+            wall_below,
+            h_min: flag("--h-min")?.unwrap_or(H_MIN),
+            alpha: flag("--alpha")?.unwrap_or(ALPHA),
+            // the axisymmetric BEM's 0.05 on the axis; 0.15 beside the vertical wall, where a
+            // 320-triangle mesh's off-axis jet tip loses its shape below a gap of ≈ 0.13 R_max
+            jet_distance: flag("--jet-distance")?.unwrap_or(if wall_below { 0.05 } else { 0.15 }),
+        })
+    }
+
+    fn wall_normal(&self) -> [f64; 3] {
+        if self.wall_below {
+            WALL_BELOW
+        } else {
+            WALL_VERTICAL
+        }
+    }
+
+    /// Output folder under `output/`.
+    fn case(&self, seed: f64) -> String {
+        let mut c = "bubble3d".to_string();
+        if self.standoff != seed {
+            c += &format!("/standoff_{}", self.standoff);
+        }
+        if self.wall_below {
+            c += "/wall_below";
+        }
+        if self.h_min != H_MIN || self.alpha != ALPHA {
+            c += &format!("/h_min_{}_alpha_{}", self.h_min, self.alpha);
+        }
+        c
+    }
+}
 /// Frame interval [-] and the end time [-] (a cycle of the free bubble is ≈ 1.9).
 const FRAME_DT: f64 = 0.04;
 const T_MAX: f64 = 3.0;
@@ -55,9 +131,10 @@ fn seed_standoff() -> Res<f64> {
         .ok_or("near_wall case without a wall")?)
 }
 
-/// The seed charge in 3-D at `standoff` [m] from the wall on an icosphere of `k` divisions (SI set-up
-/// → nondimensional parameters).
-fn setup(k: usize, standoff: f64) -> Res<Run> {
+/// The seed charge in 3-D at the stand-off [m] from the wall on an icosphere of `k` divisions (SI
+/// set-up → nondimensional parameters), with the refinement of the options.
+fn setup(o: &Opts) -> Res<Run> {
+    let (k, standoff, wall_normal) = (o.k, o.standoff, o.wall_normal());
     let amb = CaseConfig::near_wall(Resolution::default_run()).ambient;
     let v_charge = PI * 0.0075 * 0.0075 * 0.015; // m³, 15 mm × 15 mm cylinder
     let gas = undex::eos::AdiabaticGasParams::SEED_BUBBLE;
@@ -82,16 +159,22 @@ fn setup(k: usize, standoff: f64) -> Res<Run> {
         r0,
         standoff / s.scaling.length,
         s.params.delta,
-        WALL_NORMAL,
+        wall_normal,
         UP,
     );
-    // the guards of the inclined-wall test (tests/bem3d_bubble.rs): a 320-triangle mesh's off-axis
-    // jet tip loses its shape below a gap of ≈ 0.13 R_max, so the jet is taken at 0.15
+    // the energy guard of the inclined-wall test (tests/bem3d_bubble.rs)
     p.energy_tol = 0.05;
-    p.jet_distance = 0.15;
-    // an icosphere vertex pointing at the wall (−y), the mesh mirror-symmetric about x = 0, the
-    // plane of the wall normal and gravity
-    let b = Bubble3dRun::icosphere(p, k, r0, WALL_NORMAL.map(|a| -a), UP.map(|a| -a))?;
+    p.jet_distance = o.jet_distance;
+    // an icosphere vertex pointing at the wall, the mesh mirror-symmetric about x = 0, the plane of
+    // the wall normal and gravity (for the wall below, any plane through the axis)
+    let in_plane = if o.wall_below { [0.0, 1.0, 0.0] } else { UP.map(|a| -a) };
+    let mut b = Bubble3dRun::icosphere(p, k, r0, wall_normal.map(|a| -a), in_plane)?;
+    if o.h_min > 0.0 {
+        b.refine = Some(WallRefine {
+            h_min: o.h_min,
+            alpha: o.alpha,
+        });
+    }
     Ok(Run { b, sc: s.scaling })
 }
 
@@ -137,13 +220,12 @@ fn write_frame(run: &Run, series: &mut FrameSeries) -> Res<f64> {
 /// The wall as one square of side 4 R_max (for ParaView).
 fn write_wall(run: &Run, dir: &CaseDir) -> Res<()> {
     let l = run.sc.length;
-    let y = run.b.p.wall_point[1] * l;
-    let pts = vec![
-        [-2.0 * l, y, -2.0 * l],
-        [2.0 * l, y, -2.0 * l],
-        [2.0 * l, y, 2.0 * l],
-        [-2.0 * l, y, 2.0 * l],
-    ];
+    let (w, n) = (run.b.p.wall_point, run.b.p.wall_normal);
+    // two unit vectors in the wall plane: x (⟂ both walls' normals) and n × x
+    let t1 = [1.0, 0.0, 0.0];
+    let t2 = [n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2], n[0] * t1[1] - n[1] * t1[0]];
+    let corner = |a: f64, b: f64| -> [f64; 3] { std::array::from_fn(|i| (w[i] + a * t1[i] + b * t2[i]) * l) };
+    let pts = vec![corner(-2.0, -2.0), corner(2.0, -2.0), corner(2.0, 2.0), corner(-2.0, 2.0)];
     VtpWriter::new(pts).polygon([0, 3, 2, 1]).write(dir.file("wall.vtp"))?;
     Ok(())
 }
@@ -171,6 +253,7 @@ fn history_row(run: &Run) -> Vec<f64> {
         gap_si(d.wall_gap, l),
         gap_si(d.jet_gap, l),
         d.max_speed * sc.velocity,
+        (run.b.tri.len() / 3) as f64,
     ]);
     row
 }
@@ -207,6 +290,7 @@ fn integrate(run: &mut Run, dir: &CaseDir) -> Res<Outcome> {
         "wall_gap_m",
         "jet_gap_m",
         "max_speed_mps",
+        "triangles",
     ];
     let mut csv = CsvWriter::create_commented(
         dir.file("history.csv"),
@@ -234,7 +318,8 @@ fn integrate(run: &mut Run, dir: &CaseDir) -> Res<Outcome> {
         csv.row(&history_row(run))?;
         o.t_ms.push(d.t * run.sc.time * 1e3);
         o.r_eq.push(d.r_eq * run.sc.length);
-        o.drift_wall.push(-(d.centroid[1] - c0[1]) * run.sc.length * 1e3);
+        let n = run.b.p.wall_normal;
+        o.drift_wall.push(-(0..3).map(|i| (d.centroid[i] - c0[i]) * n[i]).sum::<f64>() * run.sc.length * 1e3);
         o.drift_up.push((d.centroid[2] - c0[2]) * run.sc.length * 1e3);
         o.drift_e = o.drift_e.max((d.e_total / e0 - 1.0).abs());
         if d.r_eq > o.r_max {
@@ -248,9 +333,10 @@ fn integrate(run: &mut Run, dir: &CaseDir) -> Res<Outcome> {
         prog.update(
             d.t * run.sc.time,
             format!(
-                "R = {:.4} m, wall gap {:.2e} m",
+                "R = {:.4} m, wall gap {:.2e} m, {} triangles",
                 d.r_eq * run.sc.length,
-                d.wall_gap * run.sc.length
+                d.wall_gap * run.sc.length,
+                run.b.tri.len() / 3
             ),
         );
         if run.b.st.jet_fired == 1 {
@@ -284,6 +370,11 @@ fn integrate(run: &mut Run, dir: &CaseDir) -> Res<Outcome> {
     Ok(o)
 }
 
+/// Stand-off γ: distance from the charge centre (the origin) to the wall plane [-].
+fn gamma(p: &Bubble3dParams) -> f64 {
+    -(0..3).map(|i| p.wall_point[i] * p.wall_normal[i]).sum::<f64>()
+}
+
 /// Angle [deg] between unit vectors.
 fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
     let d: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
@@ -291,18 +382,13 @@ fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 fn main() -> Res<()> {
-    let args: Vec<String> = std::env::args().collect();
-    let k = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(4usize);
     let seed = seed_standoff()?;
-    let standoff = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(seed);
+    let opts = Opts::parse(seed)?;
+    let k = opts.k;
     let wall0 = std::time::Instant::now();
-    let mut run = setup(k, standoff)?;
-    let case = if standoff == seed {
-        "bubble3d".to_string()
-    } else {
-        format!("bubble3d/standoff_{standoff}")
-    };
-    let dir = CaseDir::create("output", &case)?;
+    let mut run = setup(&opts)?;
+    let tri0 = run.b.tri.len() / 3;
+    let dir = CaseDir::create("output", &opts.case(seed))?;
     write_wall(&run, &dir)?;
     let (sc, p) = (run.sc, run.b.p);
     println!(
@@ -315,21 +401,22 @@ fn main() -> Res<()> {
         p.epsilon,
         p.lambda,
         p.delta,
-        -p.wall_point[1]
+        gamma(&p)
     );
     let o = integrate(&mut run, &dir)?;
     let st = run.b.st;
-    let toward_wall = WALL_NORMAL.map(|a| -a);
+    let toward_wall = p.wall_normal.map(|a| -a);
     let fired = st.jet_fired == 1;
     let jet_angle = fired.then(|| angle(st.jet_direction, toward_wall));
-    // the problem is symmetric about the plane of the wall normal and gravity (x = 0): the tilt in
-    // that plane (+: upward) and the angle out of it (a mesh effect: the tip node's mirror twin)
-    let in_plane = |v: [f64; 3]| {
-        let (a, b) = (-v[1], v[2]);
-        b.atan2(a).to_degrees()
-    };
+    // the problem is symmetric about the plane x = 0 of the wall normal and gravity: the tilt in
+    // that plane (+: toward e_b, upward beside the vertical wall, +y for the wall below) and the
+    // angle out of it along e_c = e_b × (toward the wall) = +x (a mesh effect: the tip node's
+    // mirror twin)
+    let e_b = if opts.wall_below { [0.0, 1.0, 0.0] } else { UP };
+    let dot = |a: [f64; 3], b: [f64; 3]| a.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>();
+    let in_plane = |v: [f64; 3]| dot(v, e_b).atan2(dot(v, toward_wall)).to_degrees();
     let out_plane = |v: [f64; 3]| {
-        let l = v.iter().map(|c| c * c).sum::<f64>().sqrt();
+        let l = dot(v, v).sqrt();
         (v[0] / l).clamp(-1.0, 1.0).asin().to_degrees()
     };
     let jet_tilt = fired.then(|| in_plane(st.jet_direction));
@@ -337,16 +424,29 @@ fn main() -> Res<()> {
     let ki = st.diag.kelvin;
     // Blake, Taib & Doherty 1986 (J. Fluid Mech. 170): Rayleigh-bubble Kelvin impulse with the wall
     // and buoyancy, |I_wall|/|I_buoy| = (0.442/γδ)², i.e. a tilt atan((γδ/0.442)²) from the normal
-    let gd = -p.wall_point[1] * p.delta;
+    let gd = gamma(&p) * p.delta;
     let ki_closed = (gd / 0.442).powi(2).atan().to_degrees();
     let wall_s = wall0.elapsed().as_secs_f64();
     JsonObject::new()
         .with("case", "bubble3d")
-        .with("model", "3-D BEM (undex::bem3d::bubble), seed charge as examples/bubble.rs, vertical wall at the near_wall stand-off, gravity -z parallel to the wall")
+        .with(
+            "model",
+            if opts.wall_below {
+                "3-D BEM (undex::bem3d::bubble), seed charge as examples/bubble.rs, wall below the charge at the near_wall stand-off (gravity along the wall normal: the axisymmetric BEM's geometry)"
+            } else {
+                "3-D BEM (undex::bem3d::bubble), seed charge as examples/bubble.rs, vertical wall at the near_wall stand-off, gravity -z parallel to the wall"
+            },
+        )
+        .with("wall", if opts.wall_below { "below (z = -standoff)" } else { "vertical (y = -standoff)" })
+        .with("triangles_start", tri0)
         .with("triangles", run.b.tri.len() / 3)
+        .with("refine_h_min", run.b.refine.map(|r| r.h_min))
+        .with("refine_alpha", run.b.refine.map(|r| r.alpha))
+        .with("refinement_passes", run.b.refinements)
+        .with("jet_distance", p.jet_distance)
         .with("nodes", run.b.phi.len())
         .with("icosphere_divisions", k)
-        .with("standoff_m", -p.wall_point[1] * sc.length)
+        .with("standoff_m", gamma(&p) * sc.length)
         .with("epsilon", p.epsilon)
         .with("lambda", p.lambda)
         .with("delta", p.delta)
@@ -375,11 +475,12 @@ fn main() -> Res<()> {
         .write(dir.file("summary.json"))?;
     plot(&o, &dir)?;
     println!(
-        "[bubble3d] {}: {} steps, t = {:.3} ms; R_max = {:.4} m at {:.2} ms; jet {}; centroid drift {:.2} mm toward \
+        "[bubble3d] {}: {} steps, t = {:.3} ms, {} triangles; R_max = {:.4} m at {:.2} ms; jet {}; centroid drift {:.2} mm toward \
          the wall, {:.2} mm up; max |E/E0 - 1| = {:.3} %; {:.1} s wall",
         o.end,
         st.steps,
         st.t * sc.time * 1e3,
+        run.b.tri.len() / 3,
         o.r_max * sc.length,
         o.t_r_max * sc.time * 1e3,
         match jet_angle {
@@ -412,7 +513,7 @@ fn plot(o: &Outcome, dir: &CaseDir) -> Res<()> {
     let bottom = LinePlot::new("bubble3d: centroid drift")
         .x_label("t [ms]")
         .y_label("drift [mm]")
-        .line("toward the wall (-y)", &o.t_ms[..], &o.drift_wall[..])
+        .line("toward the wall", &o.t_ms[..], &o.drift_wall[..])
         .line("up (+z, against gravity)", &o.t_ms[..], &o.drift_up[..]);
     write_panels(&[top, bottom], 1000, 480, dir.file("bubble3d.png"))?;
     Ok(())

@@ -118,9 +118,22 @@ fn ico_in_plane() -> [f64; 3] {
 /// (R_max, t(R_max), t_jet, jet speed, jet direction · axis, energy drift) of the 3-D run of a
 /// bubble at the origin, a wall at distance γ along −`axis`, gravity along −`up`.
 fn wall_run_3d(k: usize, gamma: f64, delta: f64, axis: [f64; 3], up: [f64; 3]) -> ([f64; 7], Run3) {
+    wall_run_3d_refined(k, gamma, delta, axis, up, None)
+}
+
+/// [`wall_run_3d`] with local refinement next to the wall after every step.
+fn wall_run_3d_refined(
+    k: usize,
+    gamma: f64,
+    delta: f64,
+    axis: [f64; 3],
+    up: [f64; 3],
+    refine: Option<WallRefine>,
+) -> ([f64; 7], Run3) {
     let r0 = 0.16510;
     let p = Bubble3dParams::near_wall(100.0, 1.4, r0, gamma, delta, axis, up);
     let mut run = Run3::icosphere(p, k, r0, axis, ico_in_plane()).unwrap();
+    run.refine = refine;
     let e0 = run.st.diag.e_total;
     let (mut r_max, mut t_rmax, mut drift) = (0.0f64, 0.0, 0.0f64);
     let ki = |d: &Bubble3dDiagnostics| d.kelvin.iter().zip(&axis).map(|(a, b)| a * b).sum::<f64>();
@@ -893,4 +906,98 @@ fn oriented_icosphere_is_a_turned_symmetric_icosphere() {
     assert!(oriented_icosphere(k, r, c, [0.0; 3], up, &mut x, &mut tri).is_err());
     assert!(oriented_icosphere(k, r, [f64::NAN, 0.0, 0.0], pole, up, &mut x, &mut tri).is_err());
     assert_eq!(x, before, "nothing written on error");
+}
+
+/// Closed, conforming and consistently oriented: every directed edge once and its reverse once.
+fn assert_closed(tri: &[u32]) {
+    let mut dir: Vec<(u32, u32)> = tri.chunks(3).flat_map(|c| (0..3).map(move |e| (c[e], c[(e + 1) % 3]))).collect();
+    dir.sort_unstable();
+    assert!(dir.windows(2).all(|w| w[0] != w[1]), "a directed edge twice");
+    assert!(dir.iter().all(|&(a, b)| dir.binary_search(&(b, a)).is_ok()), "an edge without its twin");
+}
+
+/// Refining a bubble next to the wall in mid-run re-represents the same surface: the edge
+/// midpoints lie on the old flat triangles and φ is linear on them, so the volume, centroid,
+/// Kelvin impulse −∮φn, potential and gas energies (all exact integrals of the linear elements)
+/// are unchanged to round-off; only ∂φ/∂n comes from a new (finer) solve, so the kinetic energy
+/// −½∮φ q moves by the discretisation error of the coarse one. Oracle: exactness of the
+/// re-representation (not the code under test).
+#[test]
+fn wall_refinement_keeps_the_surface_and_its_integrals() {
+    let axis = ico_axis();
+    let r0 = 0.16510;
+    let p = Bubble3dParams::near_wall(100.0, 1.4, r0, 1.5, 0.0, axis, axis);
+    let mut run = Run3::icosphere(p, 4, r0, axis, ico_in_plane()).unwrap();
+    while run.st.t < 0.9 {
+        run.step().unwrap();
+    }
+    let (d0, nt0) = (run.st.diag, run.tri.len() / 3);
+    // the cap facing the wall (gap ≈ 0.5 at R ≈ 1): triangles above 0.5 × their gap
+    run.refine = Some(WallRefine { h_min: 0.15, alpha: 0.5 });
+    assert!(run.refine_at_wall().unwrap());
+    let d1 = run.st.diag;
+    let nt1 = run.tri.len() / 3;
+    assert_closed(&run.tri);
+    assert_eq!(run.st.n_nodes, run.phi.len());
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let kel = |d: &Bubble3dDiagnostics| d.kelvin.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let dk: f64 = (0..3).map(|i| (d1.kelvin[i] - d0.kelvin[i]).powi(2)).sum::<f64>().sqrt() / kel(&d0);
+    let dc: f64 = (0..3).map(|i| (d1.centroid[i] - d0.centroid[i]).abs()).fold(0.0, f64::max);
+    println!(
+        "refined {nt0} → {nt1} triangles ({} passes) at t = {:.3}: volume {:.2e}, centroid {:.2e}, Kelvin impulse \
+         {:.2e}, potential {:.2e}, gas {:.2e}; kinetic energy {:.4} → {:.4} ({:+.3} %)",
+        run.refinements,
+        d0.t,
+        rel(d1.volume, d0.volume),
+        dc,
+        dk,
+        rel(d1.e_potential, d0.e_potential),
+        rel(d1.e_gas, d0.e_gas),
+        d0.e_kinetic,
+        d1.e_kinetic,
+        100.0 * (d1.e_kinetic / d0.e_kinetic - 1.0)
+    );
+    assert!(nt1 > nt0 + 20);
+    for e in [rel(d1.volume, d0.volume), dc, dk, rel(d1.e_potential, d0.e_potential), rel(d1.e_gas, d0.e_gas)] {
+        assert!(e < 1e-12, "{e}");
+    }
+    // the solve changes by the coarse mesh's O(h²) error (≈ 1–2 % at 320 triangles, the DtN table)
+    assert!(rel(d1.e_kinetic, d0.e_kinetic) < 0.02);
+    // and the run goes on on the refined mesh
+    for _ in 0..5 {
+        run.step().unwrap();
+    }
+    assert_closed(&run.tri);
+}
+
+/// The γ = 1.5 near-wall bubble (ε = 100, λ = 1.4) refined next to the wall as it grows
+/// (h_min 0.15, alpha 0.5: the wall-facing half of the mesh once) against the axisymmetric BEM
+/// (41 nodes), on the targets of `near_wall_bubble_against_axisymmetric_bem`.
+#[test]
+fn refined_near_wall_bubble_against_axisymmetric_bem() {
+    let gamma = 1.5;
+    let axi = wall_run_axi(41, gamma, 0.0, false);
+    let axis = ico_axis();
+    let r = WallRefine { h_min: 0.15, alpha: 0.5 };
+    let (b, run) = wall_run_3d_refined(4, gamma, 0.0, axis, axis, Some(r));
+    let (c, _) = wall_run_3d(4, gamma, 0.0, axis, axis);
+    let names = ["R_max", "t(R_max)", "t_jet", "jet speed"];
+    for q in 0..4 {
+        println!(
+            "{}: axisymmetric {:.4}, 3-D 320 triangles {:.4} ({:+.2} %), refined to {} {:.4} ({:+.2} %)",
+            names[q],
+            axi[q],
+            c[q],
+            100.0 * (c[q] / axi[q] - 1.0),
+            run.tri.len() / 3,
+            b[q],
+            100.0 * (b[q] / axi[q] - 1.0)
+        );
+    }
+    println!("energy drift: 320 {:.3} %, refined {:.3} %", 100.0 * c[5], 100.0 * b[5]);
+    assert!(run.refinements > 0 && run.tri.len() / 3 > 400);
+    for q in 0..3 {
+        assert!((b[q] / axi[q] - 1.0).abs() < 0.02, "{}: {} against {}", names[q], b[q], axi[q]);
+    }
+    assert!(b[4] < -0.99, "jet direction · wall normal = {}", b[4]);
 }

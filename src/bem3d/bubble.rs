@@ -930,6 +930,93 @@ fn smooth_tangential(p: &Bubble3dParams, tri: &[u32], x: &mut [f64], phi: &mut [
     Ok(())
 }
 
+/// Local refinement of the bubble surface next to the wall ([`refine_at_wall`]): a triangle is
+/// refined when its size `h = √(4A/√3)` (the side of the equilateral triangle of its area `A`;
+/// one 4-triangle split halves it) exceeds `max(h_min, alpha · gap)`, `gap` the smallest wall gap
+/// of its corners, so that the panels facing a thin film come down to `h_min` and the mesh is
+/// graded away from the wall (a size at most `alpha` times the distance to the wall).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallRefine {
+    /// Smallest triangle size the criterion asks for [-] (> 0).
+    pub h_min: f64,
+    /// Grading: largest size / wall gap away from the film [-] (≥ 0).
+    pub alpha: f64,
+}
+
+impl WallRefine {
+    /// Validates the controls.
+    pub fn validate(&self) -> Result<()> {
+        positive(self.h_min, "wall refinement h_min")?;
+        finite(self.alpha, "wall refinement alpha")?;
+        if self.alpha < 0.0 {
+            return Err(Error::NonPositive {
+                what: "wall refinement alpha",
+                value: self.alpha,
+            });
+        }
+        Ok(())
+    }
+
+    /// Whether the triangle with corners `c` is to be refined (never without a wall).
+    pub fn wants(&self, p: &Bubble3dParams, c: &[[f64; 3]; 3]) -> bool {
+        if p.has_wall == 0 {
+            return false;
+        }
+        let gap = c
+            .iter()
+            .map(|x| dot(&sub(x, &p.wall_point), &p.wall_normal))
+            .fold(f64::MAX, f64::min);
+        let nn = cross(&sub(&c[1], &c[0]), &sub(&c[2], &c[0])); // 2 A n
+        let h2 = 2.0 * sqrt(dot(&nn, &nn)) / sqrt(3.0); // 4 A/√3
+        let lim = self.h_min.max(self.alpha * gap);
+        h2 > lim * lim
+    }
+}
+
+/// One pass of local refinement next to the wall ([`WallRefine`]) of the current surface by
+/// conforming longest-edge bisection ([`super::mesh::refine_marked`], edge midpoints: the refined
+/// polyhedron is the old one, its volume and φ (linear on each triangle) unchanged, so only the
+/// resolution of the next solve changes). `x`, `phi`, `tri` hold `st.n_nodes` nodes and `n_tri`
+/// triangles and have spare capacity for the new ones; `keys`, `mids` are scratch of
+/// [`super::mesh::refine_scratch_len`]`(n_tri)`. Returns the new `(n_nodes, n_tri)`; when they
+/// changed, `st.n_nodes` is updated and the velocity marked invalid: call [`refresh`] with a
+/// workspace of [`workspace_len`] for the new node count before the next [`step`] (which would
+/// otherwise solve for it itself). All or nothing (a capacity shortfall is
+/// `WorkspaceTooSmall { needed, got }`).
+#[allow(clippy::too_many_arguments)]
+pub fn refine_at_wall(
+    p: &Bubble3dParams,
+    r: &WallRefine,
+    st: &mut Bubble3dState,
+    x: &mut [f64],
+    phi: &mut [f64],
+    tri: &mut [u32],
+    n_tri: usize,
+    keys: &mut [u64],
+    mids: &mut [u32],
+) -> Result<(usize, usize)> {
+    p.validate()?;
+    r.validate()?;
+    let n = st.n_nodes;
+    let (nn, nt) = super::mesh::refine_marked(
+        x,
+        phi,
+        n,
+        tri,
+        n_tri,
+        super::mesh::EdgeSplit::Midpoint,
+        keys,
+        mids,
+        |_, c| r.wants(p, c),
+    )?;
+    if (nn, nt) != (n, n_tri) {
+        st.n_nodes = nn;
+        st.velocity_valid = 0;
+    }
+    Ok((nn, nt))
+}
+
 /// ∂φ/∂n (outward) at the current nodes, from the velocity held in the workspace (valid after
 /// [`start`], [`refresh`] or [`step`]).
 pub fn normal_derivative(st: &Bubble3dState, ws: &[f64], q: &mut [f64]) -> Result<()> {

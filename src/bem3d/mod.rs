@@ -42,7 +42,7 @@ pub mod panel;
 pub use assemble::{
     assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh, MIN_ASPECT,
 };
-pub use bubble::{Bubble3dDiagnostics, Bubble3dParams, Bubble3dState};
+pub use bubble::{Bubble3dDiagnostics, Bubble3dParams, Bubble3dState, WallRefine};
 pub use mesh::{
     node_normals, oriented_icosphere, refine_marked, refine_scratch_len, sphere_counts, sphere_mesh, EdgeSplit, SphereBase,
     MAX_DIVISIONS,

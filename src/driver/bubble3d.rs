@@ -1,8 +1,11 @@
 //! A 3-D BEM bubble run held in `Vec`s ([`crate::bem3d::bubble`] on an [`oriented_icosphere`]): the
-//! one set-up of `examples/bubble3d.rs` and `tests/bem3d_bubble.rs`.
+//! one set-up of `examples/bubble3d.rs` and `tests/bem3d_bubble.rs`, with optional local refinement
+//! next to the wall after every step ([`Bubble3dRun::refine`]).
 
-use crate::bem3d::bubble::{start, step, workspace_len};
-use crate::bem3d::{oriented_icosphere, sphere_counts, Bubble3dParams, Bubble3dState, SphereBase};
+use crate::bem3d::bubble::{refine_at_wall, refresh, start, step, workspace_len};
+use crate::bem3d::{
+    oriented_icosphere, refine_scratch_len, sphere_counts, Bubble3dParams, Bubble3dState, SphereBase, WallRefine,
+};
 use crate::error::Result;
 use std::vec;
 use std::vec::Vec;
@@ -22,7 +25,18 @@ pub struct Bubble3dRun {
     pub phi: Vec<f64>,
     /// Workspace of [`step`] ([`workspace_len`]).
     pub ws: Vec<f64>,
+    /// Local refinement next to the wall after every step (None: the mesh stays as started).
+    pub refine: Option<WallRefine>,
+    /// No refinement pass starts once the mesh has this many triangles (a soft cap: one pass may
+    /// go beyond it).
+    pub max_triangles: usize,
+    /// Refinement passes that changed the mesh so far.
+    pub refinements: usize,
 }
+
+/// Refinement passes at most after one step (each pass shrinks the longest edge of a refined
+/// region by ≈ 0.6).
+const MAX_PASSES: usize = 4;
 
 impl Bubble3dRun {
     /// A gas sphere of radius `r0` at rest (φ = 0) from the caller's closed mesh around the origin
@@ -37,6 +51,9 @@ impl Bubble3dRun {
             x,
             phi: vec![0.0; nn],
             ws: vec![0.0; workspace_len(nn)],
+            refine: None,
+            max_triangles: usize::MAX,
+            refinements: 0,
         };
         start(
             &run.p,
@@ -63,7 +80,8 @@ impl Bubble3dRun {
         Self::new(p, tri, x, r0)
     }
 
-    /// One RK4 step ([`step`]); on error the run is as it was.
+    /// One RK4 step ([`step`]), then, with [`Self::refine`], the refinement next to the wall
+    /// ([`Self::refine_at_wall`]). On an error of the step the run is as it was.
     pub fn step(&mut self) -> Result<()> {
         step(
             &self.p,
@@ -72,6 +90,56 @@ impl Bubble3dRun {
             &mut self.x,
             &mut self.phi,
             &mut self.ws,
-        )
+        )?;
+        self.refine_at_wall().map(|_| ())
+    }
+
+    /// Refines next to the wall ([`refine_at_wall`] with [`Self::refine`]) until no triangle asks
+    /// for it, [`MAX_PASSES`] passes or [`Self::max_triangles`], then solves for the velocity of
+    /// the refined surface ([`refresh`]; the energy reference stays the start's). Returns whether
+    /// the mesh changed.
+    pub fn refine_at_wall(&mut self) -> Result<bool> {
+        let Some(r) = self.refine else {
+            return Ok(false);
+        };
+        let mut changed = false;
+        for _ in 0..MAX_PASSES {
+            let (nn, nt) = (self.phi.len(), self.tri.len() / 3);
+            if nt >= self.max_triangles {
+                break;
+            }
+            // at most one node per edge (3T/2) and four children per triangle
+            self.x.resize(3 * (nn + 3 * nt / 2), 0.0);
+            self.phi.resize(nn + 3 * nt / 2, 0.0);
+            self.tri.resize(12 * nt, 0);
+            let s = refine_scratch_len(nt);
+            let (mut keys, mut mids) = (vec![0u64; s], vec![0u32; s]);
+            let res = refine_at_wall(
+                &self.p,
+                &r,
+                &mut self.st,
+                &mut self.x,
+                &mut self.phi,
+                &mut self.tri,
+                nt,
+                &mut keys,
+                &mut mids,
+            );
+            let (nn2, nt2) = res.unwrap_or((nn, nt));
+            self.x.truncate(3 * nn2);
+            self.phi.truncate(nn2);
+            self.tri.truncate(3 * nt2);
+            res?;
+            if nt2 == nt {
+                break;
+            }
+            changed = true;
+            self.refinements += 1;
+        }
+        if changed {
+            self.ws.resize(workspace_len(self.phi.len()), 0.0);
+            refresh(&self.p, &mut self.st, &self.tri, &self.x, &self.phi, &mut self.ws)?;
+        }
+        Ok(changed)
     }
 }
