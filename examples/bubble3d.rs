@@ -45,8 +45,11 @@ const WALL_BELOW: [f64; 3] = [0.0, 0.0, 1.0];
 /// `H_MIN` R_max where the wall gap is small, at most `ALPHA` × the gap elsewhere.
 const H_MIN: f64 = 0.2;
 const ALPHA: f64 = 3.0;
+/// Default surface fairing (`Bubble3dParams::fair_weight`, Taubin's λ).
+const FAIR: f64 = 0.33;
 
-/// Command line: `[k] [standoff_m] [--wall-below] [--h-min <R_max>] [--alpha <a>] [--jet-distance <R_max>]`.
+/// Command line: `[k] [standoff_m] [--wall-below] [--h-min <R_max>] [--alpha <a>] [--jet-distance <R_max>]
+/// [--smooth-every <steps>]` (`--h-min 0`: no refinement; `--smooth-every 0`: no smoothing).
 #[derive(Debug, Clone, Copy)]
 struct Opts {
     k: usize,
@@ -55,6 +58,8 @@ struct Opts {
     h_min: f64,
     alpha: f64,
     jet_distance: f64,
+    smooth_every: Option<u32>,
+    fair: f64,
 }
 
 impl Opts {
@@ -88,6 +93,8 @@ impl Opts {
             // the axisymmetric BEM's 0.05 on the axis; 0.15 beside the vertical wall, where a
             // 320-triangle mesh's off-axis jet tip loses its shape below a gap of ≈ 0.13 R_max
             jet_distance: flag("--jet-distance")?.unwrap_or(if wall_below { 0.05 } else { 0.15 }),
+            smooth_every: flag("--smooth-every")?.map(|v| v as u32),
+            fair: flag("--fair")?.unwrap_or(FAIR),
         })
     }
 
@@ -110,6 +117,12 @@ impl Opts {
         }
         if self.h_min != H_MIN || self.alpha != ALPHA {
             c += &format!("/h_min_{}_alpha_{}", self.h_min, self.alpha);
+        }
+        if self.fair != FAIR {
+            c += &format!("/fair_{}", self.fair);
+        }
+        if let Some(s) = self.smooth_every {
+            c += &format!("/smooth_every_{s}");
         }
         c
     }
@@ -165,6 +178,10 @@ fn setup(o: &Opts) -> Res<Run> {
     // the energy guard of the inclined-wall test (tests/bem3d_bubble.rs)
     p.energy_tol = 0.05;
     p.jet_distance = o.jet_distance;
+    if let Some(s) = o.smooth_every {
+        p.smooth_every = s;
+    }
+    p.fair_weight = o.fair;
     // an icosphere vertex pointing at the wall, the mesh mirror-symmetric about x = 0, the plane of
     // the wall normal and gravity (for the wall below, any plane through the axis)
     let in_plane = if o.wall_below { [0.0, 1.0, 0.0] } else { UP.map(|a| -a) };

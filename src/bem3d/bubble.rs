@@ -27,6 +27,11 @@
 //!   ref. 48) in its simplest form: the nodes slide along the surface, the shape is not smoothed.
 //!   Within 0.05 of a wall the axisymmetric BEM's film limiter applies: a node keeps at least the
 //!   smallest wall gap of itself and its neighbours before the smoothing.
+//! * **Local refinement next to the wall** ([`refine_at_wall`], [`WallRefine`]): triangles larger
+//!   than `max(h_min, alpha · gap)` are bisected by the conforming longest-edge scheme of
+//!   [`super::mesh::refine_marked`] (Rivara 1984) at the edge midpoints, so the refined polyhedron
+//!   and φ are the old ones and only the next solve sees the finer panels; the caller's buffers
+//!   carry the spare capacity and the workspace grows with the node count (`driver::bubble3d`).
 //! * **Jet detector**: the node with the largest inward normal speed −u·n (the jet tip); the
 //!   distance from it along its velocity to the first other triangle of the surface (ray–triangle
 //!   intersection, Möller & Trumbore 1997) is the jet's remaining gap; it fires below
@@ -81,6 +86,11 @@ pub struct Bubble3dParams {
     pub has_wall: u32,
     /// Smooth tangentially every this many steps (0: never).
     pub smooth_every: u32,
+    /// Taubin weight λ ∈ [0, 0.5] of the surface fairing that runs with the tangential smoothing
+    /// (0: none; [`Self::benchmark`] 0): two Laplacian passes of the node's normal offset and of φ,
+    /// λ then μ = λ/(0.1 λ − 1), which damp the node-to-node sawtooth and keep smooth shapes
+    /// (no shrinking; Taubin 1995) [-].
+    pub fair_weight: f64,
 }
 
 impl Bubble3dParams {
@@ -105,6 +115,7 @@ impl Bubble3dParams {
             dt_min: 0.0,
             has_wall: 0,
             smooth_every: 5,
+            fair_weight: 0.0,
         }
     }
 
@@ -174,6 +185,12 @@ impl Bubble3dParams {
             if x < 0.0 {
                 return Err(Error::NonPositive { what, value: x });
             }
+        }
+        finite(self.fair_weight, "fair_weight")?;
+        if !(0.0..=0.5).contains(&self.fair_weight) {
+            return Err(Error::InvalidParameter {
+                what: "fair_weight must be in [0, 0.5]",
+            });
         }
         if self.smooth_weight > 1.0 || self.has_wall > 1 {
             return Err(Error::InvalidParameter {
@@ -825,6 +842,11 @@ pub fn step(
     on_y0(&mut w, |yx, yp, w| {
         if p.smooth_every > 0 && s.steps % p.smooth_every as u64 == 0 && p.smooth_weight > 0.0 {
             smooth_tangential(p, tri, yx, yp, w)?;
+            if p.fair_weight > 0.0 {
+                let lam = p.fair_weight;
+                fair_pass(p, tri, yx, yp, w, lam)?;
+                fair_pass(p, tri, yx, yp, w, lam / (0.1 * lam - 1.0))?;
+            }
         }
         solve_state(p, &mut s, tri, yx, yp, w)
     })?;
@@ -1015,6 +1037,67 @@ pub fn refine_at_wall(
         st.velocity_valid = 0;
     }
     Ok((nn, nt))
+}
+
+/// One pass of the surface fairing ([`Bubble3dParams::fair_weight`]): every node moved by `lam`
+/// times the normal part of the offset to the area-weighted centroid of its triangles, φ by `lam`
+/// times the offset of the area-weighted mean of φ over them (the linear element's mean), both
+/// with the old geometry; the film limiter of [`smooth_tangential`]. Taubin 1995 ("A signal
+/// processing approach to fair surface design", SIGGRAPH): the pair λ, μ = λ/(0.1 λ − 1) has the
+/// pass band k < 0.1 of the (normalised) Laplacian, so the sawtooth (k ≈ 1–2) is damped by a
+/// factor ≈ 0.6–0.8 per pair at λ = 0.33 and the sphere's curvature (k ≈ h²) is kept. Uses `w.tmp`
+/// (3n centroids, n means), `w.grad` (n gaps), `w.nrm`, `w.wsum`.
+fn fair_pass(p: &Bubble3dParams, tri: &[u32], x: &mut [f64], phi: &mut [f64], w: &mut Work<'_>, lam: f64) -> Result<()> {
+    let n = phi.len();
+    let gap_of = |xi: &[f64; 3]| dot(&sub(xi, &p.wall_point), &p.wall_normal);
+    {
+        let mesh = Mesh::new(x, tri)?;
+        node_geometry(&mesh, phi, w);
+        let (c, pbar) = w.tmp.split_at_mut(3 * n);
+        c.fill(0.0);
+        pbar[..n].fill(0.0);
+        w.grad[..n].fill(f64::MAX);
+        w.wsum.fill(0.0);
+        for t in 0..mesh.n_triangles() {
+            let idx = mesh.triangle(t);
+            let a = mesh.panel(t);
+            let nn = cross(&sub(&a[1], &a[0]), &sub(&a[2], &a[0]));
+            let area2 = sqrt(dot(&nn, &nn));
+            let g3 = if p.has_wall != 0 {
+                a.iter().map(gap_of).fold(f64::MAX, f64::min)
+            } else {
+                f64::MAX
+            };
+            let pm = (phi[idx[0]] + phi[idx[1]] + phi[idx[2]]) / 3.0;
+            for &i in &idx {
+                for k in 0..3 {
+                    c[3 * i + k] += area2 * (a[0][k] + a[1][k] + a[2][k]) / 3.0;
+                }
+                pbar[i] += area2 * pm;
+                w.wsum[i] += area2;
+                w.grad[i] = w.grad[i].min(g3);
+            }
+        }
+    }
+    for i in 0..n {
+        let xi = at3(x, i);
+        let nv = at3(w.nrm, i);
+        let dn = (0..3).map(|k| (w.tmp[3 * i + k] / w.wsum[i] - xi[k]) * nv[k]).sum::<f64>();
+        let mut dx: [f64; 3] = core::array::from_fn(|k| lam * dn * nv[k]);
+        if p.has_wall != 0 {
+            let (g, gm) = (gap_of(&xi), w.grad[i]);
+            let toward = dot(&dx, &p.wall_normal);
+            if gm < FILM_BAND && toward < 0.0 && g + toward < gm {
+                let s = ((gm - g) / toward).clamp(0.0, 1.0);
+                dx = dx.map(|v| s * v);
+            }
+        }
+        for k in 0..3 {
+            x[3 * i + k] += dx[k];
+        }
+        phi[i] += lam * (w.tmp[3 * n + i] / w.wsum[i] - phi[i]);
+    }
+    Ok(())
 }
 
 /// ∂φ/∂n (outward) at the current nodes, from the velocity held in the workspace (valid after

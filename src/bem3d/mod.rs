@@ -10,7 +10,8 @@
 //!   dense solve.
 //! * [`bubble`]: bubble dynamics (state, RK4 step, gas law, gravity, wall by images, tangential
 //!   smoothing, jet detector, volume / centroid / energy / Kelvin impulse).
-//! * [`mesh`]: icosahedral and octahedral sphere meshes on caller buffers.
+//! * [`mesh`]: icosahedral and octahedral sphere meshes on caller buffers, node normals and conforming
+//!   local refinement by longest-edge bisection (Rivara 1984).
 //!
 //! Linear elements with collocation at the nodes are the discretisation of the seed's ref. 48 (Zhang,
 //! Yeo, Khoo & Wang 2001): the unknowns live at the nodes, where a bubble surface moves, and a mesh of
