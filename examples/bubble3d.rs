@@ -115,6 +115,9 @@ impl Opts {
         if self.wall_below {
             c += "/wall_below";
         }
+        if self.k != 4 {
+            c += &format!("/k{}", self.k);
+        }
         if self.h_min != H_MIN || self.alpha != ALPHA {
             c += &format!("/h_min_{}_alpha_{}", self.h_min, self.alpha);
         }
@@ -240,9 +243,18 @@ fn write_wall(run: &Run, dir: &CaseDir) -> Res<()> {
     let (w, n) = (run.b.p.wall_point, run.b.p.wall_normal);
     // two unit vectors in the wall plane: x (⟂ both walls' normals) and n × x
     let t1 = [1.0, 0.0, 0.0];
-    let t2 = [n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2], n[0] * t1[1] - n[1] * t1[0]];
+    let t2 = [
+        n[1] * t1[2] - n[2] * t1[1],
+        n[2] * t1[0] - n[0] * t1[2],
+        n[0] * t1[1] - n[1] * t1[0],
+    ];
     let corner = |a: f64, b: f64| -> [f64; 3] { std::array::from_fn(|i| (w[i] + a * t1[i] + b * t2[i]) * l) };
-    let pts = vec![corner(-2.0, -2.0), corner(2.0, -2.0), corner(2.0, 2.0), corner(-2.0, 2.0)];
+    let pts = vec![
+        corner(-2.0, -2.0),
+        corner(2.0, -2.0),
+        corner(2.0, 2.0),
+        corner(-2.0, 2.0),
+    ];
     VtpWriter::new(pts).polygon([0, 3, 2, 1]).write(dir.file("wall.vtp"))?;
     Ok(())
 }
@@ -336,7 +348,8 @@ fn integrate(run: &mut Run, dir: &CaseDir) -> Res<Outcome> {
         o.t_ms.push(d.t * run.sc.time * 1e3);
         o.r_eq.push(d.r_eq * run.sc.length);
         let n = run.b.p.wall_normal;
-        o.drift_wall.push(-(0..3).map(|i| (d.centroid[i] - c0[i]) * n[i]).sum::<f64>() * run.sc.length * 1e3);
+        o.drift_wall
+            .push(-(0..3).map(|i| (d.centroid[i] - c0[i]) * n[i]).sum::<f64>() * run.sc.length * 1e3);
         o.drift_up.push((d.centroid[2] - c0[2]) * run.sc.length * 1e3);
         o.drift_e = o.drift_e.max((d.e_total / e0 - 1.0).abs());
         if d.r_eq > o.r_max {

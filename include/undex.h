@@ -888,6 +888,13 @@ typedef struct UndexBubble3dParams {
      * Smooth tangentially every this many steps (0: never).
      */
     uint32_t smooth_every;
+    /**
+     * Taubin weight λ ∈ [0, 0.5] of the surface fairing that runs with the tangential smoothing
+     * (0: none; [`Self::benchmark`] 0): two Laplacian passes of the node's normal offset and of φ,
+     * λ then μ = λ/(0.1 λ − 1), which damp the node-to-node sawtooth and keep smooth shapes
+     * (no shrinking; Taubin 1995) [-].
+     */
+    double fair_weight;
 } UndexBubble3dParams;
 
 /**

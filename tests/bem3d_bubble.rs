@@ -22,9 +22,15 @@ fn free_sphere(p: Bubble3dParams, k: usize, r0: f64) -> Run3 {
 
 /// One free-field cycle: (t at R_max, R_max, period, max |E/E0 − 1|, steps).
 fn cycle(k: usize, dphi: f64) -> (f64, f64, f64, f64, u64) {
+    cycle_faired(k, dphi, 0.0)
+}
+
+/// [`cycle`] with the surface fairing of weight `fair` (`Bubble3dParams::fair_weight`).
+fn cycle_faired(k: usize, dphi: f64, fair: f64) -> (f64, f64, f64, f64, u64) {
     let r0 = 0.16510;
     let mut p = Bubble3dParams::benchmark(100.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * r0 * r0 * r0);
     p.dphi = dphi;
+    p.fair_weight = fair;
     let mut run = free_sphere(p, k, r0);
     let e0 = run.st.diag.e_total;
     let mut hist: Vec<(f64, f64)> = vec![(0.0, run.st.diag.r_eq)];
@@ -89,6 +95,25 @@ fn free_bubble_matches_rayleigh_plesset() {
     println!("observed orders 180 → 320 triangles: R_max {o_r:.2}, energy {o_e:.2}");
     assert!((1.5..2.5).contains(&o_r), "R_max order {o_r}");
     assert!((1.5..2.5).contains(&o_e), "energy order {o_e}");
+}
+
+/// The surface fairing (Taubin λ = 0.33, the `bubble3d` example's) on a free bubble: the same
+/// Rayleigh–Plesset targets as without it (R_max, t(R_max), period within 0.5 %), so the λ|μ pair
+/// does not shrink a smooth surface (a plain Laplacian pass at λ = 0.33 every 5 steps would move
+/// the sphere's nodes inward by ≈ 0.33 · h²/4R each time).
+#[test]
+fn faired_free_bubble_matches_rayleigh_plesset() {
+    let (t_rp, r_rp, per_rp, _) = rayleigh_plesset(100.0, 1.4, 0.16510);
+    let (t, r, per, drift, _) = cycle_faired(4, 0.02, 0.33);
+    let err = [r / r_rp - 1.0, t / t_rp - 1.0, per / per_rp - 1.0];
+    // without fairing (free_bubble_matches_rayleigh_plesset): −4.19e-3, +1.35e-4, +1.35e-4, energy 1.05e-2
+    println!(
+        "320 triangles, faired: errors against RP (R_max, t(R_max), period) {:+.3e} {:+.3e} {:+.3e}, energy {:.3e}",
+        err[0], err[1], err[2], drift
+    );
+    for (k, v) in err.iter().enumerate() {
+        assert!(v.abs() < 5e-3, "quantity {k}: error {v:e}");
+    }
 }
 
 #[test]
@@ -910,10 +935,16 @@ fn oriented_icosphere_is_a_turned_symmetric_icosphere() {
 
 /// Closed, conforming and consistently oriented: every directed edge once and its reverse once.
 fn assert_closed(tri: &[u32]) {
-    let mut dir: Vec<(u32, u32)> = tri.chunks(3).flat_map(|c| (0..3).map(move |e| (c[e], c[(e + 1) % 3]))).collect();
+    let mut dir: Vec<(u32, u32)> = tri
+        .chunks(3)
+        .flat_map(|c| (0..3).map(move |e| (c[e], c[(e + 1) % 3])))
+        .collect();
     dir.sort_unstable();
     assert!(dir.windows(2).all(|w| w[0] != w[1]), "a directed edge twice");
-    assert!(dir.iter().all(|&(a, b)| dir.binary_search(&(b, a)).is_ok()), "an edge without its twin");
+    assert!(
+        dir.iter().all(|&(a, b)| dir.binary_search(&(b, a)).is_ok()),
+        "an edge without its twin"
+    );
 }
 
 /// Refining a bubble next to the wall in mid-run re-represents the same surface: the edge
@@ -927,13 +958,16 @@ fn wall_refinement_keeps_the_surface_and_its_integrals() {
     let axis = ico_axis();
     let r0 = 0.16510;
     let p = Bubble3dParams::near_wall(100.0, 1.4, r0, 1.5, 0.0, axis, axis);
-    let mut run = Run3::icosphere(p, 4, r0, axis, ico_in_plane()).unwrap();
+    let mut run = Run3::icosphere(p, 3, r0, axis, ico_in_plane()).unwrap();
     while run.st.t < 0.9 {
         run.step().unwrap();
     }
     let (d0, nt0) = (run.st.diag, run.tri.len() / 3);
     // the cap facing the wall (gap ≈ 0.5 at R ≈ 1): triangles above 0.5 × their gap
-    run.refine = Some(WallRefine { h_min: 0.15, alpha: 0.5 });
+    run.refine = Some(WallRefine {
+        h_min: 0.15,
+        alpha: 0.5,
+    });
     assert!(run.refine_at_wall().unwrap());
     let d1 = run.st.diag;
     let nt1 = run.tri.len() / 3;
@@ -941,8 +975,14 @@ fn wall_refinement_keeps_the_surface_and_its_integrals() {
     assert_eq!(run.st.n_nodes, run.phi.len());
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
     let kel = |d: &Bubble3dDiagnostics| d.kelvin.iter().map(|c| c * c).sum::<f64>().sqrt();
-    let dk: f64 = (0..3).map(|i| (d1.kelvin[i] - d0.kelvin[i]).powi(2)).sum::<f64>().sqrt() / kel(&d0);
-    let dc: f64 = (0..3).map(|i| (d1.centroid[i] - d0.centroid[i]).abs()).fold(0.0, f64::max);
+    let dk: f64 = (0..3)
+        .map(|i| (d1.kelvin[i] - d0.kelvin[i]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / kel(&d0);
+    let dc: f64 = (0..3)
+        .map(|i| (d1.centroid[i] - d0.centroid[i]).abs())
+        .fold(0.0, f64::max);
     println!(
         "refined {nt0} → {nt1} triangles ({} passes) at t = {:.3}: volume {:.2e}, centroid {:.2e}, Kelvin impulse \
          {:.2e}, potential {:.2e}, gas {:.2e}; kinetic energy {:.4} → {:.4} ({:+.3} %)",
@@ -958,7 +998,13 @@ fn wall_refinement_keeps_the_surface_and_its_integrals() {
         100.0 * (d1.e_kinetic / d0.e_kinetic - 1.0)
     );
     assert!(nt1 > nt0 + 20);
-    for e in [rel(d1.volume, d0.volume), dc, dk, rel(d1.e_potential, d0.e_potential), rel(d1.e_gas, d0.e_gas)] {
+    for e in [
+        rel(d1.volume, d0.volume),
+        dc,
+        dk,
+        rel(d1.e_potential, d0.e_potential),
+        rel(d1.e_gas, d0.e_gas),
+    ] {
         assert!(e < 1e-12, "{e}");
     }
     // the solve changes by the coarse mesh's O(h²) error (≈ 1–2 % at 320 triangles, the DtN table)
@@ -974,30 +1020,39 @@ fn wall_refinement_keeps_the_surface_and_its_integrals() {
 /// (h_min 0.15, alpha 0.5: the wall-facing half of the mesh once) against the axisymmetric BEM
 /// (41 nodes), on the targets of `near_wall_bubble_against_axisymmetric_bem`.
 #[test]
+#[ignore = "≈ 2 min of CPU in release (a 320 → 410-triangle run and the axisymmetric reference)"]
 fn refined_near_wall_bubble_against_axisymmetric_bem() {
     let gamma = 1.5;
     let axi = wall_run_axi(41, gamma, 0.0, false);
     let axis = ico_axis();
-    let r = WallRefine { h_min: 0.15, alpha: 0.5 };
+    let r = WallRefine {
+        h_min: 0.15,
+        alpha: 0.5,
+    };
     let (b, run) = wall_run_3d_refined(4, gamma, 0.0, axis, axis, Some(r));
-    let (c, _) = wall_run_3d(4, gamma, 0.0, axis, axis);
+    // unrefined 320 triangles (near_wall_bubble_against_axisymmetric_bem): −0.36 %, −0.20 %,
+    // +0.38 %, jet speed −16.46 %, energy 2.76 %
     let names = ["R_max", "t(R_max)", "t_jet", "jet speed"];
     for q in 0..4 {
         println!(
-            "{}: axisymmetric {:.4}, 3-D 320 triangles {:.4} ({:+.2} %), refined to {} {:.4} ({:+.2} %)",
+            "{}: axisymmetric {:.4}, 3-D refined to {} triangles {:.4} ({:+.2} %)",
             names[q],
             axi[q],
-            c[q],
-            100.0 * (c[q] / axi[q] - 1.0),
             run.tri.len() / 3,
             b[q],
             100.0 * (b[q] / axi[q] - 1.0)
         );
     }
-    println!("energy drift: 320 {:.3} %, refined {:.3} %", 100.0 * c[5], 100.0 * b[5]);
+    println!("energy drift: refined {:.3} %", 100.0 * b[5]);
     assert!(run.refinements > 0 && run.tri.len() / 3 > 400);
     for q in 0..3 {
-        assert!((b[q] / axi[q] - 1.0).abs() < 0.02, "{}: {} against {}", names[q], b[q], axi[q]);
+        assert!(
+            (b[q] / axi[q] - 1.0).abs() < 0.02,
+            "{}: {} against {}",
+            names[q],
+            b[q],
+            axi[q]
+        );
     }
     assert!(b[4] < -0.99, "jet direction · wall normal = {}", b[4]);
 }

@@ -38,7 +38,9 @@ fn lin(p: &[f64]) -> f64 {
 fn refine(b: &mut Buf, split: EdgeSplit<'_>, mark: impl FnMut(usize, &[[f64; 3]; 3]) -> bool) -> Result<(), Error> {
     let s = refine_scratch_len(b.nt);
     let (mut keys, mut mids) = (vec![0u64; s], vec![0u32; s]);
-    let (nn, nt) = refine_marked(&mut b.x, &mut b.phi, b.nn, &mut b.tri, b.nt, split, &mut keys, &mut mids, mark)?;
+    let (nn, nt) = refine_marked(
+        &mut b.x, &mut b.phi, b.nn, &mut b.tri, b.nt, split, &mut keys, &mut mids, mark,
+    )?;
     (b.nn, b.nt) = (nn, nt);
     Ok(())
 }
@@ -52,7 +54,10 @@ fn volume(b: &Buf) -> f64 {
 /// outward (normal · centroid > 0 on a sphere about the origin); Euler characteristic 2.
 fn check_closed(b: &Buf) {
     let t = &b.tri[..3 * b.nt];
-    let mut dir: Vec<(u32, u32)> = t.chunks(3).flat_map(|c| (0..3).map(move |e| (c[e], c[(e + 1) % 3]))).collect();
+    let mut dir: Vec<(u32, u32)> = t
+        .chunks(3)
+        .flat_map(|c| (0..3).map(move |e| (c[e], c[(e + 1) % 3])))
+        .collect();
     dir.sort_unstable();
     assert!(dir.windows(2).all(|w| w[0] != w[1]), "a directed edge twice");
     for &(a, c) in &dir {
@@ -86,7 +91,11 @@ fn min_angle(b: &Buf) -> f64 {
     let mut m = f64::MAX;
     for c in b.tri[..3 * b.nt].chunks(3) {
         for e in 0..3 {
-            let (p, q, r) = (node(b, c[e] as usize), node(b, c[(e + 1) % 3] as usize), node(b, c[(e + 2) % 3] as usize));
+            let (p, q, r) = (
+                node(b, c[e] as usize),
+                node(b, c[(e + 1) % 3] as usize),
+                node(b, c[(e + 2) % 3] as usize),
+            );
             let u = [0, 1, 2].map(|k| q[k] - p[k]);
             let v = [0, 1, 2].map(|k| r[k] - p[k]);
             let d: f64 = (0..3).map(|k| u[k] * v[k]).sum();
@@ -133,7 +142,11 @@ fn curved_edge_nodes_converge_to_the_sphere() {
             } else {
                 nrm.copy_from_slice(&b.x[..3 * b.nn]); // unit sphere: the exact normal is x
             }
-            let split = if s == 0 { EdgeSplit::Midpoint } else { EdgeSplit::Curved(&nrm) };
+            let split = if s == 0 {
+                EdgeSplit::Midpoint
+            } else {
+                EdgeSplit::Curved(&nrm)
+            };
             refine(&mut b, split, |_, _| true).unwrap();
             check_closed(&b);
             out[2 * s] = (n0..b.nn)
@@ -174,10 +187,19 @@ fn local_refinement_is_conforming_and_keeps_its_angles() {
     let (v0, a0, nt0) = (volume(&b), min_angle(&b), b.nt);
     // three passes on a cap around +z, each marking the triangles whose centroid is above 0.7
     for pass in 0..3 {
-        refine(&mut b, EdgeSplit::Midpoint, |_, c| (c[0][2] + c[1][2] + c[2][2]) / 3.0 > 0.7).unwrap();
+        refine(&mut b, EdgeSplit::Midpoint, |_, c| {
+            (c[0][2] + c[1][2] + c[2][2]) / 3.0 > 0.7
+        })
+        .unwrap();
         check_closed(&b);
         let a = min_angle(&b);
-        println!("pass {pass}: {} nodes, {} triangles, min angle {:.2}° (start {:.2}°)", b.nn, b.nt, a.to_degrees(), a0.to_degrees());
+        println!(
+            "pass {pass}: {} nodes, {} triangles, min angle {:.2}° (start {:.2}°)",
+            b.nn,
+            b.nt,
+            a.to_degrees(),
+            a0.to_degrees()
+        );
         assert!(a >= 0.5 * a0, "Rivara's bound");
     }
     assert!(b.nt > 2 * nt0);
@@ -190,7 +212,12 @@ fn local_refinement_is_conforming_and_keeps_its_angles() {
     for c in b.tri[..3 * b.nt].chunks(3) {
         let p = [0, 1, 2].map(|m| node(&b, c[m] as usize));
         let h = (0..3)
-            .map(|e| (0..3).map(|k| (p[e][k] - p[(e + 1) % 3][k]).powi(2)).sum::<f64>().sqrt())
+            .map(|e| {
+                (0..3)
+                    .map(|k| (p[e][k] - p[(e + 1) % 3][k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
             .fold(0.0, f64::max);
         let z = (p[0][2] + p[1][2] + p[2][2]) / 3.0;
         if z > 0.9 {
@@ -233,7 +260,17 @@ fn capacity_shortfall_is_an_error_with_the_size_and_writes_nothing() {
     // scratch too short, bad indices
     let mut b = icosphere(2, 1000);
     let (mut k, mut m) = (vec![0u64; 3 * b.nt - 1], vec![0u32; 3 * b.nt]);
-    let r = refine_marked(&mut b.x, &mut b.phi, b.nn, &mut b.tri, b.nt, EdgeSplit::Midpoint, &mut k, &mut m, |_, _| true);
+    let r = refine_marked(
+        &mut b.x,
+        &mut b.phi,
+        b.nn,
+        &mut b.tri,
+        b.nt,
+        EdgeSplit::Midpoint,
+        &mut k,
+        &mut m,
+        |_, _| true,
+    );
     assert!(matches!(r, Err(Error::WorkspaceTooSmall { .. })));
     b.tri[0] = b.nn as u32;
     assert!(refine(&mut b, EdgeSplit::Midpoint, |_, _| true).is_err());

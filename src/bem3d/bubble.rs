@@ -1047,7 +1047,14 @@ pub fn refine_at_wall(
 /// pass band k < 0.1 of the (normalised) Laplacian, so the sawtooth (k ≈ 1–2) is damped by a
 /// factor ≈ 0.6–0.8 per pair at λ = 0.33 and the sphere's curvature (k ≈ h²) is kept. Uses `w.tmp`
 /// (3n centroids, n means), `w.grad` (n gaps), `w.nrm`, `w.wsum`.
-fn fair_pass(p: &Bubble3dParams, tri: &[u32], x: &mut [f64], phi: &mut [f64], w: &mut Work<'_>, lam: f64) -> Result<()> {
+fn fair_pass(
+    p: &Bubble3dParams,
+    tri: &[u32],
+    x: &mut [f64],
+    phi: &mut [f64],
+    w: &mut Work<'_>,
+    lam: f64,
+) -> Result<()> {
     let n = phi.len();
     let gap_of = |xi: &[f64; 3]| dot(&sub(xi, &p.wall_point), &p.wall_normal);
     {
@@ -1082,7 +1089,9 @@ fn fair_pass(p: &Bubble3dParams, tri: &[u32], x: &mut [f64], phi: &mut [f64], w:
     for i in 0..n {
         let xi = at3(x, i);
         let nv = at3(w.nrm, i);
-        let dn = (0..3).map(|k| (w.tmp[3 * i + k] / w.wsum[i] - xi[k]) * nv[k]).sum::<f64>();
+        let dn = (0..3)
+            .map(|k| (w.tmp[3 * i + k] / w.wsum[i] - xi[k]) * nv[k])
+            .sum::<f64>();
         let mut dx: [f64; 3] = core::array::from_fn(|k| lam * dn * nv[k]);
         if p.has_wall != 0 {
             let (g, gm) = (gap_of(&xi), w.grad[i]);

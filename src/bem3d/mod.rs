@@ -45,8 +45,8 @@ pub use assemble::{
 };
 pub use bubble::{Bubble3dDiagnostics, Bubble3dParams, Bubble3dState, WallRefine};
 pub use mesh::{
-    node_normals, oriented_icosphere, refine_marked, refine_scratch_len, sphere_counts, sphere_mesh, EdgeSplit, SphereBase,
-    MAX_DIVISIONS,
+    node_normals, oriented_icosphere, refine_marked, refine_scratch_len, sphere_counts, sphere_mesh, EdgeSplit,
+    SphereBase, MAX_DIVISIONS,
 };
 pub use panel::{
     influence, influence_exact, influence_geom, normal_area, solid_angle, Bem3dRules, PanelGeom, PanelInfluence,
