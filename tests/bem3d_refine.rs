@@ -23,7 +23,7 @@ fn icosphere(k: usize, cap: usize) -> Buf {
     let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
     sphere_mesh(SphereBase::Icosahedron, k, 1.0, [0.0; 3], &mut x, &mut tri).unwrap();
     // a linear φ
-    let phi: Vec<f64> = x.chunks(3).map(|p| lin(p)).collect();
+    let phi: Vec<f64> = x.chunks(3).map(lin).collect();
     x.resize(3 * cap, 0.0);
     let mut phi = phi;
     phi.resize(cap, 0.0);
