@@ -15,9 +15,14 @@
 //! (`bem3d::oriented_icosphere`; the run is `driver::bubble3d::Bubble3dRun`, the set-up the tests
 //! in `tests/bem3d_bubble.rs` use).
 //!
-//! Run: `cargo run --release --example bubble3d [k] [standoff_m]` (icosphere divisions k, 20 k²
-//! triangles, default 4 = 320 triangles; the stand-off default is the seed's 0.19 m, another one
-//! writes to `output/bubble3d/standoff_<m>/`). Writes `output/bubble3d/`: `bubble3d_surface.pvd` + `bubble3d/
+//! Run: `cargo run --release --example bubble3d [k] [standoff_m] [--wall-below] [--h-min h]
+//! [--alpha a] [--fair λ] [--smooth-every n] [--jet-distance d]` (icosphere divisions k, 20 k²
+//! triangles at the start, default 4 = 320 triangles; the stand-off default is the seed's 0.19 m;
+//! `--wall-below`: the wall under the charge, the axisymmetric BEM's geometry, for the comparison
+//! with `examples/bubble.rs`; local refinement next to the wall `bem3d::WallRefine` with
+//! h_min = 0.2 R_max and α = 3 by default, `--h-min 0` for none; the surface fairing
+//! `Bubble3dParams::fair_weight` 0.33 by default; non-default choices write to sub-folders of
+//! `output/bubble3d/`, e.g. `standoff_<m>/`, `wall_below/`, `k5/`). Writes `output/bubble3d/`: `bubble3d_surface.pvd` + `bubble3d/
 //! surface_NNNNN.vtp` (points in m; point data `phi` [m²/s], `velocity` [m/s], `un` outward normal
 //! velocity [m/s], `pressure` [Pa]: the liquid-side pressure on the surface from the unsteady
 //! Bernoulli equation with the node rates, p = p∞ − ρ(∂φ/∂t + ½|u|²) − ρ g z, which by the dynamic

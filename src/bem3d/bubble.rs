@@ -27,6 +27,10 @@
 //!   ref. 48) in its simplest form: the nodes slide along the surface, the shape is not smoothed.
 //!   Within 0.05 of a wall the axisymmetric BEM's film limiter applies: a node keeps at least the
 //!   smallest wall gap of itself and its neighbours before the smoothing.
+//! * **Surface fairing** (optional, [`Bubble3dParams::fair_weight`]): with the smoothing, Taubin's
+//!   (1995) λ|μ pair of Laplacian passes of the normal offset and φ, which damps the node-to-node
+//!   sawtooth of a nearly flat surface next to a wall (the role of the axisymmetric BEM's five-point
+//!   filter) without shrinking smooth shapes.
 //! * **Local refinement next to the wall** ([`refine_at_wall`], [`WallRefine`]): triangles larger
 //!   than `max(h_min, alpha · gap)` are bisected by the conforming longest-edge scheme of
 //!   [`super::mesh::refine_marked`] (Rivara 1984) at the edge midpoints, so the refined polyhedron
