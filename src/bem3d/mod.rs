@@ -11,7 +11,8 @@
 //! * [`bubble`]: bubble dynamics (state, RK4 step, gas law, gravity, wall by images, tangential
 //!   smoothing, jet detector, volume / centroid / energy / Kelvin impulse).
 //! * [`field`]: the flow at host points (φ, ∇φ, ∂φ/∂t, pressure) from a bubble state.
-//! * [`mesh`]: icosahedral and octahedral sphere meshes on caller buffers.
+//! * [`mesh`]: icosahedral and octahedral sphere meshes on caller buffers, node normals and conforming
+//!   local refinement by longest-edge bisection (Rivara 1984).
 //!
 //! Linear elements with collocation at the nodes are the discretisation of the seed's ref. 48 (Zhang,
 //! Yeo, Khoo & Wang 2001): the unknowns live at the nodes, where a bubble surface moves, and a mesh of
@@ -44,8 +45,11 @@ pub mod panel;
 pub use assemble::{
     assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh, MIN_ASPECT,
 };
-pub use bubble::{Bubble3dDiagnostics, Bubble3dParams, Bubble3dState};
-pub use mesh::{oriented_icosphere, sphere_counts, sphere_mesh, SphereBase, MAX_DIVISIONS};
+pub use bubble::{Bubble3dDiagnostics, Bubble3dParams, Bubble3dState, WallRefine};
+pub use mesh::{
+    node_normals, oriented_icosphere, refine_marked, refine_scratch_len, sphere_counts, sphere_mesh, EdgeSplit,
+    SphereBase, MAX_DIVISIONS,
+};
 pub use panel::{
     influence, influence_exact, influence_geom, normal_area, solid_angle, Bem3dRules, PanelGeom, PanelInfluence,
 };
