@@ -92,7 +92,7 @@ fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (V
     let mut p = SphParams::new(Geometry::Cartesian, [-0.05, 0.0, 0.0], [0.12, 0.0, 0.0]);
     p.alpha = 1.0;
     p.beta = 10.0;
-    p.burn_width = 3.0 * dx;
+    p.burn_width = burn_w() * dx;
     configure(&mut p);
     let mut sys = SphSystem::<1>::new(p, vec![Material::Jwl(jwl), Material::MieGruneisen(water)]);
     let e_w = water.energy_from_density_pressure(1000.0, 101_325.0).unwrap();
@@ -130,6 +130,11 @@ fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (V
         }
     }
     (peak_w, peak_e)
+}
+
+/// Burn ramp in units of dx (scratch: `SPH_BURN`, default 3).
+fn burn_w() -> f64 {
+    std::env::var("SPH_BURN").map_or(3.0, |s| s.parse().unwrap())
 }
 
 /// Distances into the water [m] at which the transmitted peak is compared (initial positions of the
@@ -195,15 +200,22 @@ fn godunov_peaks(n: usize, pm: f64) -> Vec<f64> {
             }
         })
         .collect();
-    s.set_burn(tl, 3.0 * dx).unwrap();
+    s.set_burn(tl, burn_w() * dx).unwrap();
     let k = nearest(DIST[DIST.len() - 1] + 0.1e-3, dx) + 1;
     let t_end = le / d + (k as f64 + 10.0) * dx / 5000.0;
     let mut peak = vec![0.0f64; k];
+    let mut det = 0.0f64;
     while s.time() < t_end {
         s.step(f64::INFINITY).unwrap();
         for (j, pk) in peak.iter_mut().enumerate() {
             *pk = pk.max(s.pressure()[n + j]);
         }
+        for j in n.saturating_sub(100)..n - 10 {
+            det = det.max(s.pressure()[j]);
+        }
+    }
+    if std::env::var("SPH_DET").is_ok() {
+        println!("Godunov n = {n}: detonation peak {:.2} GPa", det / 1e9);
     }
     DIST.iter().map(|&d| at_distance(&peak, dx, d) / pm).collect()
 }
@@ -268,4 +280,168 @@ fn impedance_match_lies_between_the_acoustic_bounds() {
         acoustic / 1e9
     );
     assert!(pm < p_cj && pm > acoustic && um > u_cj);
+}
+
+/// Scratch study (ignored): the table of docs/sph_contact.md for the scheme chosen by
+/// `SPH_CONTACT_SCHEME` (stage = contact Riemann + reconstructed viscosity + corrected continuity).
+#[test]
+#[ignore = "study"]
+fn scheme_study() {
+    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    let g = godunov_peaks(1600, pm);
+    let scheme = std::env::var("SPH_CONTACT_SCHEME").unwrap_or_default();
+    let mode = std::env::var("SPH_SCRATCH").map_or(0, |s| s.parse().unwrap());
+    undex::sph::rates::SCRATCH_MODE.store(mode, std::sync::atomic::Ordering::Relaxed);
+    for n in [100usize, 200, 400] {
+        let dx = 0.02 / n as f64;
+        let k = nearest(DIST[DIST.len() - 1] + 0.1e-3, dx) + 1;
+        let (w, e) = slab_into_water(n, 100.min(n), |p| {
+            if scheme.contains("stage") {
+                p.contact_riemann = true;
+                p.visc_reconstruct = true;
+                p.gradient_correction = undex::sph::GradientCorrection::Continuity;
+            }
+            if scheme.contains("full") {
+                p.gradient_correction = undex::sph::GradientCorrection::Full;
+            }
+            p.contact_closure = std::env::var("SPH_CONTACT_CLOSURE").map_or(0, |s| s.parse().unwrap());
+        });
+        let _ = k;
+        let s: Vec<f64> = DIST.iter().map(|&d| at_distance(&w, dx, d) / pm).collect();
+        let rel: Vec<f64> = (0..4).map(|i| 100.0 * (s[i] / g[i] - 1.0)).collect();
+        let det = e[10..].iter().cloned().fold(0.0, f64::max);
+        println!("{scheme} n = {n}: rel % {rel:.1?}  det peak {:.2} GPa", det / 1e9);
+        let per: Vec<f64> = w[..k.min(24)].iter().map(|x| x / pm).collect();
+        println!("   per-particle / p_m: {per:.3?}");
+    }
+}
+
+/// Scratch study (ignored): the contact particles' state at the end of the n = 200 run.
+#[test]
+#[ignore = "study"]
+fn contact_particles_study() {
+    let jwl = Jwl::tnt();
+    let water = MieGruneisen::water();
+    let n = std::env::var("SPH_N").map_or(200, |s| s.parse().unwrap());
+    let le = 0.02;
+    let dx = le / n as f64;
+    let nw = (0.03 / dx).round() as usize;
+    let mut p = SphParams::new(Geometry::Cartesian, [-0.05, 0.0, 0.0], [0.12, 0.0, 0.0]);
+    p.alpha = 1.0;
+    p.beta = 10.0;
+    p.burn_width = 3.0 * dx;
+    p.contact_riemann = true;
+    p.visc_reconstruct = true;
+    p.gradient_correction = undex::sph::GradientCorrection::Continuity;
+    p.contact_closure = std::env::var("SPH_CONTACT_CLOSURE").map_or(0, |s| s.parse().unwrap());
+    let mut sys = SphSystem::<1>::new(p, vec![Material::Jwl(jwl), Material::MieGruneisen(water)]);
+    let e_w = water.energy_from_density_pressure(1000.0, 101_325.0).unwrap();
+    for i in 0..n {
+        sys.add_fluid([(i as f64 + 0.5) * dx], [0.0], 1630.0, jwl.params().e0, 1630.0 * dx, 1.3 * dx, 0);
+    }
+    for i in 0..nw {
+        sys.add_fluid([le + (i as f64 + 0.5) * dx], [0.0], 1000.0, e_w, 1000.0 * dx, 1.3 * dx, 1);
+    }
+    sys.ignite(&[[0.0]], &[0.0]).unwrap();
+    let t0 = le / jwl.params().d_cj;
+    let mut peak = vec![0.0f64; 12];
+    if std::env::var("SPH_HIST").is_ok() {
+        let mode = std::env::var("SPH_SCRATCH").map_or(0, |s| s.parse().unwrap());
+        undex::sph::rates::SCRATCH_MODE.store(mode, std::sync::atomic::Ordering::Relaxed);
+        // Per water particle: peak p, the velocity and density at that moment, max velocity.
+        let mut st = vec![(0.0f64, 0.0f64, 0.0f64, 0.0f64); 10];
+        let mut se = vec![(0.0f64, 0.0f64, 0.0f64, 0.0f64); 10];
+        while sys.t < t0 + 30.0 * dx / 5000.0 {
+            sys.step(f64::INFINITY).unwrap();
+            for j in 0..10 {
+                let q = &mut st[j];
+                if sys.p[n + j] > q.0 {
+                    *q = (sys.p[n + j], sys.v[n + j][0], sys.rho[n + j], q.3);
+                }
+                q.3 = q.3.max(sys.v[n + j][0]);
+                let q = &mut se[j];
+                let i = n - 1 - j;
+                if sys.p[i] > q.0 {
+                    *q = (sys.p[i], sys.v[i][0], sys.rho[i], q.3);
+                }
+                q.3 = q.3.max(sys.v[i][0]);
+            }
+        }
+        for (j, q) in se.iter().enumerate() {
+            println!("e{j}: peak {:.2} GPa at u {:.0} rho {:.0}; Rayleigh p at that u {:.2}; u_max {:.0}", q.0 / 1e9, q.1, q.2, 1630.0 * 6930.0 * q.1 / 1e9, q.3);
+        }
+        for (j, q) in st.iter().enumerate() {
+            let ph = 1000.0 * water.shock_velocity(q.1).unwrap() * q.1;
+            let us = water.shock_velocity(q.1).unwrap();
+            let rh = 1000.0 * us / (us - q.1);
+            println!("w{j}: peak {:.2} GPa at u {:.0} rho {:.0}; Hugoniot at that u: {:.2} GPa rho {:.0}; u_max {:.0}", q.0 / 1e9, q.1, q.2, ph / 1e9, rh, q.3);
+        }
+        return;
+    }
+    for &tt in &[-0.5, 0.0, 0.5, 1.0, 2.0, 4.0, 8.0] {
+        let t_end = t0 + tt * dx / 5000.0 * 4.0;
+        while sys.t < t_end {
+            sys.step(f64::INFINITY).unwrap();
+            for j in 0..12 {
+                peak[j] = peak[j].max(sys.p[n - 4 + j]);
+            }
+        }
+        println!("t = t0 + {:.1} x 4dx/5000", tt);
+        for j in n - 4..n + 8 {
+            let m = if j < n { 1630.0 * dx } else { 1000.0 * dx };
+            println!(
+                "  {:4} x {:+.3} dx  p {:6.2} GPa  V/dx {:.3}  v {:6.0}  peak {:6.2}",
+                j as i64 - n as i64,
+                (sys.x[j][0] - le) / dx,
+                sys.p[j] / 1e9,
+                m / sys.rho[j] / dx,
+                sys.v[j][0],
+                peak[j + 4 - n] / 1e9
+            );
+        }
+    }
+}
+
+/// Scratch (ignored): the uniform-pressure residual at a volume jump with and without the closure.
+#[test]
+#[ignore = "study"]
+fn closure_residual_study() {
+    use undex::eos::IdealGas;
+    for sweeps in [0u32, 1, 2, 4, 8, 16] {
+        let mut p = SphParams::new(Geometry::Cartesian, [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+        p.gradient_correction = undex::sph::GradientCorrection::Continuity;
+        p.contact_riemann = true;
+        p.contact_closure = sweeps;
+        let g = IdealGas::new(undex::eos::IdealGasParams { gamma: 1.4 }).unwrap();
+        let mut sys = SphSystem::<1>::new(p, vec![Material::IdealGas(g), Material::IdealGas(g)]);
+        // Uniform p = 1: e = p/((γ−1)ρ). Left spacing 0.85, right 0.587 (mass = ρ V, ρ = 1 and 1.45).
+        let (vl, vr) = (0.0085, 0.00587);
+        for i in 0..40 {
+            let rho = 1.0;
+            sys.add_fluid([-(i as f64 + 0.5) * vl], [0.0], rho, 1.0 / (0.4 * rho), rho * vl, 1.3 * vl, 0);
+        }
+        for i in 0..40 {
+            let rho = 1.45;
+            sys.add_fluid([(i as f64 + 0.5) * vr], [0.0], rho, 1.0 / (0.4 * rho), rho * vr, 1.3 * vr, 1);
+        }
+        sys.rebuild().unwrap();
+        sys.evaluate().unwrap();
+        let r = sys.rates();
+        // Acceleration × ρ h / p: the residual 2 Σ V ∇W h of the notes, dimensionless.
+        let a: Vec<String> = [5usize, 4, 3, 2, 1, 0, 40, 41, 42, 43, 44, 45]
+            .iter()
+            .map(|&i| format!("{:+.4}", r[i].dv[0] * sys.rho[i] * sys.h[i]))
+            .collect();
+        println!("sweeps {sweeps}: {}", a.join(" "));
+    }
+}
+
+/// Scratch (ignored): the Godunov reference at the SPH resolutions.
+#[test]
+#[ignore = "study"]
+fn godunov_study() {
+    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    for n in [100, 200, 400, 800, 1600] {
+        println!("Godunov n = {n}: {:.3?}", godunov_peaks(n, pm));
+    }
 }
