@@ -35,7 +35,7 @@
 use undex::driver::sph_par::SphSystem;
 use undex::driver::sphere1d::{Config, Outer, Sphere1d, Symmetry};
 use undex::eos::{Eos, Jwl, Material, MieGruneisen};
-use undex::sph::{Geometry, SphParams};
+use undex::sph::{Geometry, GradientCorrection, SphParams};
 
 /// The exact impedance match: (p_m [Pa], u_m [m/s]) where the products' isentrope through the CJ
 /// state meets the water Hugoniot (the products release, since water's impedance is lower).
@@ -80,7 +80,7 @@ fn impedance_match(jwl: &Jwl, water: &MieGruneisen) -> (f64, f64) {
 /// TNT slab 0 < x < 2 cm (n particles, lit at x = 0) against water 2 < x < 5 cm at the same
 /// spacing, h = 1.3 dx, α = 1, β = 10, burn ramp 3 dx (as `tests/sph_tnt_slab.rs`). Returns the
 /// per-particle peak pressures of the first `k` water particles (from the contact) and the peak
-/// of the last `k` explosive particles, over the time until the transmitted shock has crossed
+/// of the last max(`k`, 100) explosive particles (at most all of them), over the time until the transmitted shock has crossed
 /// `k + 10` water particles. The first material is the explosive, the second the water; `configure`
 /// adjusts the solver parameters.
 fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (Vec<f64>, Vec<f64>) {
@@ -92,7 +92,7 @@ fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (V
     let mut p = SphParams::new(Geometry::Cartesian, [-0.05, 0.0, 0.0], [0.12, 0.0, 0.0]);
     p.alpha = 1.0;
     p.beta = 10.0;
-    p.burn_width = burn_w() * dx;
+    p.burn_width = 3.0 * dx;
     configure(&mut p);
     let mut sys = SphSystem::<1>::new(p, vec![Material::Jwl(jwl), Material::MieGruneisen(water)]);
     let e_w = water.energy_from_density_pressure(1000.0, 101_325.0).unwrap();
@@ -121,20 +121,17 @@ fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (V
     sys.ignite(&[[0.0]], &[0.0]).unwrap();
     let t_end = le / jwl.params().d_cj + (k as f64 + 10.0) * dx / 5000.0;
     let mut peak_w = vec![0.0f64; k];
-    let mut peak_e = vec![0.0f64; k];
+    let mut peak_e = vec![0.0f64; k.max(100).min(n)];
     while sys.t < t_end {
         sys.step(f64::INFINITY).unwrap();
         for j in 0..k {
             peak_w[j] = peak_w[j].max(sys.p[n + j]);
-            peak_e[j] = peak_e[j].max(sys.p[n - 1 - j]);
+        }
+        for (j, pe) in peak_e.iter_mut().enumerate() {
+            *pe = pe.max(sys.p[n - 1 - j]);
         }
     }
     (peak_w, peak_e)
-}
-
-/// Burn ramp in units of dx (scratch: `SPH_BURN`, default 3).
-fn burn_w() -> f64 {
-    std::env::var("SPH_BURN").map_or(3.0, |s| s.parse().unwrap())
 }
 
 /// Distances into the water [m] at which the transmitted peak is compared (initial positions of the
@@ -162,19 +159,34 @@ fn at_distance(peak: &[f64], dx: f64, d: f64) -> f64 {
     }
 }
 
-/// The SPH transmitted peak / p_m at the distances [`DIST`], `n` explosive particles.
-fn sph_peaks(n: usize, pm: f64) -> Vec<f64> {
+/// The SPH transmitted peak / p_m at the distances [`DIST`] and the detonation peak [Pa] (the largest
+/// per-particle pressure of the explosive particles 10 to 100 from the contact), `n` explosive
+/// particles, the solver parameters adjusted by `configure`.
+fn sph_run(n: usize, pm: f64, configure: impl Fn(&mut SphParams)) -> (Vec<f64>, f64) {
     let dx = 0.02 / n as f64;
     let k = nearest(DIST[DIST.len() - 1] + 0.1e-3, dx) + 1;
-    let (w, _) = slab_into_water(n, k, |_| {});
-    DIST.iter().map(|&d| at_distance(&w, dx, d) / pm).collect()
+    let (w, e) = slab_into_water(n, k, configure);
+    let det = e[10..].iter().fold(0.0f64, |a, &b| a.max(b));
+    (DIST.iter().map(|&d| at_distance(&w, dx, d) / pm).collect(), det)
+}
+
+/// The stage-1 scheme (`driver::sph_stage`: contact Riemann pairs, reconstructed viscosity) with the
+/// kernel-gradient correction `corr`.
+fn stage_scheme(corr: GradientCorrection) -> impl Fn(&mut SphParams) {
+    move |p: &mut SphParams| {
+        p.contact_riemann = true;
+        p.visc_reconstruct = true;
+        p.gradient_correction = corr;
+    }
 }
 
 /// The same slab by the planar Lagrangian Godunov solver of `driver::sphere1d` (acoustic Riemann
 /// solver at every cell face, MUSCL, the same JWL, water and programmed burn, ramp 3 dx): the
 /// per-cell peak pressure / p_m at the distances [`DIST`], `n` explosive cells. An independent
 /// discretisation of the same equations: it must converge to the impedance match at the contact.
-fn godunov_peaks(n: usize, pm: f64) -> Vec<f64> {
+/// Also returns the detonation peak [Pa]: the largest per-cell pressure of the explosive cells 10 to
+/// 100 from the contact (the arriving detonation, before the reflection from the water reaches them).
+fn godunov_run(n: usize, pm: f64) -> (Vec<f64>, f64) {
     let (jwl, water) = (Jwl::tnt(), MieGruneisen::water());
     let le = 0.02;
     let dx = le / n as f64;
@@ -200,7 +212,7 @@ fn godunov_peaks(n: usize, pm: f64) -> Vec<f64> {
             }
         })
         .collect();
-    s.set_burn(tl, burn_w() * dx).unwrap();
+    s.set_burn(tl, 3.0 * dx).unwrap();
     let k = nearest(DIST[DIST.len() - 1] + 0.1e-3, dx) + 1;
     let t_end = le / d + (k as f64 + 10.0) * dx / 5000.0;
     let mut peak = vec![0.0f64; k];
@@ -210,14 +222,16 @@ fn godunov_peaks(n: usize, pm: f64) -> Vec<f64> {
         for (j, pk) in peak.iter_mut().enumerate() {
             *pk = pk.max(s.pressure()[n + j]);
         }
-        for j in n.saturating_sub(100)..n - 10 {
-            det = det.max(s.pressure()[j]);
+        for &p in &s.pressure()[n.saturating_sub(100)..n - 10] {
+            det = det.max(p);
         }
     }
-    if std::env::var("SPH_DET").is_ok() {
-        println!("Godunov n = {n}: detonation peak {:.2} GPa", det / 1e9);
-    }
-    DIST.iter().map(|&d| at_distance(&peak, dx, d) / pm).collect()
+    (DIST.iter().map(|&d| at_distance(&peak, dx, d) / pm).collect(), det)
+}
+
+/// [`godunov_run`]'s peaks alone.
+fn godunov_peaks(n: usize, pm: f64) -> Vec<f64> {
+    godunov_run(n, pm).0
 }
 
 #[test]
@@ -242,20 +256,82 @@ fn godunov_reference_converges_to_the_impedance_match_at_the_contact() {
 }
 
 #[test]
-#[ignore = "known defect: the SPH transmitted peak overshoots the converged reference near the contact (+7–9 % at 0.4 mm at n = 200 and 400)"]
+#[ignore = "not met at n = 100: at 0.8 mm the SPH peak is 8.9 % below the converged reference, where the Godunov reference itself at the same resolution is 9.1 % below it (docs/sph_contact.md)"]
 fn transmitted_peak_matches_the_reference_at_three_resolutions() {
     // Target: at 0.2, 0.4 and 0.8 mm from the contact the SPH per-particle peak within 5 % of the
-    // converged Godunov reference (1600 cells) at n = 100, 200 and 400, and not growing with n.
+    // converged Godunov reference (1600 cells) at n = 100, 200 and 400, with the best scheme found
+    // (the stage's, with `GradientCorrection::Full`). Measured: n = 100 −0.6 / −3.4 / −8.9 %,
+    // n = 200 +3.6 / −2.7 / −0.2 %, n = 400 +1.1 / +3.7 / +2.3 %; the Godunov solver at n = 100
+    // is −6.3 / −7.3 / −9.1 % off its own converged value.
     let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
     let g = godunov_peaks(1600, pm);
     println!("reference (Godunov, 1600 cells): {g:.3?}");
-    let runs: Vec<(usize, Vec<f64>)> = [100, 200, 400].iter().map(|&n| (n, sph_peaks(n, pm))).collect();
+    let runs: Vec<(usize, Vec<f64>)> = [100, 200, 400]
+        .iter()
+        .map(|&n| (n, sph_run(n, pm, stage_scheme(GradientCorrection::Full)).0))
+        .collect();
     for (n, s) in &runs {
         println!("SPH n = {n}: peak / p_m at {DIST:?} m: {s:.3?}");
     }
     for (n, s) in &runs {
         for k in 0..3 {
             assert!((s[k] / g[k] - 1.0).abs() < 0.05, "n = {n}: {s:?} against {g:?}");
+        }
+    }
+}
+
+#[test]
+fn consistent_momentum_puts_the_transmitted_peak_on_the_reference() {
+    // The stage's scheme with the kernel-gradient correction of the momentum and energy equations
+    // too (`GradientCorrection::Full`): at 0.2, 0.4 and 0.8 mm from the contact the SPH
+    // per-particle peak within 5 % of the converged Godunov reference (1600 cells) at n = 200 and
+    // 400 (measured +3.6 / −2.7 / −0.2 % and +1.1 / +3.7 / +2.3 %; with the stage's
+    // `Continuity` +13 / +4 / 0 % and +11 / +5 / 0 %), and the arriving detonation's peak within
+    // 5 % of the Godunov solver's at the same resolution (measured −3.2 % and −0.9 %: both
+    // converge to P_CJ from below, while with the raw momentum equation the SPH peak lies 1.6 and
+    // 2.8 % above P_CJ, the effective pressure of its first-moment error).
+    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    let g = godunov_peaks(1600, pm);
+    for n in [200, 400] {
+        let (s, det) = sph_run(n, pm, stage_scheme(GradientCorrection::Full));
+        let (_, det_g) = godunov_run(n, pm);
+        let rel: Vec<f64> = (0..3).map(|k| s[k] / g[k] - 1.0).collect();
+        println!(
+            "n = {n}: SPH / reference − 1 at {:?} m: {rel:+.3?}; detonation {:.2} GPa (Godunov {:.2})",
+            &DIST[..3],
+            det / 1e9,
+            det_g / 1e9
+        );
+        assert!(rel.iter().all(|r| r.abs() < 0.05), "n = {n}: {s:?} against {g:?}");
+        assert!(
+            (det / det_g - 1.0).abs() < 0.05,
+            "n = {n}: detonation {det} against {det_g}"
+        );
+    }
+}
+
+/// The table of docs/sph_contact.md (ignored, ≈ 1 min in release): the SPH transmitted peak
+/// against the converged reference at 0.2 / 0.4 / 0.8 / 2.4 mm and the detonation peak for the
+/// seed's pair terms, the stage's scheme and the stage's with `GradientCorrection::Full`, beside
+/// the Godunov solver at the same resolutions.
+#[test]
+#[ignore = "study, about a minute in release"]
+fn scheme_table() {
+    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    let g = godunov_peaks(1600, pm);
+    let rel = |s: &[f64]| -> Vec<f64> { (0..DIST.len()).map(|k| 100.0 * (s[k] / g[k] - 1.0)).collect() };
+    for n in [100, 200, 400] {
+        let (gn, det_g) = godunov_run(n, pm);
+        println!(
+            "n = {n}: Godunov {:+.1?} %, detonation {:.2} GPa",
+            rel(&gn),
+            det_g / 1e9
+        );
+        let seed = sph_run(n, pm, |_| {});
+        let cont = sph_run(n, pm, stage_scheme(GradientCorrection::Continuity));
+        let full = sph_run(n, pm, stage_scheme(GradientCorrection::Full));
+        for (name, (s, det)) in [("seed", seed), ("stage", cont), ("stage, Full", full)] {
+            println!("  SPH {name}: {:+.1?} %, detonation {:.2} GPa", rel(&s), det / 1e9);
         }
     }
 }
@@ -280,168 +356,4 @@ fn impedance_match_lies_between_the_acoustic_bounds() {
         acoustic / 1e9
     );
     assert!(pm < p_cj && pm > acoustic && um > u_cj);
-}
-
-/// Scratch study (ignored): the table of docs/sph_contact.md for the scheme chosen by
-/// `SPH_CONTACT_SCHEME` (stage = contact Riemann + reconstructed viscosity + corrected continuity).
-#[test]
-#[ignore = "study"]
-fn scheme_study() {
-    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
-    let g = godunov_peaks(1600, pm);
-    let scheme = std::env::var("SPH_CONTACT_SCHEME").unwrap_or_default();
-    let mode = std::env::var("SPH_SCRATCH").map_or(0, |s| s.parse().unwrap());
-    undex::sph::rates::SCRATCH_MODE.store(mode, std::sync::atomic::Ordering::Relaxed);
-    for n in [100usize, 200, 400] {
-        let dx = 0.02 / n as f64;
-        let k = nearest(DIST[DIST.len() - 1] + 0.1e-3, dx) + 1;
-        let (w, e) = slab_into_water(n, 100.min(n), |p| {
-            if scheme.contains("stage") {
-                p.contact_riemann = true;
-                p.visc_reconstruct = true;
-                p.gradient_correction = undex::sph::GradientCorrection::Continuity;
-            }
-            if scheme.contains("full") {
-                p.gradient_correction = undex::sph::GradientCorrection::Full;
-            }
-            p.contact_closure = std::env::var("SPH_CONTACT_CLOSURE").map_or(0, |s| s.parse().unwrap());
-        });
-        let _ = k;
-        let s: Vec<f64> = DIST.iter().map(|&d| at_distance(&w, dx, d) / pm).collect();
-        let rel: Vec<f64> = (0..4).map(|i| 100.0 * (s[i] / g[i] - 1.0)).collect();
-        let det = e[10..].iter().cloned().fold(0.0, f64::max);
-        println!("{scheme} n = {n}: rel % {rel:.1?}  det peak {:.2} GPa", det / 1e9);
-        let per: Vec<f64> = w[..k.min(24)].iter().map(|x| x / pm).collect();
-        println!("   per-particle / p_m: {per:.3?}");
-    }
-}
-
-/// Scratch study (ignored): the contact particles' state at the end of the n = 200 run.
-#[test]
-#[ignore = "study"]
-fn contact_particles_study() {
-    let jwl = Jwl::tnt();
-    let water = MieGruneisen::water();
-    let n = std::env::var("SPH_N").map_or(200, |s| s.parse().unwrap());
-    let le = 0.02;
-    let dx = le / n as f64;
-    let nw = (0.03 / dx).round() as usize;
-    let mut p = SphParams::new(Geometry::Cartesian, [-0.05, 0.0, 0.0], [0.12, 0.0, 0.0]);
-    p.alpha = 1.0;
-    p.beta = 10.0;
-    p.burn_width = 3.0 * dx;
-    p.contact_riemann = true;
-    p.visc_reconstruct = true;
-    p.gradient_correction = undex::sph::GradientCorrection::Continuity;
-    p.contact_closure = std::env::var("SPH_CONTACT_CLOSURE").map_or(0, |s| s.parse().unwrap());
-    let mut sys = SphSystem::<1>::new(p, vec![Material::Jwl(jwl), Material::MieGruneisen(water)]);
-    let e_w = water.energy_from_density_pressure(1000.0, 101_325.0).unwrap();
-    for i in 0..n {
-        sys.add_fluid([(i as f64 + 0.5) * dx], [0.0], 1630.0, jwl.params().e0, 1630.0 * dx, 1.3 * dx, 0);
-    }
-    for i in 0..nw {
-        sys.add_fluid([le + (i as f64 + 0.5) * dx], [0.0], 1000.0, e_w, 1000.0 * dx, 1.3 * dx, 1);
-    }
-    sys.ignite(&[[0.0]], &[0.0]).unwrap();
-    let t0 = le / jwl.params().d_cj;
-    let mut peak = vec![0.0f64; 12];
-    if std::env::var("SPH_HIST").is_ok() {
-        let mode = std::env::var("SPH_SCRATCH").map_or(0, |s| s.parse().unwrap());
-        undex::sph::rates::SCRATCH_MODE.store(mode, std::sync::atomic::Ordering::Relaxed);
-        // Per water particle: peak p, the velocity and density at that moment, max velocity.
-        let mut st = vec![(0.0f64, 0.0f64, 0.0f64, 0.0f64); 10];
-        let mut se = vec![(0.0f64, 0.0f64, 0.0f64, 0.0f64); 10];
-        while sys.t < t0 + 30.0 * dx / 5000.0 {
-            sys.step(f64::INFINITY).unwrap();
-            for j in 0..10 {
-                let q = &mut st[j];
-                if sys.p[n + j] > q.0 {
-                    *q = (sys.p[n + j], sys.v[n + j][0], sys.rho[n + j], q.3);
-                }
-                q.3 = q.3.max(sys.v[n + j][0]);
-                let q = &mut se[j];
-                let i = n - 1 - j;
-                if sys.p[i] > q.0 {
-                    *q = (sys.p[i], sys.v[i][0], sys.rho[i], q.3);
-                }
-                q.3 = q.3.max(sys.v[i][0]);
-            }
-        }
-        for (j, q) in se.iter().enumerate() {
-            println!("e{j}: peak {:.2} GPa at u {:.0} rho {:.0}; Rayleigh p at that u {:.2}; u_max {:.0}", q.0 / 1e9, q.1, q.2, 1630.0 * 6930.0 * q.1 / 1e9, q.3);
-        }
-        for (j, q) in st.iter().enumerate() {
-            let ph = 1000.0 * water.shock_velocity(q.1).unwrap() * q.1;
-            let us = water.shock_velocity(q.1).unwrap();
-            let rh = 1000.0 * us / (us - q.1);
-            println!("w{j}: peak {:.2} GPa at u {:.0} rho {:.0}; Hugoniot at that u: {:.2} GPa rho {:.0}; u_max {:.0}", q.0 / 1e9, q.1, q.2, ph / 1e9, rh, q.3);
-        }
-        return;
-    }
-    for &tt in &[-0.5, 0.0, 0.5, 1.0, 2.0, 4.0, 8.0] {
-        let t_end = t0 + tt * dx / 5000.0 * 4.0;
-        while sys.t < t_end {
-            sys.step(f64::INFINITY).unwrap();
-            for j in 0..12 {
-                peak[j] = peak[j].max(sys.p[n - 4 + j]);
-            }
-        }
-        println!("t = t0 + {:.1} x 4dx/5000", tt);
-        for j in n - 4..n + 8 {
-            let m = if j < n { 1630.0 * dx } else { 1000.0 * dx };
-            println!(
-                "  {:4} x {:+.3} dx  p {:6.2} GPa  V/dx {:.3}  v {:6.0}  peak {:6.2}",
-                j as i64 - n as i64,
-                (sys.x[j][0] - le) / dx,
-                sys.p[j] / 1e9,
-                m / sys.rho[j] / dx,
-                sys.v[j][0],
-                peak[j + 4 - n] / 1e9
-            );
-        }
-    }
-}
-
-/// Scratch (ignored): the uniform-pressure residual at a volume jump with and without the closure.
-#[test]
-#[ignore = "study"]
-fn closure_residual_study() {
-    use undex::eos::IdealGas;
-    for sweeps in [0u32, 1, 2, 4, 8, 16] {
-        let mut p = SphParams::new(Geometry::Cartesian, [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
-        p.gradient_correction = undex::sph::GradientCorrection::Continuity;
-        p.contact_riemann = true;
-        p.contact_closure = sweeps;
-        let g = IdealGas::new(undex::eos::IdealGasParams { gamma: 1.4 }).unwrap();
-        let mut sys = SphSystem::<1>::new(p, vec![Material::IdealGas(g), Material::IdealGas(g)]);
-        // Uniform p = 1: e = p/((γ−1)ρ). Left spacing 0.85, right 0.587 (mass = ρ V, ρ = 1 and 1.45).
-        let (vl, vr) = (0.0085, 0.00587);
-        for i in 0..40 {
-            let rho = 1.0;
-            sys.add_fluid([-(i as f64 + 0.5) * vl], [0.0], rho, 1.0 / (0.4 * rho), rho * vl, 1.3 * vl, 0);
-        }
-        for i in 0..40 {
-            let rho = 1.45;
-            sys.add_fluid([(i as f64 + 0.5) * vr], [0.0], rho, 1.0 / (0.4 * rho), rho * vr, 1.3 * vr, 1);
-        }
-        sys.rebuild().unwrap();
-        sys.evaluate().unwrap();
-        let r = sys.rates();
-        // Acceleration × ρ h / p: the residual 2 Σ V ∇W h of the notes, dimensionless.
-        let a: Vec<String> = [5usize, 4, 3, 2, 1, 0, 40, 41, 42, 43, 44, 45]
-            .iter()
-            .map(|&i| format!("{:+.4}", r[i].dv[0] * sys.rho[i] * sys.h[i]))
-            .collect();
-        println!("sweeps {sweeps}: {}", a.join(" "));
-    }
-}
-
-/// Scratch (ignored): the Godunov reference at the SPH resolutions.
-#[test]
-#[ignore = "study"]
-fn godunov_study() {
-    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
-    for n in [100, 200, 400, 800, 1600] {
-        println!("Godunov n = {n}: {:.3?}", godunov_peaks(n, pm));
-    }
 }

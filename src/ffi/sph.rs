@@ -143,10 +143,6 @@ pub struct SphConfig {
     /// seed's form), 1 the continuity equation only, 2 continuity, momentum and energy (symmetrised,
     /// conservative).
     pub gradient_correction: u32,
-    /// Contact closure (`SphParams::contact_closure`): the number of Jacobi sweeps of the
-    /// zeroth-order correction of the momentum pair gradients next to a material contact, 0 off (the
-    /// seed's form) to 32; nonzero needs `gradient_correction` nonzero.
-    pub contact_closure: u32,
     /// Density diffusion in the continuity equation (`SphParams::density_diffusion`, δ-SPH):
     /// 0 off (the seed's form), 1 Molteni & Colagrossi 2009, 2 the same with the hydrostatic
     /// correction of Fourtakas et al. 2019.
@@ -201,7 +197,6 @@ impl SphConfig {
             contact_riemann: p.contact_riemann as u32,
             visc_reconstruct: p.visc_reconstruct as u32,
             gradient_correction: p.gradient_correction as u32,
-            contact_closure: p.contact_closure,
             density_diffusion: match p.density_diffusion {
                 DensityDiffusion::Off => 0,
                 DensityDiffusion::MolteniColagrossi { .. } => 1,
@@ -276,7 +271,6 @@ impl SphConfig {
             density_diffusion,
             wall_riemann: self.wall_riemann != 0,
             gradient_correction,
-            contact_closure: self.contact_closure,
             wall_surface: if self.wall_check != 0 {
                 Some(self.wall_surface)
             } else {

@@ -72,16 +72,6 @@ pub struct Correction<const D: usize> {
     pub l: [[f64; D]; D],
     /// 1 where L_i = M_i⁻¹ is applied, 0 where L_i = I (fallback).
     pub active: f64,
-    /// The contact closure's potential φ_i [1/m] ([`super::closure`]; 0 without it or off its band).
-    pub phi: [f64; D],
-    /// Scratch of the closure's sweeps: γ_i = Σ_j V_j ∇̂_iW_ij [1/m] ([`super::closure`]).
-    pub gamma: [f64; D],
-    /// Scratch of the closure's sweeps: the next φ_i [1/m].
-    pub phi_next: [f64; D],
-    /// Scratch of the closure's sweeps: S_i = Σ_j V_j ω_ij [-].
-    pub s: f64,
-    /// The closure's band: 0 off it, 1 next to another material, 2 next to a particle of kind 1.
-    pub band: f64,
 }
 
 impl<const D: usize> Default for Correction<D> {
@@ -89,11 +79,6 @@ impl<const D: usize> Default for Correction<D> {
         Correction {
             l: identity(),
             active: 0.0,
-            phi: [0.0; D],
-            gamma: [0.0; D],
-            phi_next: [0.0; D],
-            s: 0.0,
-            band: 0.0,
         }
     }
 }
@@ -102,12 +87,10 @@ impl<const D: usize> Correction<D> {
     /// The mirror image across the axis r = 0 (r → −r): the mixed (r, z) entries change sign.
     #[inline(always)]
     pub fn mirrored(&self) -> Self {
-        let mut c = *self;
-        c.l = mirrored_gradient(&self.l);
-        c.phi[0] = -c.phi[0];
-        c.gamma[0] = -c.gamma[0];
-        c.phi_next[0] = -c.phi_next[0];
-        c
+        Correction {
+            l: mirrored_gradient(&self.l),
+            active: self.active,
+        }
     }
 }
 
@@ -156,11 +139,7 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     if !ok {
         return Correction::default();
     }
-    Correction {
-        l,
-        active: 1.0,
-        ..Correction::default()
-    }
+    Correction { l, active: 1.0 }
 }
 
 /// M_i over the list `entries` of particle `pi` in list order: groups of `G` entries side by side

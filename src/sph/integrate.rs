@@ -347,7 +347,6 @@ fn corrections<'c, E: Exec, K: Kernel, const D: usize>(
         o[0] = correction(k, packed, lists, i);
         Ok(())
     })?;
-    super::closure::sweeps(k, params, packed, lists, out);
     Ok(out)
 }
 

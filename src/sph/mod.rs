@@ -29,7 +29,6 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod burn;
-pub mod closure;
 pub mod correction;
 pub mod exec;
 pub mod gauges;
@@ -228,12 +227,6 @@ pub struct SphParams {
     /// symmetrised ½(L_i + L_j) ∇_iW_ij (still antisymmetric: momentum and energy conserved). One
     /// more neighbour pass per rate evaluation. Off in the seed's form.
     pub gradient_correction: GradientCorrection,
-    /// Contact closure ([`closure`]): the number of Jacobi sweeps (0: off) of the zeroth-order
-    /// correction of the momentum and energy pair gradients next to a material contact, which makes
-    /// a uniform pressure exert no net force on a particle across a jump in particle volume
-    /// (antisymmetric pair by pair: momentum and energy conserved). Needs
-    /// [`SphParams::gradient_correction`] on (it lives in the same pass). 0 in the seed's form.
-    pub contact_closure: u32,
 }
 
 impl SphParams {
@@ -267,7 +260,6 @@ impl SphParams {
             wall_surface: None,
             wall_riemann: false,
             gradient_correction: GradientCorrection::Off,
-            contact_closure: 0,
         }
     }
 
@@ -342,19 +334,6 @@ impl SphParams {
         }
         if !self.wall_p_default.is_finite() {
             return Err(Error::NonFinite { what: "wall_p_default" });
-        }
-        if self.contact_closure > closure::MAX_SWEEPS {
-            return Err(Error::OutOfRange {
-                what: "contact_closure sweeps",
-                value: self.contact_closure as f64,
-                min: 0.0,
-                max: closure::MAX_SWEEPS as f64,
-            });
-        }
-        if self.contact_closure != 0 && !self.gradient_correction.on() {
-            return Err(Error::InvalidParameter {
-                what: "contact_closure needs gradient_correction on",
-            });
         }
         Ok(())
     }

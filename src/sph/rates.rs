@@ -31,7 +31,6 @@
 //! [`Error::ParticleLost`].
 
 use super::burn::burn_fraction_jwl;
-use super::closure;
 use super::correction::{pair_directions, Correction, GradientCorrection};
 use super::exec::Avx2;
 use super::geometry::{r_eff, ring};
@@ -278,18 +277,10 @@ pub fn contact_pair<const D: usize>(
     let zs_inv = 1.0 / (za + zb);
     let ps = ((zb * a.p + za * b.p) - za * zb * (ua - ub)) * zs_inv;
     let ps = if ps > 0.0 { ps } else { 0.0 };
-    let mode = SCRATCH_MODE.load(core::sync::atomic::Ordering::Relaxed);
-    let us = if mode & 8 != 0 {
-        (za * ua + zb * ub) * zs_inv
-    } else {
-        ((za * ua + zb * ub) + (b.p - a.p)) * zs_inv
-    };
+    let us = ((za * ua + zb * ub) + (b.p - a.p)) * zs_inv;
     let fs = a.ring + b.ring;
     (fs * (ps - params.p_background), fs * ps, va - us * r)
 }
-
-/// Scratch switches (study only).
-pub static SCRATCH_MODE: core::sync::atomic::AtomicU32 = core::sync::atomic::AtomicU32::new(0);
 
 /// (v_a·x_ab, v_b·x_ab) [m²/s] for the pair's velocities `va`, `vb` and separation `dx`.
 #[inline(always)]
@@ -650,31 +641,17 @@ fn accumulate_one_sided<const L: usize, const D: usize>(
     }
     let (dx, r, f) = (&c.dx[l], c.r[l], c.f[l]);
     if let Some((qf, qe, w)) = riemann_pair(params, pi, pj, dx, r) {
-        let mode = SCRATCH_MODE.load(core::sync::atomic::Ordering::Relaxed);
-        let (va, vb) = along(&pi.v, &pj.v, dx);
-        let wm = 0.5 * (va - vb);
-        let (w, w_cont) = if mode & 2 != 0 {
-            (wm, wm)
-        } else if mode & 1 != 0 {
-            (w, wm)
-        } else {
-            (w, w)
-        };
         let sv = pj.vol * pi.rs_inv;
         let s = qf * sv * f;
-        let (dg, wg) = match corr {
-            Some((ci, cj)) if is_contact(params, pi, pj) => contact_closed(pi, pj, ci, cj, dx, r, w),
-            _ => (*dx, w),
-        };
         for a in 0..D {
-            acc.dv[a] -= s * dg[a];
+            acc.dv[a] -= s * dx[a];
         }
-        let de = qe * sv * f * wg;
+        let de = qe * sv * f * w;
         acc.de += de;
         acc.de_contact += de;
         let wc = match corr {
-            Some((ci, _)) if is_contact(params, pi, pj) => contact_continuity_corrected(pi, pj, &ci.l, dx, r, w_cont),
-            _ => w_cont,
+            Some((ci, _)) if is_contact(params, pi, pj) => contact_continuity_corrected(pi, pj, &ci.l, dx, r, w),
+            _ => w,
         };
         let dd = 2.0 * pj.vol * wc * f;
         acc.drho += dd;
@@ -735,31 +712,6 @@ fn contact_continuity_corrected<const D: usize>(
     w * dy * r2_inv + 0.5 * (dvy - dvd * dy * r2_inv)
 }
 
-/// A contact pair's force direction and work term with the contact closure ([`super::closure`]):
-/// the direction d = x_ab + ½ h̄² (φ_a − φ_b) (x_ab where φ = 0), and the work term (v_a − U)·d
-/// with the contact velocity U = u* ê, from `w` = r (u_a − u*) as [`contact_pair`] returns it
-/// (w itself for d = x_ab). Both sides see the same U (u* → −u*, ê → −ê), so their work still adds
-/// up to minus the power of the pair force: total energy conserved.
-#[inline(always)]
-fn contact_closed<const D: usize>(
-    pa: &Packed<D>,
-    pb: &Packed<D>,
-    ca: &Correction<D>,
-    cb: &Correction<D>,
-    dx: &[f64; D],
-    r: f64,
-    w: f64,
-) -> ([f64; D], f64) {
-    let d = closure::direction(pa, pb, ca, cb, dx);
-    let (mut vd, mut xd, mut va) = (0.0, 0.0, 0.0);
-    for a in 0..D {
-        vd += pa.v[a] * d[a];
-        xd += dx[a] * d[a];
-        va += pa.v[a] * dx[a];
-    }
-    (d, vd - (va - w) * xd / (r * r))
-}
-
 /// The non-Riemann pair terms of lane `l` of `c` with the corrected pair gradients
 /// ([`super::correction`]): continuity along L_i x_ij, force, work, viscous heating and D[r] along
 /// the momentum's direction (½(L_i + L_j) x_ij with [`GradientCorrection::Full`], x_ij otherwise).
@@ -777,7 +729,6 @@ fn accumulate_corrected<const L: usize, const D: usize>(
 ) {
     let f = c.f[l];
     let (dc, dg) = pair_directions(params.gradient_correction, ci, cj, &c.dx[l]);
-    let dg = closure::direction(pi, pj, ci, cj, &dg);
     let (mut vc, mut vg, mut vvg) = (0.0, 0.0, 0.0);
     for a in 0..D {
         let (dv, dvv) = (pi.v[a] - pj.v[a], pi.vv[a] - pj.vv[a]);
