@@ -29,8 +29,17 @@
 //! pressure exerts a net force ≈ 2 p_i Σ_j V_j ∇W_ij / ρ_i; the interface particles settle out of
 //! pressure equilibrium (last products particle 16 GPa, first water particle 7.7 GPa, 12–14 GPa
 //! around them) and the water next to them is over-driven. With water particles 1.5 dx apart (so
-//! that the shocked volumes match) the excess shrinks (+5 % at 0.4 mm at n = 400). Not fixed: the
-//! acceptance test below is `#[ignore]`d (run with `--ignored`).
+//! that the shocked volumes match) the excess shrinks (+5 % at 0.4 mm at n = 400).
+//!
+//! Second round (docs/sph_contact.md, "Candidates (second round)"): with the stage's scheme the
+//! contact is in pressure balance once the shock has passed, and closing Σ_j V_j ∇W_ij = 0 exactly
+//! (an antisymmetric zeroth-order correction) makes the excess worse; what drives the water too
+//! fast is the raw momentum equation's first-moment error, which also over-drives the detonation
+//! (above P_CJ, 8 % above the Godunov solver at the same resolution). With
+//! `GradientCorrection::Full` the transmitted peak is within 5 % of the converged reference at
+//! n = 200 and 400 (`consistent_momentum_puts_the_transmitted_peak_on_the_reference`); at n = 100 the
+//! 0.8 mm point is −8.9 %, as far off as the Godunov solver at that resolution (−9.1 %), so the
+//! three-resolution acceptance test stays `#[ignore]`d (run with `--ignored`).
 
 use undex::driver::sph_par::SphSystem;
 use undex::driver::sphere1d::{Config, Outer, Sphere1d, Symmetry};
