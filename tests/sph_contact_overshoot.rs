@@ -133,8 +133,8 @@ fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (V
     let mut peak_e = vec![0.0f64; k.max(100).min(n)];
     while sys.t < t_end {
         sys.step(f64::INFINITY).unwrap();
-        for j in 0..k {
-            peak_w[j] = peak_w[j].max(sys.p[n + j]);
+        for (j, pw) in peak_w.iter_mut().enumerate() {
+            *pw = pw.max(sys.p[n + j]);
         }
         for (j, pe) in peak_e.iter_mut().enumerate() {
             *pe = pe.max(sys.p[n - 1 - j]);
