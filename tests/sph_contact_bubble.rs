@@ -41,11 +41,12 @@
 //! sphere, and within 15 % of the interface volume (the interface's error against the exact
 //! sphere plus the 5 %).
 
+mod sph_common;
+
 use undex::driver::handoff::sph_to_bem;
-use undex::driver::sph_par::SphSystem;
 use undex::driver::sphere1d::{Config, Outer, Sphere1d, Symmetry};
 use undex::eos::{Eos, IdealGas, IdealGasParams, Material, MieGruneisen};
-use undex::sph::{Geometry, GradientCorrection, SphParams};
+use undex::sph::GradientCorrection;
 
 const DX: f64 = 1e-3;
 /// Gas radius and water-ball radius [m].
@@ -54,30 +55,10 @@ const ROUT: f64 = 40.0 * DX;
 
 /// (Σ m/ρ, interface volume) [m³] of the gas at each time of `times` [s].
 fn gas_volumes(rho_g: f64, e_g: f64, times: &[f64]) -> Vec<(f64, f64)> {
-    let gas = IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap();
-    let water = MieGruneisen::water();
-    let e_w = water.energy_from_density_pressure(1000.0, 101_325.0).unwrap();
-    let l = ROUT + 10.0 * DX;
-    let mut p = SphParams::new(Geometry::Axisymmetric, [0.0, -l, 0.0], [l, l, 0.0]);
-    p.alpha = 1.0;
-    p.beta = 10.0;
-    p.h_factor = 1.3;
-    p.contact_riemann = true;
-    p.gradient_correction = GradientCorrection::Continuity;
-    let mut sys = SphSystem::<2>::new(p, vec![Material::IdealGas(gas), Material::MieGruneisen(water)]);
-    let n = (ROUT / DX).ceil() as i64;
-    for i in 0..n {
-        for j in -n..n {
-            let x = [(i as f64 + 0.5) * DX, (j as f64 + 0.5) * DX];
-            let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
-            if r > ROUT {
-                continue;
-            }
-            let (rho, e, mat) = if r < RG { (rho_g, e_g, 0) } else { (1000.0, e_w, 1) };
-            let m = sys.lattice_mass(&x, rho, DX);
-            sys.add_fluid(x, [0.0, 0.0], rho, e, m, 1.3 * DX, mat);
-        }
-    }
+    let mut sys = sph_common::gas_sphere_in_water(DX, RG, ROUT, rho_g, e_g, |p| {
+        p.contact_riemann = true;
+        p.gradient_correction = GradientCorrection::Continuity;
+    });
     let mut out = Vec::new();
     for &t in times {
         sys.run_until(t, f64::INFINITY).unwrap();

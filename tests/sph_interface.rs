@@ -26,17 +26,17 @@
 //! removes it: at 12 µs energy drift −0.72 %, gas Σ m/ρ / interface volume 1.04, median water
 //! density within 2 dx 1013 kg/m³, 0 % of it cavitated; those tests run with the flag on.
 
+mod sph_common;
+
 use undex::driver::handoff::sph_to_bem;
 use undex::driver::sph_par::SphSystem;
-use undex::eos::{Eos, IdealGas, IdealGasParams, Material, MieGruneisen};
-use undex::sph::{Geometry, SphParams};
 
 const DX: f64 = 1e-3;
 const RG: f64 = 6.0 * DX;
 const ROUT: f64 = 30.0 * DX;
-const P_AMB: f64 = 101_325.0;
 const RHO_G: f64 = 100.0;
 const P_G: f64 = 1.0e9;
+/// γ of the gas (`sph_common::gas_sphere_in_water`).
 const GAMMA: f64 = 1.4;
 const GAS: u32 = 0;
 
@@ -53,33 +53,8 @@ struct Run {
 }
 
 fn run(t_end: f64, contact_riemann: bool) -> Run {
-    let gas = IdealGas::new(IdealGasParams { gamma: GAMMA }).unwrap();
-    let water = MieGruneisen::water();
-    let e_w = water.energy_from_density_pressure(1000.0, P_AMB).unwrap();
-    let l = ROUT + 10.0 * DX;
-    let mut p = SphParams::new(Geometry::Axisymmetric, [0.0, -l, 0.0], [l, l, 0.0]);
-    p.alpha = 1.0;
-    p.beta = 10.0;
-    p.h_factor = 1.3;
-    p.contact_riemann = contact_riemann;
-    let mut sys = SphSystem::<2>::new(p, vec![Material::IdealGas(gas), Material::MieGruneisen(water)]);
-    let n = (ROUT / DX).ceil() as i64;
-    for i in 0..n {
-        for j in -n..n {
-            let x = [(i as f64 + 0.5) * DX, (j as f64 + 0.5) * DX];
-            let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
-            if r > ROUT {
-                continue;
-            }
-            let (rho, e, mat) = if r < RG {
-                (RHO_G, P_G / ((GAMMA - 1.0) * RHO_G), GAS)
-            } else {
-                (1000.0, e_w, 1)
-            };
-            let m = sys.lattice_mass(&x, rho, DX);
-            sys.add_fluid(x, [0.0, 0.0], rho, e, m, 1.3 * DX, mat);
-        }
-    }
+    let e_g = P_G / ((GAMMA - 1.0) * RHO_G);
+    let mut sys = sph_common::gas_sphere_in_water(DX, RG, ROUT, RHO_G, e_g, |p| p.contact_riemann = contact_riemann);
     let energy = |s: &SphSystem<2>| -> f64 {
         (0..s.len())
             .map(|i| s.m[i] * (s.e[i] + 0.5 * (s.v[i][0] * s.v[i][0] + s.v[i][1] * s.v[i][1])))

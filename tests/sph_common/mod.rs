@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use undex::driver::sph_par::SphSystem;
-use undex::eos::{Material, MieGruneisen, Tait, TaitParams};
+use undex::eos::{Eos, IdealGas, IdealGasParams, Material, MieGruneisen, Tait, TaitParams};
 use undex::sph::walls::WallPlane;
 use undex::sph::{Geometry, SphParams, WallDensity, WallSlip};
 
@@ -213,6 +213,47 @@ pub fn slab_at_wall(n: usize, v_fluid: f64, v_wall: f64, configure: impl FnOnce(
     let walls = sys.add_wall_plane(&plane, 1000.0, 0.0, 1.3 * dx, 0).unwrap();
     for w in walls {
         sys.v[w] = [v_wall];
+    }
+    sys
+}
+
+/// A gas sphere in a ball of water, axisymmetric (`tests/sph_interface.rs`,
+/// `tests/sph_contact_bubble.rs`): ideal gas γ = 1.4 of density `rho_g` [kg/m³] and specific energy
+/// `e_g` [J/kg] inside r < `r_gas` (material 0), Steinberg water at rest at 1000 kg/m³ and
+/// 101 325 Pa out to `r_out` (material 1, free surface beyond), on one uniform lattice of spacing
+/// `dx` [m] (cell centres, ring masses of the lattice, h = 1.3 dx), α = 1, β = 10, κ = 1.3, in the
+/// box 0 ≤ r, |z| ≤ `r_out` + 10 dx. `configure` adjusts the parameters before the particles are
+/// added.
+pub fn gas_sphere_in_water(
+    dx: f64,
+    r_gas: f64,
+    r_out: f64,
+    rho_g: f64,
+    e_g: f64,
+    configure: impl FnOnce(&mut SphParams),
+) -> SphSystem<2> {
+    let gas = IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap();
+    let water = MieGruneisen::water();
+    let e_w = water.energy_from_density_pressure(1000.0, 101_325.0).unwrap();
+    let l = r_out + 10.0 * dx;
+    let mut p = SphParams::new(Geometry::Axisymmetric, [0.0, -l, 0.0], [l, l, 0.0]);
+    p.alpha = 1.0;
+    p.beta = 10.0;
+    p.h_factor = 1.3;
+    configure(&mut p);
+    let mut sys = SphSystem::<2>::new(p, vec![Material::IdealGas(gas), Material::MieGruneisen(water)]);
+    let n = (r_out / dx).ceil() as i64;
+    for i in 0..n {
+        for j in -n..n {
+            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
+            let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
+            if r > r_out {
+                continue;
+            }
+            let (rho, e, mat) = if r < r_gas { (rho_g, e_g, 0) } else { (1000.0, e_w, 1) };
+            let m = sys.lattice_mass(&x, rho, dx);
+            sys.add_fluid(x, [0.0, 0.0], rho, e, m, 1.3 * dx, mat);
+        }
     }
     sys
 }
