@@ -33,13 +33,13 @@
 //!
 //! Second round (docs/sph_contact.md, "Candidates (second round)"): with the stage's scheme the
 //! contact is in pressure balance once the shock has passed, and closing Σ_j V_j ∇W_ij = 0 exactly
-//! (an antisymmetric zeroth-order correction) makes the excess worse; what drives the water too
-//! fast is the raw momentum equation's first-moment error, which also over-drives the detonation
-//! (above P_CJ, 8 % above the Godunov solver at the same resolution). With
-//! `GradientCorrection::Full` the transmitted peak is within 5 % of the converged reference at
-//! n = 200 and 400 (`consistent_momentum_puts_the_transmitted_peak_on_the_reference`); at n = 100 the
-//! 0.8 mm point is −8.9 %, as far off as the Godunov solver at that resolution (−9.1 %), so the
-//! three-resolution acceptance test stays `#[ignore]`d (run with `--ignored`).
+//! (an antisymmetric zeroth-order correction) makes the excess worse. About half of the excess at
+//! n ≤ 400 is the raw momentum equation's first-moment error, which over-drives the detonation (8 %
+//! above the Godunov solver at the same resolution); `GradientCorrection::Full` removes that part
+//! (its detonation tracks the Godunov solver's) and puts the transmitted peak within 5 % of the
+//! converged reference at n = 200 and 400, but at n = 800 it is +6.1 / +4.9 / +4.5 %: a residual
+//! contact excess that does not fall with resolution. The three-resolution acceptance test stays
+//! `#[ignore]`d (run with `--ignored`).
 
 use undex::driver::sph_par::SphSystem;
 use undex::driver::sphere1d::{Config, Outer, Sphere1d, Symmetry};
@@ -265,13 +265,14 @@ fn godunov_reference_converges_to_the_impedance_match_at_the_contact() {
 }
 
 #[test]
-#[ignore = "not met at n = 100: at 0.8 mm the SPH peak is 8.9 % below the converged reference, where the Godunov reference itself at the same resolution is 9.1 % below it (docs/sph_contact.md)"]
+#[ignore = "not met: at n = 100 the 0.8 mm point is −8.9 % (the Godunov solver at that resolution: −9.1 %); at n = 800 (not in the test) the 0.2 mm point is +6.1 % (docs/sph_contact.md)"]
 fn transmitted_peak_matches_the_reference_at_three_resolutions() {
     // Target: at 0.2, 0.4 and 0.8 mm from the contact the SPH per-particle peak within 5 % of the
     // converged Godunov reference (1600 cells) at n = 100, 200 and 400, with the best scheme found
     // (the stage's, with `GradientCorrection::Full`). Measured: n = 100 −0.6 / −3.4 / −8.9 %,
     // n = 200 +3.6 / −2.7 / −0.2 %, n = 400 +1.1 / +3.7 / +2.3 %; the Godunov solver at n = 100
-    // is −6.3 / −7.3 / −9.1 % off its own converged value.
+    // is −6.3 / −7.3 / −9.1 % off its own converged value. At n = 800 (not run here) +6.1 / +4.9 /
+    // +4.5 %: the contact excess is reduced, not removed.
     let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
     let g = godunov_peaks(1600, pm);
     println!("reference (Godunov, 1600 cells): {g:.3?}");
@@ -290,15 +291,19 @@ fn transmitted_peak_matches_the_reference_at_three_resolutions() {
 }
 
 #[test]
-fn consistent_momentum_puts_the_transmitted_peak_on_the_reference() {
+fn full_correction_detonation_and_transmitted_peak_at_200_and_400() {
     // The stage's scheme with the kernel-gradient correction of the momentum and energy equations
-    // too (`GradientCorrection::Full`): at 0.2, 0.4 and 0.8 mm from the contact the SPH
-    // per-particle peak within 5 % of the converged Godunov reference (1600 cells) at n = 200 and
-    // 400 (measured +3.6 / −2.7 / −0.2 % and +1.1 / +3.7 / +2.3 %; with the stage's
-    // `Continuity` +13 / +4 / 0 % and +11 / +5 / 0 %), and the arriving detonation's peak within
-    // 5 % of the Godunov solver's at the same resolution (measured −3.2 % and −0.9 %: both
-    // converge to P_CJ from below, while with the raw momentum equation the SPH peak lies 1.6 and
-    // 2.8 % above P_CJ, the effective pressure of its first-moment error).
+    // too (`GradientCorrection::Full`). (1) The arriving detonation's peak within 5 % of the
+    // independent Godunov solver's at the same resolution (measured −3.2 % and −0.9 % at n = 200,
+    // 400, and −0.1 % at 800: both converge to P_CJ from below; with the raw momentum equation the
+    // SPH peak lies 8 % above the Godunov solver's, 1.6 and 2.8 % above P_CJ, the effective
+    // pressure k p, k = 1.022, of its first-moment error). (2) At 0.2, 0.4 and 0.8 mm from the
+    // contact the SPH per-particle peak within 5 % of the converged Godunov reference (1600 cells)
+    // at n = 200 and 400 (measured +3.6 / −2.7 / −0.2 % and +1.1 / +3.7 / +2.3 %; the stage's
+    // `Continuity`: +13 / +4 / 0 % and +11 / +5 / 0 %). Not a fix of the contact: at n = 800 the
+    // same scheme gives +6.1 / +4.9 / +4.5 % (the Godunov solver at 800: −1.3 / −1.2 / −0.9 %), a
+    // residual excess that does not fall with resolution (docs/sph_contact.md); n = 800 takes
+    // about a minute and is left to the `scheme_table` study.
     let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
     let g = godunov_peaks(1600, pm);
     for n in [200, 400] {
@@ -319,17 +324,17 @@ fn consistent_momentum_puts_the_transmitted_peak_on_the_reference() {
     }
 }
 
-/// The table of docs/sph_contact.md (ignored, ≈ 1 min in release): the SPH transmitted peak
+/// The table of docs/sph_contact.md (ignored, ≈ 4 min in release): the SPH transmitted peak
 /// against the converged reference at 0.2 / 0.4 / 0.8 / 2.4 mm and the detonation peak for the
 /// seed's pair terms, the stage's scheme and the stage's with `GradientCorrection::Full`, beside
 /// the Godunov solver at the same resolutions.
 #[test]
-#[ignore = "study, about a minute in release"]
+#[ignore = "study, about four minutes in release"]
 fn scheme_table() {
     let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
     let g = godunov_peaks(1600, pm);
     let rel = |s: &[f64]| -> Vec<f64> { (0..DIST.len()).map(|k| 100.0 * (s[k] / g[k] - 1.0)).collect() };
-    for n in [100, 200, 400] {
+    for n in [100, 200, 400, 800] {
         let (gn, det_g) = godunov_run(n, pm);
         println!(
             "n = {n}: Godunov {:+.1?} %, detonation {:.2} GPa",
