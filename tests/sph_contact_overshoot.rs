@@ -41,6 +41,8 @@
 //! contact excess that does not fall with resolution. The three-resolution acceptance test stays
 //! `#[ignore]`d (run with `--ignored`).
 
+mod sph_common;
+
 use undex::driver::sph_par::SphSystem;
 use undex::driver::sphere1d::{Config, Outer, Sphere1d, Symmetry};
 use undex::eos::{Eos, Jwl, Material, MieGruneisen};
@@ -370,4 +372,55 @@ fn impedance_match_lies_between_the_acoustic_bounds() {
         acoustic / 1e9
     );
     assert!(pm < p_cj && pm > acoustic && um > u_cj);
+}
+
+/// The per-particle peak / p_m at 0.2, 0.4 and 0.8 mm from a wall that drives water at rest at
+/// the impedance-match speed u_m (1-D, 10 cm slab of `sph_common::slab_at_wall`, spacing `dx` [m],
+/// no-slip dummies, the reconstructed viscosity and the kernel-gradient correction `corr`), until the
+/// shock has crossed 1.2 mm. Oracle: the steady shock of piston speed u_m has the pressure
+/// ρ0 Us(u_m) u_m = p_m exactly (Rankine–Hugoniot, the water's Us–up fit).
+fn piston_peaks(dx: f64, corr: GradientCorrection) -> Vec<f64> {
+    let (pm, um) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    let n = (0.1 / dx).round() as usize;
+    let mut sys = sph_common::slab_at_wall(n, 0.0, um, |p| {
+        p.visc_reconstruct = true;
+        p.gradient_correction = corr;
+        p.wall_slip = undex::sph::WallSlip::NoSlip;
+    });
+    let k = (1.0e-3 / dx) as usize;
+    let mut peak = vec![0.0f64; k];
+    while sys.t < 1.2e-3 / 5800.0 {
+        sys.step(f64::INFINITY).unwrap();
+        for (j, pk) in peak.iter_mut().enumerate() {
+            *pk = pk.max(sys.p[j]);
+        }
+    }
+    DIST[..3].iter().map(|&d| at_distance(&peak, dx, d) / pm).collect()
+}
+
+#[test]
+fn piston_shock_peaks_on_the_hugoniot() {
+    // The water side alone: a piston at u_m, the stage's viscosity and corrected continuity. The
+    // per-particle peak within 2 % of p_m at 0.2 / 0.4 / 0.8 mm at dx = 0.05 and 0.025 mm (the
+    // spacings of n = 400 and 800; measured 0.992 / 0.996 / 1.001 and 0.996 / 1.001 / 1.006; at
+    // 0.1 mm 0.929 at 0.2 mm, the start-up). So the stage's excess at the contact (+11 to +18 % at
+    // 0.2 mm) comes from the products' side (the over-driven detonation), not from the water's shock.
+    for dx in [0.05e-3, 0.025e-3] {
+        let s = piston_peaks(dx, GradientCorrection::Continuity);
+        println!("Continuity, dx = {dx:e} m: piston peak / p_m {s:.3?}");
+        assert!(s.iter().all(|x| (x - 1.0).abs() < 0.02), "dx = {dx}: {s:?}");
+    }
+}
+
+#[test]
+#[ignore = "known defect: with GradientCorrection::Full a steady water shock's per-particle peak overshoots the Hugoniot pressure by 6–8 % at every spacing (docs/sph_contact.md)"]
+fn piston_shock_peaks_on_the_hugoniot_with_full_correction() {
+    // Measured 1.061 / 1.041 / 1.052, 1.063 / 1.073 / 1.080, 1.068 / 1.080 / 1.082 at dx = 0.1,
+    // 0.05, 0.025 mm: the residual transmitted excess of `Full` at the contact (n = 800: +6.1 / +4.9
+    // / +4.5 %) is this overshoot.
+    for dx in [0.05e-3, 0.025e-3] {
+        let s = piston_peaks(dx, GradientCorrection::Full);
+        println!("Full, dx = {dx:e} m: piston peak / p_m {s:.3?}");
+        assert!(s.iter().all(|x| (x - 1.0).abs() < 0.02), "dx = {dx}: {s:?}");
+    }
 }
