@@ -29,13 +29,24 @@
 //! pressure exerts a net force ≈ 2 p_i Σ_j V_j ∇W_ij / ρ_i; the interface particles settle out of
 //! pressure equilibrium (last products particle 16 GPa, first water particle 7.7 GPa, 12–14 GPa
 //! around them) and the water next to them is over-driven. With water particles 1.5 dx apart (so
-//! that the shocked volumes match) the excess shrinks (+5 % at 0.4 mm at n = 400). Not fixed: the
-//! acceptance test below is `#[ignore]`d (run with `--ignored`).
+//! that the shocked volumes match) the excess shrinks (+5 % at 0.4 mm at n = 400).
+//!
+//! Second round (docs/sph_contact.md, "Candidates (second round)"): with the stage's scheme the
+//! contact is in pressure balance once the shock has passed, and closing Σ_j V_j ∇W_ij = 0 exactly
+//! (an antisymmetric zeroth-order correction) makes the excess worse. About half of the excess at
+//! n ≤ 400 is the raw momentum equation's first-moment error, which over-drives the detonation (8 %
+//! above the Godunov solver at the same resolution); `GradientCorrection::Full` removes that part
+//! (its detonation tracks the Godunov solver's) and puts the transmitted peak within 5 % of the
+//! converged reference at n = 200 and 400, but at n = 800 it is +6.1 / +4.9 / +4.5 %: a residual
+//! contact excess that does not fall with resolution. The three-resolution acceptance test stays
+//! `#[ignore]`d (run with `--ignored`).
+
+mod sph_common;
 
 use undex::driver::sph_par::SphSystem;
 use undex::driver::sphere1d::{Config, Outer, Sphere1d, Symmetry};
 use undex::eos::{Eos, Jwl, Material, MieGruneisen};
-use undex::sph::{Geometry, SphParams};
+use undex::sph::{Geometry, GradientCorrection, SphParams};
 
 /// The exact impedance match: (p_m [Pa], u_m [m/s]) where the products' isentrope through the CJ
 /// state meets the water Hugoniot (the products release, since water's impedance is lower).
@@ -80,7 +91,7 @@ fn impedance_match(jwl: &Jwl, water: &MieGruneisen) -> (f64, f64) {
 /// TNT slab 0 < x < 2 cm (n particles, lit at x = 0) against water 2 < x < 5 cm at the same
 /// spacing, h = 1.3 dx, α = 1, β = 10, burn ramp 3 dx (as `tests/sph_tnt_slab.rs`). Returns the
 /// per-particle peak pressures of the first `k` water particles (from the contact) and the peak
-/// of the last `k` explosive particles, over the time until the transmitted shock has crossed
+/// of the last max(`k`, 100) explosive particles (at most all of them), over the time until the transmitted shock has crossed
 /// `k + 10` water particles. The first material is the explosive, the second the water; `configure`
 /// adjusts the solver parameters.
 fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (Vec<f64>, Vec<f64>) {
@@ -121,12 +132,14 @@ fn slab_into_water(n: usize, k: usize, configure: impl Fn(&mut SphParams)) -> (V
     sys.ignite(&[[0.0]], &[0.0]).unwrap();
     let t_end = le / jwl.params().d_cj + (k as f64 + 10.0) * dx / 5000.0;
     let mut peak_w = vec![0.0f64; k];
-    let mut peak_e = vec![0.0f64; k];
+    let mut peak_e = vec![0.0f64; k.max(100).min(n)];
     while sys.t < t_end {
         sys.step(f64::INFINITY).unwrap();
-        for j in 0..k {
-            peak_w[j] = peak_w[j].max(sys.p[n + j]);
-            peak_e[j] = peak_e[j].max(sys.p[n - 1 - j]);
+        for (j, pw) in peak_w.iter_mut().enumerate() {
+            *pw = pw.max(sys.p[n + j]);
+        }
+        for (j, pe) in peak_e.iter_mut().enumerate() {
+            *pe = pe.max(sys.p[n - 1 - j]);
         }
     }
     (peak_w, peak_e)
@@ -157,19 +170,34 @@ fn at_distance(peak: &[f64], dx: f64, d: f64) -> f64 {
     }
 }
 
-/// The SPH transmitted peak / p_m at the distances [`DIST`], `n` explosive particles.
-fn sph_peaks(n: usize, pm: f64) -> Vec<f64> {
+/// The SPH transmitted peak / p_m at the distances [`DIST`] and the detonation peak [Pa] (the largest
+/// per-particle pressure of the explosive particles 10 to 100 from the contact), `n` explosive
+/// particles, the solver parameters adjusted by `configure`.
+fn sph_run(n: usize, pm: f64, configure: impl Fn(&mut SphParams)) -> (Vec<f64>, f64) {
     let dx = 0.02 / n as f64;
     let k = nearest(DIST[DIST.len() - 1] + 0.1e-3, dx) + 1;
-    let (w, _) = slab_into_water(n, k, |_| {});
-    DIST.iter().map(|&d| at_distance(&w, dx, d) / pm).collect()
+    let (w, e) = slab_into_water(n, k, configure);
+    let det = e[10..].iter().fold(0.0f64, |a, &b| a.max(b));
+    (DIST.iter().map(|&d| at_distance(&w, dx, d) / pm).collect(), det)
+}
+
+/// The stage-1 scheme (`driver::sph_stage`: contact Riemann pairs, reconstructed viscosity) with the
+/// kernel-gradient correction `corr`.
+fn stage_scheme(corr: GradientCorrection) -> impl Fn(&mut SphParams) {
+    move |p: &mut SphParams| {
+        p.contact_riemann = true;
+        p.visc_reconstruct = true;
+        p.gradient_correction = corr;
+    }
 }
 
 /// The same slab by the planar Lagrangian Godunov solver of `driver::sphere1d` (acoustic Riemann
 /// solver at every cell face, MUSCL, the same JWL, water and programmed burn, ramp 3 dx): the
 /// per-cell peak pressure / p_m at the distances [`DIST`], `n` explosive cells. An independent
 /// discretisation of the same equations: it must converge to the impedance match at the contact.
-fn godunov_peaks(n: usize, pm: f64) -> Vec<f64> {
+/// Also returns the detonation peak [Pa]: the largest per-cell pressure of the explosive cells 10 to
+/// 100 from the contact (the arriving detonation, before the reflection from the water reaches them).
+fn godunov_run(n: usize, pm: f64) -> (Vec<f64>, f64) {
     let (jwl, water) = (Jwl::tnt(), MieGruneisen::water());
     let le = 0.02;
     let dx = le / n as f64;
@@ -199,13 +227,22 @@ fn godunov_peaks(n: usize, pm: f64) -> Vec<f64> {
     let k = nearest(DIST[DIST.len() - 1] + 0.1e-3, dx) + 1;
     let t_end = le / d + (k as f64 + 10.0) * dx / 5000.0;
     let mut peak = vec![0.0f64; k];
+    let mut det = 0.0f64;
     while s.time() < t_end {
         s.step(f64::INFINITY).unwrap();
         for (j, pk) in peak.iter_mut().enumerate() {
             *pk = pk.max(s.pressure()[n + j]);
         }
+        for &p in &s.pressure()[n.saturating_sub(100)..n - 10] {
+            det = det.max(p);
+        }
     }
-    DIST.iter().map(|&d| at_distance(&peak, dx, d) / pm).collect()
+    (DIST.iter().map(|&d| at_distance(&peak, dx, d) / pm).collect(), det)
+}
+
+/// [`godunov_run`]'s peaks alone.
+fn godunov_peaks(n: usize, pm: f64) -> Vec<f64> {
+    godunov_run(n, pm).0
 }
 
 #[test]
@@ -230,20 +267,87 @@ fn godunov_reference_converges_to_the_impedance_match_at_the_contact() {
 }
 
 #[test]
-#[ignore = "known defect: the SPH transmitted peak overshoots the converged reference near the contact (+7–9 % at 0.4 mm at n = 200 and 400)"]
+#[ignore = "not met: at n = 100 the 0.8 mm point is −8.9 % (the Godunov solver at that resolution: −9.1 %); at n = 800 (not in the test) the 0.2 mm point is +6.1 % (docs/sph_contact.md)"]
 fn transmitted_peak_matches_the_reference_at_three_resolutions() {
     // Target: at 0.2, 0.4 and 0.8 mm from the contact the SPH per-particle peak within 5 % of the
-    // converged Godunov reference (1600 cells) at n = 100, 200 and 400, and not growing with n.
+    // converged Godunov reference (1600 cells) at n = 100, 200 and 400, with the best scheme found
+    // (the stage's, with `GradientCorrection::Full`). Measured: n = 100 −0.6 / −3.4 / −8.9 %,
+    // n = 200 +3.6 / −2.7 / −0.2 %, n = 400 +1.1 / +3.7 / +2.3 %; the Godunov solver at n = 100
+    // is −6.3 / −7.3 / −9.1 % off its own converged value. At n = 800 (not run here) +6.1 / +4.9 /
+    // +4.5 %: the contact excess is reduced, not removed.
     let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
     let g = godunov_peaks(1600, pm);
     println!("reference (Godunov, 1600 cells): {g:.3?}");
-    let runs: Vec<(usize, Vec<f64>)> = [100, 200, 400].iter().map(|&n| (n, sph_peaks(n, pm))).collect();
+    let runs: Vec<(usize, Vec<f64>)> = [100, 200, 400]
+        .iter()
+        .map(|&n| (n, sph_run(n, pm, stage_scheme(GradientCorrection::Full)).0))
+        .collect();
     for (n, s) in &runs {
         println!("SPH n = {n}: peak / p_m at {DIST:?} m: {s:.3?}");
     }
     for (n, s) in &runs {
         for k in 0..3 {
             assert!((s[k] / g[k] - 1.0).abs() < 0.05, "n = {n}: {s:?} against {g:?}");
+        }
+    }
+}
+
+#[test]
+fn full_correction_detonation_and_transmitted_peak_at_200_and_400() {
+    // The stage's scheme with the kernel-gradient correction of the momentum and energy equations
+    // too (`GradientCorrection::Full`). (1) The arriving detonation's peak within 5 % of the
+    // independent Godunov solver's at the same resolution (measured −3.2 % and −0.9 % at n = 200,
+    // 400, and −0.1 % at 800: both converge to P_CJ from below; with the raw momentum equation the
+    // SPH peak lies 8 % above the Godunov solver's, 1.6 and 2.8 % above P_CJ, the effective
+    // pressure k p, k = 1.022, of its first-moment error). (2) At 0.2, 0.4 and 0.8 mm from the
+    // contact the SPH per-particle peak within 5 % of the converged Godunov reference (1600 cells)
+    // at n = 200 and 400 (measured +3.6 / −2.7 / −0.2 % and +1.1 / +3.7 / +2.3 %; the stage's
+    // `Continuity`: +13 / +4 / 0 % and +11 / +5 / 0 %). Not a fix of the contact: at n = 800 the
+    // same scheme gives +6.1 / +4.9 / +4.5 % (the Godunov solver at 800: −1.3 / −1.2 / −0.9 %), a
+    // residual excess that does not fall with resolution (docs/sph_contact.md); n = 800 takes
+    // about a minute and is left to the `scheme_table` study.
+    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    let g = godunov_peaks(1600, pm);
+    for n in [200, 400] {
+        let (s, det) = sph_run(n, pm, stage_scheme(GradientCorrection::Full));
+        let (_, det_g) = godunov_run(n, pm);
+        let rel: Vec<f64> = (0..3).map(|k| s[k] / g[k] - 1.0).collect();
+        println!(
+            "n = {n}: SPH / reference − 1 at {:?} m: {rel:+.3?}; detonation {:.2} GPa (Godunov {:.2})",
+            &DIST[..3],
+            det / 1e9,
+            det_g / 1e9
+        );
+        assert!(rel.iter().all(|r| r.abs() < 0.05), "n = {n}: {s:?} against {g:?}");
+        assert!(
+            (det / det_g - 1.0).abs() < 0.05,
+            "n = {n}: detonation {det} against {det_g}"
+        );
+    }
+}
+
+/// The table of docs/sph_contact.md (ignored, ≈ 4 min in release): the SPH transmitted peak
+/// against the converged reference at 0.2 / 0.4 / 0.8 / 2.4 mm and the detonation peak for the
+/// seed's pair terms, the stage's scheme and the stage's with `GradientCorrection::Full`, beside
+/// the Godunov solver at the same resolutions.
+#[test]
+#[ignore = "study, about four minutes in release"]
+fn scheme_table() {
+    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    let g = godunov_peaks(1600, pm);
+    let rel = |s: &[f64]| -> Vec<f64> { (0..DIST.len()).map(|k| 100.0 * (s[k] / g[k] - 1.0)).collect() };
+    for n in [100, 200, 400, 800] {
+        let (gn, det_g) = godunov_run(n, pm);
+        println!(
+            "n = {n}: Godunov {:+.1?} %, detonation {:.2} GPa",
+            rel(&gn),
+            det_g / 1e9
+        );
+        let seed = sph_run(n, pm, |_| {});
+        let cont = sph_run(n, pm, stage_scheme(GradientCorrection::Continuity));
+        let full = sph_run(n, pm, stage_scheme(GradientCorrection::Full));
+        for (name, (s, det)) in [("seed", seed), ("stage", cont), ("stage, Full", full)] {
+            println!("  SPH {name}: {:+.1?} %, detonation {:.2} GPa", rel(&s), det / 1e9);
         }
     }
 }
@@ -268,4 +372,55 @@ fn impedance_match_lies_between_the_acoustic_bounds() {
         acoustic / 1e9
     );
     assert!(pm < p_cj && pm > acoustic && um > u_cj);
+}
+
+/// The per-particle peak / p_m at 0.2, 0.4 and 0.8 mm from a wall that drives water at rest at
+/// the impedance-match speed u_m (1-D, 10 cm slab of `sph_common::slab_at_wall`, spacing `dx` [m],
+/// no-slip dummies, the reconstructed viscosity and the kernel-gradient correction `corr`), until the
+/// shock has crossed 1.2 mm. Oracle: the steady shock of piston speed u_m has the pressure
+/// ρ0 Us(u_m) u_m = p_m exactly (Rankine–Hugoniot, the water's Us–up fit).
+fn piston_peaks(dx: f64, corr: GradientCorrection) -> Vec<f64> {
+    let (pm, um) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    let n = (0.1 / dx).round() as usize;
+    let mut sys = sph_common::slab_at_wall(n, 0.0, um, |p| {
+        p.visc_reconstruct = true;
+        p.gradient_correction = corr;
+        p.wall_slip = undex::sph::WallSlip::NoSlip;
+    });
+    let k = (1.0e-3 / dx) as usize;
+    let mut peak = vec![0.0f64; k];
+    while sys.t < 1.2e-3 / 5800.0 {
+        sys.step(f64::INFINITY).unwrap();
+        for (j, pk) in peak.iter_mut().enumerate() {
+            *pk = pk.max(sys.p[j]);
+        }
+    }
+    DIST[..3].iter().map(|&d| at_distance(&peak, dx, d) / pm).collect()
+}
+
+#[test]
+fn piston_shock_peaks_on_the_hugoniot() {
+    // The water side alone: a piston at u_m, the stage's viscosity and corrected continuity. The
+    // per-particle peak within 2 % of p_m at 0.2 / 0.4 / 0.8 mm at dx = 0.05 and 0.025 mm (the
+    // spacings of n = 400 and 800; measured 0.992 / 0.996 / 1.001 and 0.996 / 1.001 / 1.006; at
+    // 0.1 mm 0.929 at 0.2 mm, the start-up). So the stage's excess at the contact (+11 to +18 % at
+    // 0.2 mm) comes from the products' side (the over-driven detonation), not from the water's shock.
+    for dx in [0.05e-3, 0.025e-3] {
+        let s = piston_peaks(dx, GradientCorrection::Continuity);
+        println!("Continuity, dx = {dx:e} m: piston peak / p_m {s:.3?}");
+        assert!(s.iter().all(|x| (x - 1.0).abs() < 0.02), "dx = {dx}: {s:?}");
+    }
+}
+
+#[test]
+#[ignore = "known defect: with GradientCorrection::Full a steady water shock's per-particle peak overshoots the Hugoniot pressure by 6–8 % at every spacing (docs/sph_contact.md)"]
+fn piston_shock_peaks_on_the_hugoniot_with_full_correction() {
+    // Measured 1.061 / 1.041 / 1.052, 1.063 / 1.073 / 1.080, 1.068 / 1.080 / 1.082 at dx = 0.1,
+    // 0.05, 0.025 mm: the residual transmitted excess of `Full` at the contact (n = 800: +6.1 / +4.9
+    // / +4.5 %) is this overshoot.
+    for dx in [0.05e-3, 0.025e-3] {
+        let s = piston_peaks(dx, GradientCorrection::Full);
+        println!("Full, dx = {dx:e} m: piston peak / p_m {s:.3?}");
+        assert!(s.iter().all(|x| (x - 1.0).abs() < 0.02), "dx = {dx}: {s:?}");
+    }
 }
