@@ -290,7 +290,7 @@ pub struct Bubble3dState {
 }
 
 /// Rows of the double-layer matrix held at once (the rest of `K` is never stored).
-const ROW_BLOCK: usize = 16;
+pub(super) const ROW_BLOCK: usize = 16;
 
 /// Workspace (f64) [`step`] needs for `n` nodes: `n²` for the single-layer matrix and its factors,
 /// `(ROW_BLOCK + 32) n` for the rest.
@@ -403,13 +403,29 @@ fn wall_gap(p: &Bubble3dParams, x: &[f64]) -> f64 {
 /// Assembles the single-layer matrix (with the wall image) into `w.s` and the right-hand side
 /// `(K − diag c) φ` into `w.qs`, the double-layer rows a block at a time.
 fn assemble_system(p: &Bubble3dParams, mesh: &Mesh<'_>, phi: &[f64], w: &mut Work<'_>) {
+    assemble_dirichlet(p, mesh, phi, w.s, w.krow, w.qs);
+}
+
+/// The exterior Dirichlet → Neumann system of the bubble's equation for the surface values `u`:
+/// the single-layer matrix S (n × n, with the wall image) into `s` and the right-hand side
+/// `(K − diag c) u` into `rhs` (n), with the free term c_i = 1 + Σ_j K⁰_ij from the direct part;
+/// the double-layer rows are built [`ROW_BLOCK`] at a time in `krow` (≥ ROW_BLOCK · n). Shared by
+/// the stepper (u = φ) and the field's second problem (u = φ_t, [`super::field`]).
+pub(super) fn assemble_dirichlet(
+    p: &Bubble3dParams,
+    mesh: &Mesh<'_>,
+    u: &[f64],
+    s: &mut [f64],
+    krow: &mut [f64],
+    rhs: &mut [f64],
+) {
     let n = mesh.n_nodes();
     let rules = Bem3dRules::DEFAULT;
-    w.s.fill(0.0);
+    s[..n * n].fill(0.0);
     let mut b0 = 0;
     while b0 < n {
         let b1 = (b0 + ROW_BLOCK).min(n);
-        let kr = &mut w.krow[..(b1 - b0) * n];
+        let kr = &mut krow[..(b1 - b0) * n];
         kr.fill(0.0);
         let mut csum = [0.0; ROW_BLOCK];
         for t in 0..mesh.n_triangles() {
@@ -418,7 +434,7 @@ fn assemble_system(p: &Bubble3dParams, mesh: &Mesh<'_>, phi: &[f64], w: &mut Wor
             for r in b0..b1 {
                 let x = mesh.node(r);
                 let f = influence_geom(&x, &g, idx.contains(&r), &rules);
-                let (srow, krow) = (&mut w.s[r * n..(r + 1) * n], &mut kr[(r - b0) * n..(r - b0 + 1) * n]);
+                let (srow, krow) = (&mut s[r * n..(r + 1) * n], &mut kr[(r - b0) * n..(r - b0 + 1) * n]);
                 for j in 0..3 {
                     srow[idx[j]] += f.slp[j];
                     krow[idx[j]] += f.dlp[j];
@@ -436,7 +452,7 @@ fn assemble_system(p: &Bubble3dParams, mesh: &Mesh<'_>, phi: &[f64], w: &mut Wor
         for r in b0..b1 {
             let krow = &kr[(r - b0) * n..(r - b0 + 1) * n];
             let c = 1.0 + csum[r - b0];
-            w.qs[r] = krow.iter().zip(phi).map(|(k, v)| k * v).sum::<f64>() - c * phi[r];
+            rhs[r] = krow.iter().zip(u).map(|(k, v)| k * v).sum::<f64>() - c * u[r];
         }
         b0 = b1;
     }

@@ -61,7 +61,7 @@
 use super::assemble::Mesh;
 use super::bubble::{node_rates, normal_derivative, refresh, workspace_len as bubble_workspace_len};
 use super::bubble::{Bubble3dParams, Bubble3dState};
-use super::panel::{cross, dot, influence_geom, normal_area, solid_angle, sub, Bem3dRules, PanelGeom, PanelInfluence};
+use super::panel::{cross, dot, normal_area, solid_angle, sub, PanelGeom, PanelInfluence};
 use crate::bem::linalg::{lu_factor, lu_solve};
 use crate::bem::BemScaling;
 use crate::error::{Error, Result};
@@ -273,8 +273,8 @@ impl Field3dSample {
     }
 }
 
-/// Rows of the double-layer matrix held at once by the q_t solve.
-const ROW_BLOCK: usize = 16;
+/// Rows of the double-layer matrix held at once by the q_t solve (the stepper's block).
+use super::bubble::ROW_BLOCK;
 
 /// The scratch part of a [`Flow3d`] workspace: the refresh of the bubble, then S, its pivots and
 /// `ROW_BLOCK` rows of K.
@@ -499,45 +499,9 @@ fn neumann_with_image(
     qt: &mut [f64],
 ) -> Result<()> {
     let n = mesh.n_nodes();
-    let rules = Bem3dRules::DEFAULT;
     let (s, rest) = scratch.split_at_mut(n * n);
     let (piv, rest) = rest.split_at_mut(n);
-    let krow = &mut rest[..ROW_BLOCK * n];
-    s.fill(0.0);
-    let mut b0 = 0;
-    while b0 < n {
-        let b1 = (b0 + ROW_BLOCK).min(n);
-        let kr = &mut krow[..(b1 - b0) * n];
-        kr.fill(0.0);
-        let mut csum = [0.0; ROW_BLOCK];
-        for t in 0..mesh.n_triangles() {
-            let idx = mesh.triangle(t);
-            let g = PanelGeom::new(&mesh.panel(t));
-            for r in b0..b1 {
-                let x = mesh.node(r);
-                let mut f = influence_geom(&x, &g, idx.contains(&r), &rules);
-                for j in 0..3 {
-                    csum[r - b0] += f.dlp[j];
-                }
-                if p.has_wall != 0 {
-                    let fi = influence_geom(&reflect(p, &x), &g, false, &rules);
-                    for j in 0..3 {
-                        f.slp[j] += fi.slp[j];
-                        f.dlp[j] += fi.dlp[j];
-                    }
-                }
-                for j in 0..3 {
-                    s[r * n + idx[j]] += f.slp[j];
-                    kr[(r - b0) * n + idx[j]] += f.dlp[j];
-                }
-            }
-        }
-        for r in b0..b1 {
-            let row = &kr[(r - b0) * n..(r - b0 + 1) * n];
-            qt[r] = row.iter().zip(u).map(|(k, v)| k * v).sum::<f64>() - (1.0 + csum[r - b0]) * u[r];
-        }
-        b0 = b1;
-    }
+    super::bubble::assemble_dirichlet(p, mesh, u, s, &mut rest[..ROW_BLOCK * n], qt);
     lu_factor(s, n, piv)?;
     lu_solve(s, n, piv, qt);
     if !qt.iter().all(|v| v.is_finite()) {
