@@ -2,16 +2,19 @@
 //! `rates::pair_sums_symmetric_with`), which `SphSystem::evaluate` runs for systems of at least
 //! 4 × 1024 particles: its rates against the one-sided pass (`rates::particle_rate`, every pair
 //! from each side, an independent enumeration and summation order) to round-off, bit-identical for
-//! any thread count, and, with a wall, the balance of fluid forces and wall load (Newton's third law).
+//! any thread count, and, with a wall, the balance of fluid forces and wall load (Newton's third law);
+//! the same with the kernel-gradient correction (corrected continuity, stage 1's configuration, and
+//! the full correction), also across a two-material Riemann contact.
 
 #![allow(clippy::needless_range_loop)] // several arrays indexed by particle side by side
 
 use undex::driver::sph_par::SphSystem;
 use undex::eos::{Eos, IdealGas, IdealGasParams, Material};
 use undex::kernel::CubicSpline;
+use undex::sph::correction::correction;
 use undex::sph::rates::{particle_rate, symmetric_block, Packed, Rate};
 use undex::sph::walls::WallPlane;
-use undex::sph::{DensityDiffusion, Geometry, SphParams, FLUID};
+use undex::sph::{Correction, DensityDiffusion, Geometry, GradientCorrection, SphParams, FLUID};
 
 struct Rng(u64);
 
@@ -118,6 +121,12 @@ fn assert_matches_one_sided(sys: &SphSystem<2>, got: &[Rate<2>], what: &str) -> 
         })
         .collect();
     let grad = sys.velocity_gradients();
+    // With the kernel-gradient correction, the corrections L_i of the same packed state.
+    let corr: Vec<Correction<2>> = if sys.params.gradient_correction.on() {
+        (0..n).map(|i| correction(&CubicSpline, &packed, sys, i)).collect()
+    } else {
+        Vec::new()
+    };
     let mut scale = [0.0f64; 4];
     let mut dev = [0.0f64; 4];
     let mut ghosts = 0;
@@ -127,7 +136,7 @@ fn assert_matches_one_sided(sys: &SphSystem<2>, got: &[Rate<2>], what: &str) -> 
             .iter()
             .filter(|&&e| e & undex::sph::GHOST != 0)
             .count();
-        let r = particle_rate(&CubicSpline, &sys.params, &packed, grad, &[], sys, i);
+        let r = particle_rate(&CubicSpline, &sys.params, &packed, grad, &corr, sys, i);
         let g = &got[i];
         let pairs = [(r.dv[0], g.dv[0]), (r.dv[1], g.dv[1]), (r.drho, g.drho), (r.de, g.de)];
         for (k, (a, b)) in pairs.into_iter().enumerate() {
@@ -453,5 +462,147 @@ fn raw_viscosity_far_pairs_and_wall_balance() {
             s[q],
             wf[q]
         );
+    }
+}
+
+/// The corrected variants: [`lattice`] (reconstructed viscosity) or [`raw_lattice`] with the
+/// kernel-gradient correction `mode`; `contact`: the right half a second gas with the Riemann
+/// contact (and the density diffusion under gravity), the corrected contact continuity of
+/// `rates::contact_continuity_corrected` (stage 1: reconstructed, contact, `Continuity`).
+fn corrected_lattice(geo: Geometry, mode: GradientCorrection, contact: bool, reconstruct: bool) -> SphSystem<2> {
+    let mut sys = raw_lattice(geo, contact);
+    sys.params.visc_reconstruct = reconstruct;
+    sys.params.gradient_correction = mode;
+    sys
+}
+
+/// The drho of the one-sided pass without the correction, as a check that the correction matters.
+fn uncorrected_drho(sys: &SphSystem<2>) -> Vec<f64> {
+    let mut raw = SphSystem::<2>::new(
+        SphParams {
+            gradient_correction: GradientCorrection::Off,
+            ..sys.params
+        },
+        sys.materials.clone(),
+    );
+    for i in 0..sys.len() {
+        raw.add_fluid(sys.x[i], sys.v[i], sys.rho[i], sys.e[i], sys.m[i], sys.h[i], sys.mat[i]);
+    }
+    raw.rebuild().unwrap();
+    raw.evaluate().unwrap();
+    raw.rates().iter().map(|r| r.drho).collect()
+}
+
+#[test]
+fn corrected_symmetric_pass_matches_the_one_sided_pass() {
+    use GradientCorrection::{Continuity, Full};
+    let cases = [
+        (Continuity, false, true),
+        (Full, false, true),
+        (Continuity, true, true),
+        (Continuity, true, false),
+        (Full, true, false),
+    ];
+    for geo in [Geometry::Cartesian, Geometry::Axisymmetric] {
+        for (mode, contact, reconstruct) in cases {
+            let what = format!("{geo:?}, {mode:?}, contact {contact}, reconstructed {reconstruct}");
+            let mut sys = corrected_lattice(geo, mode, contact, reconstruct);
+            let got = rates_on(&mut sys, 2, true);
+            let n = sys.len();
+            assert!(
+                symmetric_block(&sys, n).is_some(),
+                "{what}: the symmetric pass must run here"
+            );
+            let ghosts = assert_matches_one_sided(&sys, &got, &what);
+            assert_eq!(ghosts > 0, geo.axi(), "{what}: axis mirror entries");
+            // The correction is exercised: the density rates move by more than round-off.
+            let raw = uncorrected_drho(&sys);
+            let (mut dev, mut scale) = (0.0f64, 0.0f64);
+            for i in 0..n {
+                dev = dev.max((raw[i] - got[i].drho).abs());
+                scale = scale.max(raw[i].abs());
+            }
+            assert!(dev > 1e-4 * scale, "{what}: the correction changes nothing ({dev} of {scale})");
+            if contact {
+                assert!(got.iter().any(|r| r.drho_contact != 0.0), "{what}: contact pairs exercised");
+            }
+            let mut again = corrected_lattice(geo, mode, contact, reconstruct);
+            for (threads, parallel) in [(1, false), (1, true), (3, true)] {
+                assert!(
+                    rates_on(&mut again, threads, parallel) == got,
+                    "{what}: rates differ on {threads} threads"
+                );
+            }
+            for split in [1, 1023, 2048, 3001, n - 1] {
+                let mut parts = Vec::new();
+                for range in [0..split, split..n] {
+                    sys.evaluate_range(range.clone()).unwrap();
+                    parts.extend_from_slice(&sys.rates()[range]);
+                }
+                assert!(
+                    parts == got,
+                    "{what}: split at {split} differs from the full evaluation"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn corrected_far_pairs_and_wall_balance() {
+    use GradientCorrection::{Continuity, Full};
+    // Far pairs (every 16th row moved to the end) with the corrected continuity across a contact.
+    let base = corrected_lattice(Geometry::Axisymmetric, Continuity, true, true);
+    let n = base.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&l| ((l / 72) % 16 == 5, l));
+    let mut sys = reordered(&base, &order);
+    let got = rates_on(&mut sys, 2, true);
+    let plan = sys.symmetric_plan();
+    assert!(plan.block.is_some() && plan.far_entries * 20 > plan.entries, "{plan:?}");
+    assert_matches_one_sided(&sys, &got, "corrected, contact, rows moved");
+    let mut again = reordered(&base, &order);
+    assert!(
+        rates_on(&mut again, 3, true) == got,
+        "corrected, rows moved: 3 threads differ"
+    );
+    // With a wall (dummies first): fluid forces and wall load balance (Newton's third law), with
+    // the raw gradient in the force (Continuity) and the symmetrised one (Full).
+    for mode in [Continuity, Full] {
+        for reconstruct in [true, false] {
+            let mut sys = lattice(72, Geometry::Cartesian, true);
+            sys.params.visc_reconstruct = reconstruct;
+            sys.params.gradient_correction = mode;
+            let got = rates_on(&mut sys, 2, true);
+            assert!(symmetric_block(&sys, sys.len()).is_some());
+            let (mut s, mut scale) = ([0.0; 2], 0.0);
+            for i in 0..sys.len() {
+                if sys.kind[i] == FLUID {
+                    for q in 0..2 {
+                        let f = sys.m[i] * (got[i].dv[q] - sys.params.gravity[q]);
+                        s[q] += f;
+                        scale += f.abs();
+                    }
+                }
+            }
+            let wf = sys.wall_force();
+            println!("{mode:?}, reconstructed {reconstruct}: fluid forces {s:?}, wall load {wf:?}, scale {scale:.3e}");
+            assert!(wf[1].abs() > 1e-6 * scale, "the wall carries a load");
+            for q in 0..2 {
+                assert!(
+                    (s[q] + wf[q]).abs() < 1e-12 * scale,
+                    "{mode:?}, axis {q}: {} vs {}",
+                    s[q],
+                    wf[q]
+                );
+            }
+            let mut again = lattice(72, Geometry::Cartesian, true);
+            again.params.visc_reconstruct = reconstruct;
+            again.params.gradient_correction = mode;
+            assert!(
+                rates_on(&mut again, 1, false) == got,
+                "{mode:?}: rates differ serial vs 2 threads"
+            );
+        }
     }
 }

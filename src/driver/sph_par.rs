@@ -518,7 +518,7 @@ impl<const D: usize> SphSystem<D> {
             self.gauge_history.push((t, out));
         }
         self.t += info.dt;
-        if self.verlet.fresh && !self.params.gradient_correction.on() {
+        if self.verlet.fresh {
             let plan = self.symmetric_plan();
             self.plan = Some(plan);
             if self.reorder && (plan.block.is_none() || plan.far_entries * 16 > plan.entries) {
@@ -529,7 +529,7 @@ impl<const D: usize> SphSystem<D> {
     }
 
     /// The plan of the symmetric pair pass ([`symmetric_plan`]) for the current lists: whether the
-    /// reconstructed-viscosity rates run it, with which block, and how many list entries it adds
+    /// rates run it (both viscosity forms, with or without the kernel-gradient correction), with which block, and how many list entries it adds
     /// one-sided.
     pub fn symmetric_plan(&self) -> SymmetricPlan {
         let n = self.len();
@@ -539,9 +539,8 @@ impl<const D: usize> SphSystem<D> {
         symmetric_plan(self, n)
     }
 
-    /// The plan of the symmetric pair pass at the last step that built its lists (without
-    /// [`SphParams::gradient_correction`], which runs the one-sided pass; `None` before), before
-    /// any reordering after it.
+    /// The plan of the symmetric pair pass at the last step that built its lists (`None` before),
+    /// before any reordering after it.
     pub fn last_built_plan(&self) -> Option<SymmetricPlan> {
         self.plan
     }

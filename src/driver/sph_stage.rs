@@ -305,8 +305,8 @@ pub(crate) fn run_with_frames(
     after_step: &mut dyn FnMut(&SphSystem<2>),
 ) -> RunResult<usize> {
     sys.validate().in_stage(stage)?;
-    // Cell order (kept during the run): neighbours close in index, so that the reconstructed
-    // viscosity's symmetric pair pass takes nearly every pair once (`SphSystem::sort_by_cells`).
+    // Cell order (kept during the run): neighbours close in index, so that the symmetric pair
+    // pass takes nearly every pair once (`SphSystem::sort_by_cells`).
     sys.reorder = true;
     sys.sort_by_cells().in_stage(stage)?;
     evaluate_state(sys).in_stage(stage)?;
@@ -359,12 +359,17 @@ pub(crate) fn run_with_frames(
     if let Some(s) = series {
         s.write_vtu(sys.t, particle_frame(sys))?;
     }
+    // The block the rate evaluations use (`rates::symmetric_block`, what `evaluate` runs: the
+    // one-sided pass where there is none) and the far entries of the exact plan.
     let plan = sys.symmetric_plan();
+    let block = crate::sph::rates::symmetric_block(&*sys, sys.len());
     bar.finish(std::format_args!(
-        "{steps} steps, {} neighbour-list builds, {} reorders; symmetric pair pass: block {}, {:.2} % far entries",
+        "{steps} steps, {} neighbour-list builds, {} reorders; {}, {:.2} % far entries",
         sys.rebuild_count() - builds0,
         sys.reorders(),
-        plan.block.map_or("none".to_string(), |b| b.to_string()),
+        block.map_or("one-sided pair pass (no symmetric block)".to_string(), |b| format!(
+            "symmetric pair pass: block {b}"
+        )),
         100.0 * plan.far_entries as f64 / plan.entries.max(1) as f64
     ));
     Ok(steps)

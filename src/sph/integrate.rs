@@ -27,7 +27,7 @@ use super::neighbours::{
     bin, build, grid_for, h_max, lists_hold, Cells, CellsRef, Grid, ListsRef, NeighbourLists, Neighbours, Verlet,
 };
 use super::rates::{
-    finish_rate, pack_one, pair_sums_symmetric_with, particle_rate_with, symmetric_block, velocity_gradient_with,
+    finish_rate, hoop_corrected, pack_one, pair_sums_symmetric_with, particle_rate_with, symmetric_block, velocity_gradient_with,
     Packed, Rate,
 };
 use super::viscosity::VelocityGradient;
@@ -303,16 +303,11 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
     }
     let grad: &[VelocityGradient<D>] = if params.visc_reconstruct { ws.grad } else { &[] };
     let corr = corrections(exec, k, params, packed, &lists, ws.corr)?;
-    // Every pair once where the lists allow it (and no gradient correction asks for the one-sided
-    // pass's corrected terms): the reconstructed viscosity pair by pair (measured 1.5–2× faster
-    // than its one-sided pass in 3-D), the raw one in lane groups (docs/sph_performance.md).
-    let block = if corr.is_empty() {
-        symmetric_block(&lists, n)
-    } else {
-        None
-    };
-    if let Some(b) = block {
-        return symmetric_rates(exec, k, params, packed, grad, &lists, ws.rate, b, range);
+    // Every pair once where the lists allow it, with or without the kernel-gradient correction:
+    // the reconstructed viscosity pair by pair (measured 1.5–2× faster than its one-sided pass in
+    // 3-D), the raw one in lane groups (docs/sph_performance.md).
+    if let Some(b) = symmetric_block(&lists, n) {
+        return symmetric_rates(exec, k, params, packed, grad, corr, &lists, ws.rate, b, range);
     }
     let i0 = range.start;
     exec.run(&mut ws.rate[range], 1, |j, out| {
@@ -362,6 +357,7 @@ fn symmetric_rates<E: Exec, K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     params: &SphParams,
     packed: &[Packed<D>],
     grad: &[VelocityGradient<D>],
+    corr: &[Correction<D>],
     lists: &N,
     rate: &mut [Rate<D>],
     b: usize,
@@ -379,19 +375,19 @@ fn symmetric_rates<E: Exec, K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     let (lo, hi) = span(0);
     exec.run(&mut rate[lo..hi], 2 * b, |c, out| {
         out.fill(Rate::default());
-        pair_sums_symmetric_with(avx2, k, params, packed, grad, lists, lo + 2 * b * c, b, out);
+        pair_sums_symmetric_with(avx2, k, params, packed, grad, corr, lists, lo + 2 * b * c, b, out);
         Ok(())
     })?;
     if range.end > b {
         let (lo, hi) = span(b);
         exec.run(&mut rate[lo..hi], 2 * b, |c, out| {
-            pair_sums_symmetric_with(avx2, k, params, packed, grad, lists, lo + 2 * b * c, b, out);
+            pair_sums_symmetric_with(avx2, k, params, packed, grad, corr, lists, lo + 2 * b * c, b, out);
             Ok(())
         })?;
     }
     let i0 = range.start;
     exec.run(&mut rate[range], 1, |j, out| {
-        out[0] = finish_rate(params, &packed[i0 + j], false, out[0]);
+        out[0] = finish_rate(params, &packed[i0 + j], hoop_corrected(params, corr, i0 + j), out[0]);
         Ok(())
     })
 }

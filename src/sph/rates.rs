@@ -521,23 +521,80 @@ fn pair_core<const L: usize, const R: bool, K: Kernel, const D: usize>(
         c.mu[l] = mu;
     }
     for l in 0..L {
-        let (pj, f) = (pj[l], c.f[l]);
-        let pres = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
-        let visc = pj.m * c.pi_ij[l];
-        c.s[l] = (pres + visc) * f;
-        c.de[l] = 0.5 * f * (pres * c.vdx[l] + visc * c.vvdx[l]);
-        c.heat[l] = 0.5 * f * visc * c.vvdx[l];
-        c.drho[l] = pj.vol * c.vdx[l] * f;
-        c.dr[l] = pj.vol * (pj.x[0] - pi.x[0]) * f * c.dx[l][0];
+        let t = side_terms(pi, pj[l], &c.dx[l], c.f[l], c.vdx[l], c.vvdx[l], c.pi_ij[l]);
+        c.s[l] = t.s;
+        c.de[l] = t.de;
+        c.heat[l] = t.heat;
+        c.drho[l] = t.drho;
+        c.dr[l] = t.dr;
     }
     let (delta, hydro) = params.density_diffusion.coefficients();
     if delta != 0.0 {
         for l in 0..L {
-            let g = diffusion_factor(params, delta, hydro, pi, pj[l], &c.dx[l], hbar[l], cbar[l], c.f[l]);
-            c.diff[l] = g * pj[l].vol * diffusion_ring_weight(pi, pj[l]);
+            c.diff[l] = diffusion_term(params, delta, hydro, pi, pj[l], &c.dx[l], hbar[l], cbar[l], c.f[l]);
         }
     }
     c
+}
+
+/// The plain pair terms (neither a Riemann pair nor corrected) of side a of a pair (partner b),
+/// from the pair's shared quantities: [`side_terms`].
+#[derive(Clone, Copy)]
+struct SideTerms {
+    /// Force factor s = ((q_a V_b + q_b V_b)/ρ*_a + m_b Π_ab) f: dv_a −= s x_ab.
+    s: f64,
+    /// Part of de_a/dt.
+    de: f64,
+    /// Part of the viscous heating of a.
+    heat: f64,
+    /// Part of Σ V_b v_ab·∇_aW (dρ_a/dt before the factor ρ_a).
+    drho: f64,
+    /// Part of D[r] of a.
+    dr: f64,
+}
+
+/// The plain pair terms of side a (partner b): `dx` = x_a − x_b, ∇_aW_ab = f `dx`, `vdx` = v_ab·x_ab,
+/// `vvdx` = ṽ_ab·x_ab, `pi_ab` = Π_ab (the last three are the same from either side). One function
+/// for every side of every pair: the lanes of [`pair_core`] (the one-sided pass and the i side of
+/// the symmetric one) and the j side of the symmetric pass ([`accumulate_symmetric`], with
+/// x_ji = −x_ij), so that a pair term is written once.
+#[inline(always)]
+fn side_terms<const D: usize>(
+    pa: &Packed<D>,
+    pb: &Packed<D>,
+    dx: &[f64; D],
+    f: f64,
+    vdx: f64,
+    vvdx: f64,
+    pi_ab: f64,
+) -> SideTerms {
+    let pres = (pa.q * pb.vol + pb.qv) * pa.rs_inv;
+    let visc = pb.m * pi_ab;
+    SideTerms {
+        s: (pres + visc) * f,
+        de: 0.5 * f * (pres * vdx + visc * vvdx),
+        heat: 0.5 * f * visc * vvdx,
+        drho: pb.vol * vdx * f,
+        dr: pb.vol * (pb.x[0] - pa.x[0]) * f * dx[0],
+    }
+}
+
+/// The density-diffusion term of side a of a pair (partner b; `dx` = x_a − x_b): the factor of
+/// [`diffusion_factor`] times V_b w_ab ([`diffusion_ring_weight`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn diffusion_term<const D: usize>(
+    params: &SphParams,
+    delta: f64,
+    hydro: bool,
+    pa: &Packed<D>,
+    pb: &Packed<D>,
+    dx: &[f64; D],
+    hbar: f64,
+    cbar: f64,
+    f: f64,
+) -> f64 {
+    diffusion_factor(params, delta, hydro, pa, pb, dx, hbar, cbar, f) * pb.vol * diffusion_ring_weight(pa, pb)
 }
 
 /// The symmetric factor of the density-diffusion pair term ([`super::DensityDiffusion`]): for
@@ -639,9 +696,55 @@ fn accumulate_one_sided<const L: usize, const D: usize>(
     if !c.inside[l] {
         return;
     }
-    let (dx, r, f) = (&c.dx[l], c.r[l], c.f[l]);
-    if let Some((qf, qe, w)) = riemann_pair(params, pi, pj, dx, r) {
-        let sv = pj.vol * pi.rs_inv;
+    let side = PairSide {
+        pa: pi,
+        pb: pj,
+        dx: c.dx[l],
+        r: c.r[l],
+        f: c.f[l],
+        pi_ab: c.pi_ij[l],
+        mu: c.mu[l],
+    };
+    let plain = SideTerms {
+        s: c.s[l],
+        de: c.de[l],
+        heat: c.heat[l],
+        drho: c.drho[l],
+        dr: c.dr[l],
+    };
+    accumulate_side(params, &side, &plain, c.diff[l], corr, acc);
+}
+
+/// One side of a pair inside the support, seen from particle a (partner b): the shared quantities
+/// of [`PairCore`] with `dx` = x_a − x_b (∇_aW_ab = f `dx`).
+struct PairSide<'p, const D: usize> {
+    pa: &'p Packed<D>,
+    pb: &'p Packed<D>,
+    dx: [f64; D],
+    r: f64,
+    f: f64,
+    pi_ab: f64,
+    mu: f64,
+}
+
+/// The per-side pair kernel: adds side a of a pair to the rates of a, for the one-sided pass and
+/// for both sides of the symmetric one ([`accumulate_one_sided`], [`accumulate_symmetric`]). A
+/// Riemann pair ([`riemann_pair`]; with the corrected continuity of a contact pair,
+/// [`contact_continuity_corrected`], where `corr` is given), else the corrected terms
+/// ([`accumulate_corrected`]) where `corr` = (L_a, L_b) is given, else the `plain` terms
+/// ([`side_terms`]); then a's density diffusion `diff` ([`diffusion_term`]) and its largest |μ|.
+#[inline(always)]
+fn accumulate_side<const D: usize>(
+    params: &SphParams,
+    side: &PairSide<'_, D>,
+    plain: &SideTerms,
+    diff: f64,
+    corr: Option<(&Correction<D>, &Correction<D>)>,
+    acc: &mut Rate<D>,
+) {
+    let (pa, pb, dx, r, f) = (side.pa, side.pb, &side.dx, side.r, side.f);
+    if let Some((qf, qe, w)) = riemann_pair(params, pa, pb, dx, r) {
+        let sv = pb.vol * pa.rs_inv;
         let s = qf * sv * f;
         for a in 0..D {
             acc.dv[a] -= s * dx[a];
@@ -650,26 +753,26 @@ fn accumulate_one_sided<const L: usize, const D: usize>(
         acc.de += de;
         acc.de_contact += de;
         let wc = match corr {
-            Some((ci, _)) if is_contact(params, pi, pj) => contact_continuity_corrected(pi, pj, &ci.l, dx, r, w),
+            Some((ca, _)) if is_contact(params, pa, pb) => contact_continuity_corrected(pa, pb, &ca.l, dx, r, w),
             _ => w,
         };
-        let dd = 2.0 * pj.vol * wc * f;
+        let dd = 2.0 * pb.vol * wc * f;
         acc.drho += dd;
         acc.drho_contact += dd;
-        acc.dr += c.dr[l];
-    } else if let Some((ci, cj)) = corr {
-        accumulate_corrected(params, pi, pj, c, l, ci, cj, acc);
+        acc.dr += plain.dr;
+    } else if let Some((ca, cb)) = corr {
+        accumulate_corrected(params, side, ca, cb, acc);
     } else {
         for a in 0..D {
-            acc.dv[a] -= c.s[l] * dx[a];
+            acc.dv[a] -= plain.s * dx[a];
         }
-        acc.de += c.de[l];
-        acc.heat += c.heat[l];
-        acc.drho += c.drho[l];
-        acc.dr += c.dr[l];
+        acc.de += plain.de;
+        acc.heat += plain.heat;
+        acc.drho += plain.drho;
+        acc.dr += plain.dr;
     }
-    acc.drho_diff += c.diff[l];
-    let amu = -c.mu[l];
+    acc.drho_diff += diff;
+    let amu = -side.mu;
     acc.mu_max = if amu > acc.mu_max { amu } else { acc.mu_max };
 }
 
@@ -712,40 +815,38 @@ fn contact_continuity_corrected<const D: usize>(
     w * dy * r2_inv + 0.5 * (dvy - dvd * dy * r2_inv)
 }
 
-/// The non-Riemann pair terms of lane `l` of `c` with the corrected pair gradients
-/// ([`super::correction`]): continuity along L_i x_ij, force, work, viscous heating and D[r] along
-/// the momentum's direction (½(L_i + L_j) x_ij with [`GradientCorrection::Full`], x_ij otherwise).
+/// The non-Riemann terms of side a of a pair with the corrected pair gradients
+/// ([`super::correction`]; `ca`, `cb` = L_a, L_b): continuity along L_a x_ab, force, work, viscous
+/// heating and D[r] along the momentum's direction (½(L_a + L_b) x_ab with
+/// [`GradientCorrection::Full`], x_ab otherwise). Seen from b (x_ba = −x_ab, L_b and L_a swapped)
+/// the momentum's direction changes sign bit for bit, so the pair forces stay antisymmetric.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn accumulate_corrected<const L: usize, const D: usize>(
+fn accumulate_corrected<const D: usize>(
     params: &SphParams,
-    pi: &Packed<D>,
-    pj: &Packed<D>,
-    c: &PairCore<L, D>,
-    l: usize,
-    ci: &Correction<D>,
-    cj: &Correction<D>,
+    side: &PairSide<'_, D>,
+    ca: &Correction<D>,
+    cb: &Correction<D>,
     acc: &mut Rate<D>,
 ) {
-    let f = c.f[l];
-    let (dc, dg) = pair_directions(params.gradient_correction, ci, cj, &c.dx[l]);
+    let (pa, pb, f) = (side.pa, side.pb, side.f);
+    let (dc, dg) = pair_directions(params.gradient_correction, ca, cb, &side.dx);
     let (mut vc, mut vg, mut vvg) = (0.0, 0.0, 0.0);
     for a in 0..D {
-        let (dv, dvv) = (pi.v[a] - pj.v[a], pi.vv[a] - pj.vv[a]);
+        let (dv, dvv) = (pa.v[a] - pb.v[a], pa.vv[a] - pb.vv[a]);
         vc += dv * dc[a];
         vg += dv * dg[a];
         vvg += dvv * dg[a];
     }
-    let pres = (pi.q * pj.vol + pj.qv) * pi.rs_inv;
-    let visc = pj.m * c.pi_ij[l];
+    let pres = (pa.q * pb.vol + pb.qv) * pa.rs_inv;
+    let visc = pb.m * side.pi_ab;
     let s = (pres + visc) * f;
     for a in 0..D {
         acc.dv[a] -= s * dg[a];
     }
     acc.de += 0.5 * f * (pres * vg + visc * vvg);
     acc.heat += 0.5 * f * visc * vvg;
-    acc.drho += pj.vol * vc * f;
-    acc.dr += pj.vol * (pj.x[0] - pi.x[0]) * f * dg[0];
+    acc.drho += pb.vol * vc * f;
+    acc.dr += pb.vol * (pb.x[0] - pa.x[0]) * f * dg[0];
 }
 
 /// The symmetric pair update: the contributions of the pair (i, j) to both particles, from the same
@@ -767,88 +868,55 @@ pub fn pair_symmetric<K: Kernel, const D: usize>(
     } else {
         pair_core::<1, false, K, D>(k, params, pi, &[pj], gi, &[gj])
     };
-    accumulate_symmetric(params, pi, pj, &c, 0, acc_i, acc_j);
+    accumulate_symmetric(params, pi, pj, &c, 0, None, acc_i, acc_j);
 }
 
 /// Adds lane `l` of `c` (the pair of `pi` with `pj`) to the rates of both particles (`acc_i`,
-/// `acc_j`); nothing for a lane outside the support. The i side takes the one-sided terms of `c`
-/// (as [`accumulate_one_sided`]), the j side the same pair quantities seen from j, so each side is
-/// bit-identical to a one-sided evaluation from that side.
+/// `acc_j`); nothing for a lane outside the support. Both sides go through the same per-side
+/// kernel ([`accumulate_side`]): the i side with the one-sided terms of `c` (as
+/// [`accumulate_one_sided`]), the j side with the same pair quantities seen from j (x_ji = −x_ij,
+/// v_ji·x_ji = v_ij·x_ij, ∇_jW_ji = f x_ji, the corrections swapped), so each side is bit-identical
+/// to a one-sided evaluation from that side. `corr`: (L_i, L_j), None without the correction.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn accumulate_symmetric<const L: usize, const D: usize>(
     params: &SphParams,
     pi: &Packed<D>,
     pj: &Packed<D>,
     c: &PairCore<L, D>,
     l: usize,
+    corr: Option<(&Correction<D>, &Correction<D>)>,
     acc_i: &mut Rate<D>,
     acc_j: &mut Rate<D>,
 ) {
     if !c.inside[l] {
         return;
     }
-    let (dx, r, f, vdx, vvdx, pi_ij, mu) = (c.dx[l], c.r[l], c.f[l], c.vdx[l], c.vvdx[l], c.pi_ij[l], c.mu[l]);
-    if let Some((qf, qe, w_i)) = riemann_pair(params, pi, pj, &dx, r) {
-        // Both sides from the same p*: seen from j, dx → −dx and u* → −u* (bit for bit).
-        let mut ndx = [0.0; D];
-        for a in 0..D {
-            ndx[a] = -dx[a];
-        }
-        let (_, _, w_j) = riemann_pair(params, pj, pi, &ndx, r).unwrap_or((0.0, 0.0, 0.0));
-        let sv_i = pj.vol * pi.rs_inv;
-        let sv_j = pi.vol * pj.rs_inv;
-        let s_i = qf * sv_i * f;
-        let s_j = qf * sv_j * f;
-        for a in 0..D {
-            acc_i.dv[a] -= s_i * dx[a];
-            acc_j.dv[a] -= s_j * -dx[a];
-        }
-        let de_i = qe * sv_i * f * w_i;
-        let de_j = qe * sv_j * f * w_j;
-        acc_i.de += de_i;
-        acc_j.de += de_j;
-        acc_i.de_contact += de_i;
-        acc_j.de_contact += de_j;
-        let dd_i = 2.0 * pj.vol * w_i * f;
-        let dd_j = 2.0 * pi.vol * w_j * f;
-        acc_i.drho += dd_i;
-        acc_j.drho += dd_j;
-        acc_i.drho_contact += dd_i;
-        acc_j.drho_contact += dd_j;
-    } else {
-        // i side: the one-sided terms of the pair core (the same expressions).
-        // j side: x_ji = −x_ij, v_ji·x_ji = v_ij·x_ij, ∇_jW_ji = −∇_iW_ij = f · x_ji.
-        let pres_j = (pj.q * pi.vol + pi.qv) * pj.rs_inv;
-        let visc_j = pi.m * pi_ij;
-        let s_j = (pres_j + visc_j) * f;
-        for a in 0..D {
-            acc_i.dv[a] -= c.s[l] * dx[a];
-            acc_j.dv[a] -= s_j * -dx[a];
-        }
-        acc_i.de += c.de[l];
-        acc_j.de += 0.5 * f * (pres_j * vdx + visc_j * vvdx);
-        acc_i.heat += c.heat[l];
-        acc_j.heat += 0.5 * f * visc_j * vvdx;
-        acc_i.drho += c.drho[l];
-        acc_j.drho += pi.vol * vdx * f;
+    accumulate_one_sided(params, pi, pj, c, l, corr, acc_i);
+    let f = c.f[l];
+    let mut ndx = [0.0; D];
+    for a in 0..D {
+        ndx[a] = -c.dx[l][a];
     }
-    // Density diffusion: the j side as seen from j (ψ_ji = −ψ_ij, bit for bit).
+    let plain = side_terms(pj, pi, &ndx, f, c.vdx[l], c.vvdx[l], c.pi_ij[l]);
+    // Density diffusion seen from j (ψ_ji = −ψ_ij, bit for bit).
     let (delta, hydro) = params.density_diffusion.coefficients();
-    if delta != 0.0 {
+    let diff = if delta != 0.0 {
         let (hbar, cbar) = (0.5 * (pj.h + pi.h), 0.5 * (pj.c + pi.c));
-        let mut ndx = [0.0; D];
-        for a in 0..D {
-            ndx[a] = -dx[a];
-        }
-        let g_j = diffusion_factor(params, delta, hydro, pj, pi, &ndx, hbar, cbar, f);
-        acc_i.drho_diff += c.diff[l];
-        acc_j.drho_diff += g_j * pi.vol * diffusion_ring_weight(pj, pi);
-    }
-    acc_i.dr += c.dr[l];
-    acc_j.dr += pi.vol * (pi.x[0] - pj.x[0]) * f * -dx[0];
-    let amu = -mu;
-    acc_i.mu_max = if amu > acc_i.mu_max { amu } else { acc_i.mu_max };
-    acc_j.mu_max = if amu > acc_j.mu_max { amu } else { acc_j.mu_max };
+        diffusion_term(params, delta, hydro, pj, pi, &ndx, hbar, cbar, f)
+    } else {
+        0.0
+    };
+    let side = PairSide {
+        pa: pj,
+        pb: pi,
+        dx: ndx,
+        r: c.r[l],
+        f,
+        pi_ab: c.pi_ij[l],
+        mu: c.mu[l],
+    };
+    accumulate_side(params, &side, &plain, diff, corr.map(|(ci, cj)| (cj, ci)), acc_j);
 }
 
 /// Lanes of the pair loop of [`particle_rate`] in 3-D (twice as many in 1-D and 2-D, measured
@@ -880,20 +948,7 @@ fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
     let zero = [[0.0; D]; D];
     let gi = if R { &grad[i] } else { &zero };
     let on = !corr.is_empty();
-    let one = |e: u32, acc: &mut Rate<D>| {
-        let j = (e & !GHOST) as usize;
-        if e & GHOST != 0 {
-            let g = packed[j].mirrored();
-            let gj = if R { mirrored_gradient(&grad[j]) } else { zero };
-            let cj = if on { corr[j].mirrored() } else { Correction::default() };
-            let cr = if on { Some((&corr[i], &cj)) } else { None };
-            pair_one_sided_g::<R, K, D>(k, params, pi, &g, gi, &gj, cr, acc);
-        } else {
-            let gj = if R { &grad[j] } else { &zero };
-            let cr = if on { Some((&corr[i], &corr[j])) } else { None };
-            pair_one_sided_g::<R, K, D>(k, params, pi, &packed[j], gi, gj, cr, acc);
-        }
-    };
+    let one = |e: u32, acc: &mut Rate<D>| one_sided_entry::<R, K, D>(k, params, packed, grad, corr, i, e, acc);
     let mut groups = entries.chunks_exact(G);
     for g in &mut groups {
         let mut any_ghost = 0;
@@ -920,6 +975,38 @@ fn pair_loop<const G: usize, const R: bool, K: Kernel, const D: usize>(
     }
     for &e in groups.remainder() {
         one(e, acc);
+    }
+}
+
+/// The one-sided pair of particle `i` with its list entry `e` (an axis ghost as the mirror image of
+/// its particle, with the mirrored velocity gradient and correction), added to `acc`; `grad` is
+/// used with `R` only, `corr` where it is not empty (the kernel-gradient correction).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn one_sided_entry<const R: bool, K: Kernel, const D: usize>(
+    k: &K,
+    params: &SphParams,
+    packed: &[Packed<D>],
+    grad: &[VelocityGradient<D>],
+    corr: &[Correction<D>],
+    i: usize,
+    e: u32,
+    acc: &mut Rate<D>,
+) {
+    let zero = [[0.0; D]; D];
+    let (pi, gi) = (&packed[i], if R { &grad[i] } else { &zero });
+    let on = !corr.is_empty();
+    let j = (e & !GHOST) as usize;
+    if e & GHOST != 0 {
+        let g = packed[j].mirrored();
+        let gj = if R { mirrored_gradient(&grad[j]) } else { zero };
+        let cj = if on { corr[j].mirrored() } else { Correction::default() };
+        let cr = if on { Some((&corr[i], &cj)) } else { None };
+        pair_one_sided_g::<R, K, D>(k, params, pi, &g, gi, &gj, cr, acc);
+    } else {
+        let gj = if R { &grad[j] } else { &zero };
+        let cr = if on { Some((&corr[i], &corr[j])) } else { None };
+        pair_one_sided_g::<R, K, D>(k, params, pi, &packed[j], gi, gj, cr, acc);
     }
 }
 
@@ -1053,7 +1140,7 @@ pub fn finish_rate<const D: usize>(params: &SphParams, pi: &Packed<D>, corrected
 /// the factor of its axisymmetric continuity hoop term −ρ_i v_r,i/r_i, Σ_j V_j (r_j − r_i)(L_i∇_iW_ij)_r,
 /// is 1 by construction; otherwise it is `dr`, the discrete D[r] of the hoop force.
 #[inline(always)]
-fn hoop_corrected<const D: usize>(params: &SphParams, corr: &[Correction<D>], i: usize) -> bool {
+pub(super) fn hoop_corrected<const D: usize>(params: &SphParams, corr: &[Correction<D>], i: usize) -> bool {
     params.gradient_correction != GradientCorrection::Off && corr.get(i).is_some_and(|c| c.active != 0.0)
 }
 
@@ -1158,11 +1245,16 @@ avx2_dispatch! {
     /// particle. No two tasks of a phase write the same particle and every particle receives its pair
     /// terms in a fixed order (its list order within a task, the even phase first), so the rates are
     /// bit-identical for any thread count; the order differs from the one-sided pass's, so the two
-    /// agree to round-off.
+    /// agree to round-off. `corr`: the kernel-gradient corrections ([`super::correction::correction`],
+    /// [`SphParams::gradient_correction`]; empty: the raw gradient): each side of a pair takes its
+    /// own L in its continuity term (L_i for i, L_j for j) and, with [`GradientCorrection::Full`],
+    /// the symmetrised ½(L_i + L_j) in force and work, which changes sign between the sides, so
+    /// the pair forces stay antisymmetric (with [`GradientCorrection::Continuity`] the force keeps
+    /// the raw gradient).
     pub fn pair_sums_symmetric_with, pair_sums_symmetric_avx2 => pair_sums_symmetric_impl
         [K: Kernel, N: Neighbours + ?Sized, const D: usize]
-        (k: &K, params: &SphParams, packed: &[Packed<D>], grad: &[VelocityGradient<D>], lists: &N, base: usize,
-         block: usize, out: &mut [Rate<D>])
+        (k: &K, params: &SphParams, packed: &[Packed<D>], grad: &[VelocityGradient<D>], corr: &[Correction<D>],
+         lists: &N, base: usize, block: usize, out: &mut [Rate<D>])
 }
 
 #[inline(always)]
@@ -1172,41 +1264,59 @@ fn pair_sums_symmetric_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     params: &SphParams,
     packed: &[Packed<D>],
     grad: &[VelocityGradient<D>],
+    corr: &[Correction<D>],
     lists: &N,
     base: usize,
     block: usize,
     out: &mut [Rate<D>],
 ) {
+    let s = Sums {
+        packed,
+        grad,
+        corr,
+        base,
+        block,
+    };
     if params.visc_reconstruct && grad.len() == packed.len() {
-        symmetric_sums::<LANES_R, true, K, N, D>(k, params, packed, grad, lists, base, block, out);
+        symmetric_sums::<LANES_R, true, K, N, D>(k, params, &s, lists, out);
     } else if D < 3 {
-        symmetric_sums::<{ 2 * LANES }, false, K, N, D>(k, params, packed, &[], lists, base, block, out);
+        symmetric_sums::<{ 2 * LANES }, false, K, N, D>(k, params, &Sums { grad: &[], ..s }, lists, out);
     } else {
-        symmetric_sums::<LANES, false, K, N, D>(k, params, packed, &[], lists, base, block, out);
+        symmetric_sums::<LANES, false, K, N, D>(k, params, &Sums { grad: &[], ..s }, lists, out);
     }
+}
+
+/// The inputs of one task of the symmetric pass ([`pair_sums_symmetric_with`]).
+#[derive(Clone, Copy)]
+struct Sums<'a, const D: usize> {
+    packed: &'a [Packed<D>],
+    grad: &'a [VelocityGradient<D>],
+    corr: &'a [Correction<D>],
+    base: usize,
+    block: usize,
 }
 
 /// The task of [`pair_sums_symmetric_with`] with `G` lanes and the viscosity form `R` fixed at
 /// compile time: the near pairs (j > i) of particle i are collected in list order into groups of
 /// `G` and go through [`pair_core`] side by side (as the one-sided lane pass does), then both
-/// sides are accumulated lane by lane in lane order ([`accumulate_symmetric`]); the last
-/// incomplete group pair by pair. Far pairs and axis ghosts are added one-sided as they come.
-/// The order depends on the lists and `block` only, so it is the same for any thread count.
-/// With `G` = 1 (the reconstructed form) every pair is taken as it comes, in list order.
+/// sides are accumulated lane by lane in lane order ([`accumulate_symmetric`], with the pair's
+/// corrections (L_i, L_j) where `s.corr` is not empty); the last incomplete group pair by pair.
+/// Far pairs and axis ghosts are added one-sided as they come ([`one_sided_entry`]). The order
+/// depends on the lists and `block` only, so it is the same for any thread count. With `G` = 1
+/// (the reconstructed form) every pair is taken as it comes, in list order.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn symmetric_sums<const G: usize, const R: bool, K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     k: &K,
     params: &SphParams,
-    packed: &[Packed<D>],
-    grad: &[VelocityGradient<D>],
+    s: &Sums<'_, D>,
     lists: &N,
-    base: usize,
-    block: usize,
     out: &mut [Rate<D>],
 ) {
+    let (packed, grad, corr, base, block) = (s.packed, s.grad, s.corr, s.base, s.block);
     let zero = [[0.0; D]; D];
     let g = |j: usize| if R { &grad[j] } else { &zero };
+    let on = !corr.is_empty();
+    let cr = |i: usize, j: usize| if on { Some((&corr[i], &corr[j])) } else { None };
     let own = if block < out.len() { block } else { out.len() };
     for li in 0..own {
         let i = base + li;
@@ -1216,8 +1326,7 @@ fn symmetric_sums<const G: usize, const R: bool, K: Kernel, N: Neighbours + ?Siz
         for &e in lists.of(i) {
             let j = (e & !GHOST) as usize;
             if e & GHOST != 0 {
-                let gj = if R { mirrored_gradient(&grad[j]) } else { zero };
-                pair_one_sided_g::<R, K, D>(k, params, pi, &packed[j].mirrored(), g(i), &gj, None, &mut out[li]);
+                one_sided_entry::<R, K, D>(k, params, packed, grad, corr, i, e, &mut out[li]);
                 continue;
             }
             if j > i && j - base < out.len() {
@@ -1231,12 +1340,12 @@ fn symmetric_sums<const G: usize, const R: bool, K: Kernel, N: Neighbours + ?Siz
                     let c = pair_core::<G, R, K, D>(k, params, pi, &pj, g(i), &gj);
                     for l in 0..G {
                         let (a, b) = out.split_at_mut(near[l]);
-                        accumulate_symmetric(params, pi, pj[l], &c, l, &mut a[li], &mut b[0]);
+                        accumulate_symmetric(params, pi, pj[l], &c, l, cr(i, base + near[l]), &mut a[li], &mut b[0]);
                     }
                 }
             } else if j > i || j + block < base {
                 // Far (two blocks or more apart): i's side only; j adds its own.
-                pair_one_sided_g::<R, K, D>(k, params, pi, &packed[j], g(i), g(j), None, &mut out[li]);
+                one_sided_entry::<R, K, D>(k, params, packed, grad, corr, i, e, &mut out[li]);
             }
             // Otherwise j < i is near: the pair belongs to j's task (j's block or the previous).
         }
@@ -1244,7 +1353,7 @@ fn symmetric_sums<const G: usize, const R: bool, K: Kernel, N: Neighbours + ?Siz
             let j = base + lj;
             let c = pair_core::<1, R, K, D>(k, params, pi, &[&packed[j]], g(i), &[g(j)]);
             let (a, b) = out.split_at_mut(lj);
-            accumulate_symmetric(params, pi, &packed[j], &c, 0, &mut a[li], &mut b[0]);
+            accumulate_symmetric(params, pi, &packed[j], &c, 0, cr(i, j), &mut a[li], &mut b[0]);
         }
     }
 }
