@@ -24,7 +24,8 @@
 //! `SPH_BENCH_VISC=raw|reconstructed` restrict the runs, `SPH_BENCH_EVAL_ONLY=k` only does k rate
 //! evaluations (for CPU-time counts), `SPH_BENCH_STEPS_ONLY=k` only k whole steps, `SPH_BENCH_GRADIENT_CORRECTION=full|continuity` turns on the
 //! kernel-gradient correction (`SphParams::gradient_correction`), `SPH_BENCH_STAGE=k` times k steps
-//! of the near-wall stage 1 as built and in cell order ([`stage_bench`]). Side by side with PySPH 1.0b2 on the same lattice and thread
+//! of the near-wall stage 1 as built and in cell order ([`stage_bench`]), `SPH_BENCH_STAGE1=1` the
+//! whole stage 1 ([`stage1_run`]). Side by side with PySPH 1.0b2 on the same lattice and thread
 //! count: `benches/pysph/run.sh` (prints the table of medians and ratios).
 
 use rayon::prelude::*;
@@ -447,7 +448,31 @@ fn stage_bench(steps: usize, threads: usize) {
     }
 }
 
+/// `SPH_BENCH_STAGE1=1` (issue 15 item 6): the whole near-wall stage 1 at the default resolution
+/// (`driver::sph_stage::run_detonation`, no output files), on `SPH_BENCH_THREADS` (the last
+/// count, default all cores): its steps, list builds, wall and CPU time (all threads).
+fn stage1_run(threads: usize) {
+    use undex::driver::cases::{CaseConfig, Resolution};
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let case = CaseConfig::near_wall(Resolution::default_run());
+    let (c0, t0) = (cpu_seconds(), Instant::now());
+    let r = pool.install(|| undex::driver::sph_stage::run_detonation(&case, None)).unwrap();
+    println!(
+        "stage 1 (near wall, default resolution), threads {threads}: N = {}, {} steps, {} list builds, wall {:.1} s, \
+         CPU {:.1} s",
+        r.sys.len(),
+        r.steps,
+        r.sys.rebuild_count(),
+        t0.elapsed().as_secs_f64(),
+        cpu_seconds() - c0
+    );
+}
+
 fn main() {
+    if std::env::var("SPH_BENCH_STAGE1").is_ok() {
+        stage1_run(thread_counts().last().copied().unwrap_or(1));
+        return;
+    }
     if let Some(k) = std::env::var("SPH_BENCH_STAGE")
         .ok()
         .and_then(|s| s.parse::<usize>().ok())
