@@ -456,7 +456,9 @@ fn stage1_run(threads: usize) {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     let case = CaseConfig::near_wall(Resolution::default_run());
     let (c0, t0) = (cpu_seconds(), Instant::now());
-    let r = pool.install(|| undex::driver::sph_stage::run_detonation(&case, None)).unwrap();
+    let r = pool
+        .install(|| undex::driver::sph_stage::run_detonation(&case, None))
+        .unwrap();
     println!(
         "stage 1 (near wall, default resolution), threads {threads}: N = {}, {} steps, {} list builds, wall {:.1} s, \
          CPU {:.1} s",

@@ -3,9 +3,8 @@
 //! the near-wall stage 1 with and without it gives the same physics to round-off (oracle: the run
 //! in the order the stage builds, dummies after the fluid; the two differ only in the summation
 //! order of the pair sums), and the symmetric pair pass runs in both, with far pairs only in the
-//! unsorted one. The set runs without the kernel-gradient correction that stage 1 uses by default
-//! since the products' volume fix (issue 11): the symmetric pass does not run with the correction,
-//! and it is the pass whose index gaps the permutation is for.
+//! unsorted one. The set runs as stage 1 does, with the corrected continuity (issue 11), which the
+//! symmetric pass takes too.
 
 use undex::driver::cases::{CaseConfig, Resolution};
 use undex::driver::sph_par::SphSystem;
@@ -21,7 +20,7 @@ fn stage1() -> SphSystem<2> {
         ..Resolution::coarse_test()
     };
     let (mut sys, ..) = build_detonation(&CaseConfig::near_wall(res)).unwrap();
-    sys.params.gradient_correction = GradientCorrection::Off;
+    assert_eq!(sys.params.gradient_correction, GradientCorrection::Continuity);
     sys.rebuild().unwrap();
     sys.evaluate().unwrap();
     sys

@@ -522,9 +522,15 @@ fn corrected_symmetric_pass_matches_the_one_sided_pass() {
                 dev = dev.max((raw[i] - got[i].drho).abs());
                 scale = scale.max(raw[i].abs());
             }
-            assert!(dev > 1e-4 * scale, "{what}: the correction changes nothing ({dev} of {scale})");
+            assert!(
+                dev > 1e-4 * scale,
+                "{what}: the correction changes nothing ({dev} of {scale})"
+            );
             if contact {
-                assert!(got.iter().any(|r| r.drho_contact != 0.0), "{what}: contact pairs exercised");
+                assert!(
+                    got.iter().any(|r| r.drho_contact != 0.0),
+                    "{what}: contact pairs exercised"
+                );
             }
             let mut again = corrected_lattice(geo, mode, contact, reconstruct);
             for (threads, parallel) in [(1, false), (1, true), (3, true)] {

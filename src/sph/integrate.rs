@@ -27,8 +27,8 @@ use super::neighbours::{
     bin, build, grid_for, h_max, lists_hold, Cells, CellsRef, Grid, ListsRef, NeighbourLists, Neighbours, Verlet,
 };
 use super::rates::{
-    finish_rate, hoop_corrected, pack_one, pair_sums_symmetric_with, particle_rate_with, symmetric_block, velocity_gradient_with,
-    Packed, Rate,
+    finish_rate, hoop_corrected, pack_one, pair_sums_symmetric_with, particle_rate_with, symmetric_block,
+    velocity_gradient_with, Packed, Rate,
 };
 use super::viscosity::VelocityGradient;
 use super::walls::{apply, wall_one, WallAux};
