@@ -712,7 +712,8 @@ fn accumulate_one_sided<const L: usize, const D: usize>(
         drho: c.drho[l],
         dr: c.dr[l],
     };
-    accumulate_side(params, &side, &plain, c.diff[l], corr, acc);
+    let riemann = riemann_pair(params, pi, pj, &side.dx, side.r);
+    accumulate_side(params, &side, &plain, riemann, c.diff[l], corr, acc);
 }
 
 /// One side of a pair inside the support, seen from particle a (partner b): the shared quantities
@@ -729,21 +730,22 @@ struct PairSide<'p, const D: usize> {
 
 /// The per-side pair kernel: adds side a of a pair to the rates of a, for the one-sided pass and
 /// for both sides of the symmetric one ([`accumulate_one_sided`], [`accumulate_symmetric`]). A
-/// Riemann pair ([`riemann_pair`]; with the corrected continuity of a contact pair,
-/// [`contact_continuity_corrected`], where `corr` is given), else the corrected terms
-/// ([`accumulate_corrected`]) where `corr` = (L_a, L_b) is given, else the `plain` terms
+/// Riemann pair (`riemann`: [`riemann_pair`] seen from a; with the corrected continuity of a
+/// contact pair, [`contact_continuity_corrected`], where `corr` is given), else the corrected
+/// terms ([`accumulate_corrected`]) where `corr` = (L_a, L_b) is given, else the `plain` terms
 /// ([`side_terms`]); then a's density diffusion `diff` ([`diffusion_term`]) and its largest |μ|.
 #[inline(always)]
 fn accumulate_side<const D: usize>(
     params: &SphParams,
     side: &PairSide<'_, D>,
     plain: &SideTerms,
+    riemann: Option<(f64, f64, f64)>,
     diff: f64,
     corr: Option<(&Correction<D>, &Correction<D>)>,
     acc: &mut Rate<D>,
 ) {
     let (pa, pb, dx, r, f) = (side.pa, side.pb, &side.dx, side.r, side.f);
-    if let Some((qf, qe, w)) = riemann_pair(params, pa, pb, dx, r) {
+    if let Some((qf, qe, w)) = riemann {
         let sv = pb.vol * pa.rs_inv;
         let s = qf * sv * f;
         for a in 0..D {
@@ -892,12 +894,35 @@ fn accumulate_symmetric<const L: usize, const D: usize>(
     if !c.inside[l] {
         return;
     }
-    accumulate_one_sided(params, pi, pj, c, l, corr, acc_i);
-    let f = c.f[l];
+    let (f, r) = (c.f[l], c.r[l]);
+    let side_i = PairSide {
+        pa: pi,
+        pb: pj,
+        dx: c.dx[l],
+        r,
+        f,
+        pi_ab: c.pi_ij[l],
+        mu: c.mu[l],
+    };
+    let plain_i = SideTerms {
+        s: c.s[l],
+        de: c.de[l],
+        heat: c.heat[l],
+        drho: c.drho[l],
+        dr: c.dr[l],
+    };
+    // The Riemann treatment is a property of the pair: asked once, then seen from each side (p*
+    // and the q are the same from both, u* changes sign, bit for bit).
+    let riemann_i = riemann_pair(params, pi, pj, &side_i.dx, r);
+    accumulate_side(params, &side_i, &plain_i, riemann_i, c.diff[l], corr, acc_i);
     let mut ndx = [0.0; D];
     for a in 0..D {
         ndx[a] = -c.dx[l][a];
     }
+    let riemann_j = match riemann_i {
+        Some(_) => riemann_pair(params, pj, pi, &ndx, r),
+        None => None,
+    };
     let plain = side_terms(pj, pi, &ndx, f, c.vdx[l], c.vvdx[l], c.pi_ij[l]);
     // Density diffusion seen from j (ψ_ji = −ψ_ij, bit for bit).
     let (delta, hydro) = params.density_diffusion.coefficients();
@@ -911,12 +936,20 @@ fn accumulate_symmetric<const L: usize, const D: usize>(
         pa: pj,
         pb: pi,
         dx: ndx,
-        r: c.r[l],
+        r,
         f,
         pi_ab: c.pi_ij[l],
         mu: c.mu[l],
     };
-    accumulate_side(params, &side, &plain, diff, corr.map(|(ci, cj)| (cj, ci)), acc_j);
+    accumulate_side(
+        params,
+        &side,
+        &plain,
+        riemann_j,
+        diff,
+        corr.map(|(ci, cj)| (cj, ci)),
+        acc_j,
+    );
 }
 
 /// Lanes of the pair loop of [`particle_rate`] in 3-D (twice as many in 1-D and 2-D, measured
@@ -1277,12 +1310,16 @@ fn pair_sums_symmetric_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         base,
         block,
     };
-    if params.visc_reconstruct && grad.len() == packed.len() {
-        symmetric_sums::<LANES_R, true, K, N, D>(k, params, &s, lists, out);
-    } else if D < 3 {
-        symmetric_sums::<{ 2 * LANES }, false, K, N, D>(k, params, &Sums { grad: &[], ..s }, lists, out);
-    } else {
-        symmetric_sums::<LANES, false, K, N, D>(k, params, &Sums { grad: &[], ..s }, lists, out);
+    // The correction fixed at compile time too (`C`), so that the uncorrected pass carries no
+    // trace of it (measured: +14 % instructions in a raw 3-D step with a run-time test).
+    let raw = Sums { grad: &[], ..s };
+    match (params.visc_reconstruct && grad.len() == packed.len(), !corr.is_empty()) {
+        (true, true) => symmetric_sums::<LANES_R, true, true, K, N, D>(k, params, &s, lists, out),
+        (true, false) => symmetric_sums::<LANES_R, true, false, K, N, D>(k, params, &s, lists, out),
+        (false, true) if D < 3 => symmetric_sums::<{ 2 * LANES }, false, true, K, N, D>(k, params, &raw, lists, out),
+        (false, false) if D < 3 => symmetric_sums::<{ 2 * LANES }, false, false, K, N, D>(k, params, &raw, lists, out),
+        (false, true) => symmetric_sums::<LANES, false, true, K, N, D>(k, params, &raw, lists, out),
+        (false, false) => symmetric_sums::<LANES, false, false, K, N, D>(k, params, &raw, lists, out),
     }
 }
 
@@ -1296,16 +1333,16 @@ struct Sums<'a, const D: usize> {
     block: usize,
 }
 
-/// The task of [`pair_sums_symmetric_with`] with `G` lanes and the viscosity form `R` fixed at
-/// compile time: the near pairs (j > i) of particle i are collected in list order into groups of
+/// The task of [`pair_sums_symmetric_with`] with `G` lanes, the viscosity form `R` and the
+/// correction `C` (`s.corr` not empty) fixed at compile time: the near pairs (j > i) of particle i are collected in list order into groups of
 /// `G` and go through [`pair_core`] side by side (as the one-sided lane pass does), then both
 /// sides are accumulated lane by lane in lane order ([`accumulate_symmetric`], with the pair's
-/// corrections (L_i, L_j) where `s.corr` is not empty); the last incomplete group pair by pair.
+/// corrections (L_i, L_j) with `C`); the last incomplete group pair by pair.
 /// Far pairs and axis ghosts are added one-sided as they come ([`one_sided_entry`]). The order
 /// depends on the lists and `block` only, so it is the same for any thread count. With `G` = 1
 /// (the reconstructed form) every pair is taken as it comes, in list order.
 #[inline(always)]
-fn symmetric_sums<const G: usize, const R: bool, K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+fn symmetric_sums<const G: usize, const R: bool, const C: bool, K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     k: &K,
     params: &SphParams,
     s: &Sums<'_, D>,
@@ -1315,8 +1352,7 @@ fn symmetric_sums<const G: usize, const R: bool, K: Kernel, N: Neighbours + ?Siz
     let (packed, grad, corr, base, block) = (s.packed, s.grad, s.corr, s.base, s.block);
     let zero = [[0.0; D]; D];
     let g = |j: usize| if R { &grad[j] } else { &zero };
-    let on = !corr.is_empty();
-    let cr = |i: usize, j: usize| if on { Some((&corr[i], &corr[j])) } else { None };
+    let cr = |i: usize, j: usize| if C { Some((&corr[i], &corr[j])) } else { None };
     let own = if block < out.len() { block } else { out.len() };
     for li in 0..own {
         let i = base + li;
