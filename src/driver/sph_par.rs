@@ -529,8 +529,8 @@ impl<const D: usize> SphSystem<D> {
     }
 
     /// The plan of the symmetric pair pass ([`symmetric_plan`]) for the current lists: whether the
-    /// rates run it (both viscosity forms, with or without the kernel-gradient correction), with which block, and how many list entries it adds
-    /// one-sided.
+    /// rates run it (both viscosity forms, with or without the kernel-gradient correction), with
+    /// which block, and how many list entries it adds one-sided.
     pub fn symmetric_plan(&self) -> SymmetricPlan {
         let n = self.len();
         if self.nbr_count.len() != n || self.nbr.len() < n * self.cap {
