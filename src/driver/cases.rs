@@ -359,6 +359,17 @@ impl CaseConfig {
         self
     }
 
+    /// The name of the same case without the tank (`near_wall_tank_walls` → `near_wall`): stage 1
+    /// does not see the tank (only stage 2 models it), so a tank run can restart stage 2 from the
+    /// unbounded run's SPH hand-off.
+    pub fn unbounded_name(&self) -> &'static str {
+        match self.name {
+            "near_wall_tank" | "near_wall_tank_walls" => "near_wall",
+            "free_field_tank" | "free_field_tank_walls" => "free_field",
+            other => other,
+        }
+    }
+
     /// The same case in an unbounded liquid (no tank: no free surface, no floor; the plate stays).
     /// This is the default, as in the seed's own computation.
     pub fn unbounded(mut self) -> Self {

@@ -185,14 +185,25 @@ fn stage2_start(cfg: &BemStageConfig, h: &SphHandoffFile) -> RunResult<BemStart>
 }
 
 /// Stage 2 alone, restarted from the SPH hand-off `output_base/<case>/sph_handoff.txt` that a full
-/// run wrote ([`sph_handoff`]), with the case's liquid (unbounded, `--tank`, `--tank-walls`,
+/// run wrote ([`sph_handoff`]; for a tank variant without its own, the unbounded case's, since stage
+/// 1 does not see the tank), with the case's liquid (unbounded, `--tank`, `--tank-walls`,
 /// `--nonlinear-surface`) and BEM nodes: for studies of the bubble stage without rerunning
 /// stage 1. Writes into `output_base/<case>/stage2_<boundaries>/` (log, VTK, `bem_history.csv`, the
 /// plots, and `summary.json` with R_max, t(R_max), the jet, the boundaries and the stage's end).
 pub fn run_stage2_only(case: &CaseConfig, output_base: &str) -> RunResult<BemStageResult> {
-    let src = CaseDir::create(output_base, case.name)?;
-    let file = sph_handoff::read(&src.file(sph_handoff::FILE_NAME))?;
-    if file.case != case.name {
+    // the case's own hand-off, else (a tank variant) the unbounded run's: stage 1 is the same
+    let own = std::path::Path::new(output_base)
+        .join(case.name)
+        .join(sph_handoff::FILE_NAME);
+    let path = if own.exists() {
+        own
+    } else {
+        std::path::Path::new(output_base)
+            .join(case.unbounded_name())
+            .join(sph_handoff::FILE_NAME)
+    };
+    let file = sph_handoff::read(&path)?;
+    if file.case != case.name && file.case != case.unbounded_name() {
         return Err(crate::driver::output::OutputError::invalid(
             format!("{} of case {:?}", sph_handoff::FILE_NAME, file.case),
             format!("is not case {:?}", case.name),
