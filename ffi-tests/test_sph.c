@@ -194,9 +194,10 @@ static void test_neighbours_and_overflow(void) {
     memcpy(count_before, count, n * sizeof(uint32_t));
     CHECK_STATUS(undex_sph_neighbours(&cfg, 2, n, x, h, kind, 4, nbr, count, cells, iw, cells + 1 + n, dw, cells),
                  UNDEX_STATUS_NEIGHBOUR_OVERFLOW);
-    CHECK_MSG(memcmp(nbr_before, nbr, n * cap * sizeof(uint32_t)) == 0 &&
-                  memcmp(count_before, count, n * sizeof(uint32_t)) == 0,
-              "an overflowing neighbour build wrote its outputs");
+    int rewritten = memcmp(count_before, count, n * sizeof(uint32_t)) != 0;
+    for (size_t i = 0; i < n && !rewritten; i++) /* the used slots only: the rest were never set */
+        rewritten = memcmp(nbr_before + i * cap, nbr + i * cap, count_before[i] * sizeof(uint32_t)) != 0;
+    CHECK_MSG(!rewritten, "an overflowing neighbour build wrote its outputs");
     free(nbr_before), free(count_before);
     /* Cell buffers too short: workspace status. */
     CHECK_STATUS(undex_sph_neighbours(&cfg, 2, n, x, h, kind, cap, nbr, count, cells, iw, cells, dw, cells),
