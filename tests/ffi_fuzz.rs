@@ -1181,9 +1181,7 @@ fn bem3d_bubble_entry_points() {
 /// an OK field call equals the core's `field_at_si` bit for bit.
 #[test]
 fn bem3d_field_entry_points() {
-    use undex::bem::BemScaling;
-    use undex::bem3d::field::{field_at_si, field_workspace_len, Field3dSample, PanelGradient};
-    use undex::bem3d::{Bubble3dParams, Bubble3dState, PanelInfluence};
+    use undex::bem3d::{Bubble3dParams, Bubble3dState};
     use undex::ffi::bem3d as b;
     let mut rng = Rng(seed() ^ 25);
     let total = (cases() / 100).max(4);
@@ -1285,91 +1283,8 @@ fn bem3d_field_entry_points() {
             &[&vel[..3 * n_arg], &dp[..n_arg]].concat(),
         );
         ok_get += (s == Status::Ok && s2 == Status::Ok) as usize;
-        // the field at 1 to 3 host points [m]
-        let mut sc = BemScaling::from_si(1000.0, 1.5e5, 2340.0, 0.3).unwrap();
-        if rng.below(8) == 0 {
-            sc.velocity = rng.near(sc.velocity);
-        }
-        let m = 1 + rng.below(3) as usize;
-        let mut pts: Vec<f64> = (0..3 * m).map(|_| 0.3 * (rng.unit() - 0.5)).collect();
-        for i in 0..m {
-            pts[3 * i] += 0.12; // outside the bubble (radius 0.2 · 0.3 m = 0.06 m)
-        }
-        if rng.below(6) == 0 {
-            let i = rng.below(pts.len() as u64) as usize;
-            pts[i] = rng.any();
-        }
-        let want = field_workspace_len(nn, m);
-        let fl = if rng.below(8) == 0 { want - 1 } else { want };
-        let mut fws = vec![0.0; want];
-        let mut out = vec![
-            Field3dSample {
-                phi: SENTINEL,
-                velocity: [SENTINEL; 3],
-                phi_t: SENTINEL,
-                pressure: SENTINEL
-            };
-            m
-        ];
-        // SAFETY: buffers of the stated lengths.
-        let s = unsafe {
-            b::undex_bem3d_field(
-                &p,
-                &sc,
-                t.as_ptr(),
-                nt,
-                v.as_ptr(),
-                phi.as_ptr(),
-                nn,
-                m,
-                pts.as_ptr(),
-                out.as_mut_ptr(),
-                fws.as_mut_ptr(),
-                fl,
-            )
-        };
-        let flat: Vec<f64> = out
-            .iter()
-            .flat_map(|o| [o.phi, o.velocity[0], o.velocity[1], o.velocity[2], o.phi_t, o.pressure])
-            .collect();
-        check("bem3d field", case, s, &flat);
-        if s == Status::Ok {
-            ok_field += 1;
-            let pp: Vec<[f64; 3]> = pts.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-            let mut core = vec![Field3dSample::default(); m];
-            field_at_si(&p, &sc, &t, &v, &phi, &pp, &mut core, &mut fws).unwrap();
-            assert_eq!(core, out, "C ABI and core differ, case {case}");
-        }
-        // a panel against a random point
-        let a: Vec<f64> = v[..9]
-            .iter()
-            .map(|&c| if rng.below(12) == 0 { rng.any() } else { c })
-            .collect();
-        let x = [
-            rng.near(0.3),
-            rng.near(-0.1),
-            if rng.below(10) == 0 { rng.any() } else { rng.near(0.2) },
-        ];
-        let mut f = PanelInfluence {
-            slp: [SENTINEL; 3],
-            dlp: [SENTINEL; 3],
-        };
-        let mut g = PanelGradient {
-            slp: [[SENTINEL; 3]; 3],
-            dlp: [[SENTINEL; 3]; 3],
-        };
-        // SAFETY: valid pointers.
-        let s = unsafe { b::undex_bem3d_panel_gradient(x.as_ptr(), a.as_ptr(), &mut f, &mut g) };
-        let all: Vec<f64> = f
-            .slp
-            .iter()
-            .chain(&f.dlp)
-            .chain(g.slp.iter().flatten())
-            .chain(g.dlp.iter().flatten())
-            .copied()
-            .collect();
-        check("bem3d panel_gradient", case, s, &all);
-        ok_grad += (s == Status::Ok) as usize;
+        ok_field += fuzz3_field(&mut rng, case, &p, &t, &v, &phi) as usize;
+        ok_grad += fuzz3_panel_gradient(&mut rng, case, &v) as usize;
     }
     println!("bem3d field: {total} cases, {ok_get} getter pairs, {ok_field} field calls, {ok_grad} panel gradients OK");
     if total >= 20 {
@@ -1378,4 +1293,113 @@ fn bem3d_field_entry_points() {
             "the fuzzer never reached a successful call"
         );
     }
+}
+
+/// One fuzzed `undex_bem3d_field` call at 1 to 3 host points [m] on a started state: the outputs
+/// only on success and equal to the core's bit for bit. Returns whether it succeeded.
+fn fuzz3_field(
+    rng: &mut Rng,
+    case: usize,
+    p: &undex::bem3d::Bubble3dParams,
+    t: &[u32],
+    v: &[f64],
+    phi: &[f64],
+) -> bool {
+    use undex::bem::BemScaling;
+    use undex::bem3d::field::{field_at_si, field_workspace_len, Field3dSample};
+    use undex::ffi::bem3d as b;
+    let (nn, nt) = (v.len() / 3, t.len() / 3);
+    // the field at 1 to 3 host points [m]
+    let mut sc = BemScaling::from_si(1000.0, 1.5e5, 2340.0, 0.3).unwrap();
+    if rng.below(8) == 0 {
+        sc.velocity = rng.near(sc.velocity);
+    }
+    let m = 1 + rng.below(3) as usize;
+    let mut pts: Vec<f64> = (0..3 * m).map(|_| 0.3 * (rng.unit() - 0.5)).collect();
+    for i in 0..m {
+        pts[3 * i] += 0.12; // outside the bubble (radius 0.2 · 0.3 m = 0.06 m)
+    }
+    if rng.below(6) == 0 {
+        let i = rng.below(pts.len() as u64) as usize;
+        pts[i] = rng.any();
+    }
+    let want = field_workspace_len(nn, m);
+    let fl = if rng.below(8) == 0 { want - 1 } else { want };
+    let mut fws = vec![0.0; want];
+    let mut out = vec![
+        Field3dSample {
+            phi: SENTINEL,
+            velocity: [SENTINEL; 3],
+            phi_t: SENTINEL,
+            pressure: SENTINEL
+        };
+        m
+    ];
+    // SAFETY: buffers of the stated lengths.
+    let s = unsafe {
+        b::undex_bem3d_field(
+            p,
+            &sc,
+            t.as_ptr(),
+            nt,
+            v.as_ptr(),
+            phi.as_ptr(),
+            nn,
+            m,
+            pts.as_ptr(),
+            out.as_mut_ptr(),
+            fws.as_mut_ptr(),
+            fl,
+        )
+    };
+    let flat: Vec<f64> = out
+        .iter()
+        .flat_map(|o| [o.phi, o.velocity[0], o.velocity[1], o.velocity[2], o.phi_t, o.pressure])
+        .collect();
+    check("bem3d field", case, s, &flat);
+    if s == Status::Ok {
+        let pp: Vec<[f64; 3]> = pts.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let mut core = vec![Field3dSample::default(); m];
+        field_at_si(p, &sc, t, v, phi, &pp, &mut core, &mut fws).unwrap();
+        assert_eq!(core, out, "C ABI and core differ, case {case}");
+    }
+    s == Status::Ok
+}
+
+/// One fuzzed `undex_bem3d_panel_gradient` call: a panel of the mesh `v` (perturbed now and then)
+/// against a random point. Returns whether it succeeded.
+fn fuzz3_panel_gradient(rng: &mut Rng, case: usize, v: &[f64]) -> bool {
+    use undex::bem3d::field::PanelGradient;
+    use undex::bem3d::PanelInfluence;
+    use undex::ffi::bem3d as b;
+    // a panel against a random point
+    let a: Vec<f64> = v[..9]
+        .iter()
+        .map(|&c| if rng.below(12) == 0 { rng.any() } else { c })
+        .collect();
+    let x = [
+        rng.near(0.3),
+        rng.near(-0.1),
+        if rng.below(10) == 0 { rng.any() } else { rng.near(0.2) },
+    ];
+    let mut f = PanelInfluence {
+        slp: [SENTINEL; 3],
+        dlp: [SENTINEL; 3],
+    };
+    let mut g = PanelGradient {
+        slp: [[SENTINEL; 3]; 3],
+        dlp: [[SENTINEL; 3]; 3],
+    };
+    // SAFETY: valid pointers.
+    let s = unsafe { b::undex_bem3d_panel_gradient(x.as_ptr(), a.as_ptr(), &mut f, &mut g) };
+    let all: Vec<f64> = f
+        .slp
+        .iter()
+        .chain(&f.dlp)
+        .chain(g.slp.iter().flatten())
+        .chain(g.dlp.iter().flatten())
+        .copied()
+        .collect();
+    check("bem3d panel_gradient", case, s, &all);
+    s == Status::Ok
 }
