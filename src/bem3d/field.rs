@@ -190,25 +190,8 @@ pub fn influence_gradient_exact(x: &[f64; 3], a: &[[f64; 3]; 3]) -> (PanelInflue
     (f, gr)
 }
 
-/// Radon's 7-point rule (degree 5; Stroud 1971, T2:5-1): barycentric coordinates, weights summing
-/// to 1. `a1,2 = (6 ∓ √15)/21`, `b = 1 − 2a`, weights `(155 ∓ √15)/1200`.
-const RADON7: [([f64; 3], f64); 7] = {
-    const A1: f64 = 0.101_286_507_323_456_33;
-    const B1: f64 = 0.797_426_985_353_087_3;
-    const W1: f64 = 0.125_939_180_544_827_15;
-    const A2: f64 = 0.470_142_064_105_115_05;
-    const B2: f64 = 0.059_715_871_789_769_82;
-    const W2: f64 = 0.132_394_152_788_506_2;
-    [
-        ([1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0], 0.225),
-        ([B1, A1, A1], W1),
-        ([A1, B1, A1], W1),
-        ([A1, A1, B1], W1),
-        ([B2, A2, A2], W2),
-        ([A2, B2, A2], W2),
-        ([A2, A2, B2], W2),
-    ]
-};
+/// Radon's 7-point rule (degree 5; Stroud 1971, T2:5-1), the panel integrals' own.
+use super::panel::TRI7 as RADON7;
 
 /// [`influence_gradient_exact`] within [`FAR_RATIO`] panel sizes of the panel's centroid, the
 /// 7-point rule beyond.

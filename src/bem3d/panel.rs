@@ -205,7 +205,7 @@ const B2: f64 = 0.059_715_871_789_769_82;
 const W2: f64 = 0.132_394_152_788_506_2;
 
 /// 7-point rule (degree 5): barycentric coordinates, weights summing to 1.
-const TRI7: [([f64; 3], f64); 7] = [
+pub(super) const TRI7: [([f64; 3], f64); 7] = [
     ([1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0], 0.225),
     ([B1, A1, A1], W1),
     ([A1, B1, A1], W1),
