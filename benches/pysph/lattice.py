@@ -5,12 +5,20 @@ continuity and momentum equations (Tait equation of state, Monaghan viscosity al
 Prints, one per line, `pysph <figure> <interactions/s>` with interactions = N x (mean in-support
 neighbours, self included, counted by PySPH's own neighbour search), the median of `REPS` calls:
   rates_raw : the equations only (PySPH's compute, neighbour lists kept);
-  step_raw  : neighbour search update + the equations (undex's "rebuild + rates").
+  step_raw  : neighbour search update (`update`: the NNPS re-binning) + the equations (undex's
+              "rebuild + rates").
 Run by benches/pysph/run.sh (threads from OMP_NUM_THREADS)."""
+import os
 import statistics
 import time
 
 import numpy as np
+from compyle.config import get_config
+
+# PySPH's fastest configuration on several cores is its OpenMP build (compyle's default is serial:
+# without this the "2 threads" run would be one thread).
+if int(os.environ.get("OMP_NUM_THREADS", "1")) > 1:
+    get_config().use_openmp = True
 from pysph.base.kernels import CubicSpline
 from pysph.base.utils import get_particle_array_wcsph
 from pysph.sph.basic_equations import ContinuityEquation
@@ -66,7 +74,16 @@ def med(f):
 
 
 t_rates = med(lambda: ev.func_eval.compute(0.0, 1e-7))
-t_step = med(lambda: ev.evaluate(0.0, 1e-7))
+
+
+def step():
+    # A whole step's SPH work: re-bin the particles (PySPH's NNPS update, which the integrator
+    # calls before each evaluation) and evaluate the equations.
+    ev.update()
+    ev.evaluate(0.0, 1e-7)
+
+
+t_step = med(step)
 print(f"pysph neighbours_mean {mean:.3f}")
 print(f"pysph rates_raw {n * mean / t_rates:.6e}")
 print(f"pysph step_raw {n * mean / t_step:.6e}")
