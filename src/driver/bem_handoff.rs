@@ -145,9 +145,7 @@ pub fn to_text(case: &str, t_r_max: f64, s: &BemFinal) -> String {
 
 /// Writes the file `path`.
 pub fn write(path: &Path, case: &str, t_r_max: f64, s: &BemFinal) -> RunResult<()> {
-    let text = to_text(case, t_r_max, s);
-    std::fs::write(path, text).map_err(|e| OutputError::io("write", path, e))?;
-    Ok(())
+    write_text(path, &to_text(case, t_r_max, s))
 }
 
 fn bad(what: &str) -> OutputError {
@@ -315,8 +313,19 @@ pub fn from_text(text: &str) -> Result<BemHandoffFile, OutputError> {
 
 /// Reads the file `path`.
 pub fn read(path: &Path) -> RunResult<BemHandoffFile> {
+    read_parsed(path, from_text)
+}
+
+/// Reads the text file `path` and parses it with `parse` (the hand-off files' common reader).
+pub(crate) fn read_parsed<T>(path: &Path, parse: fn(&str) -> Result<T, OutputError>) -> RunResult<T> {
     let text = std::fs::read_to_string(path).map_err(|e| OutputError::io("read", path, e))?;
-    Ok(from_text(&text)?)
+    Ok(parse(&text)?)
+}
+
+/// Writes `text` to the file `path` (the hand-off files' common writer).
+pub(crate) fn write_text(path: &Path, text: &str) -> RunResult<()> {
+    std::fs::write(path, text).map_err(|e| OutputError::io("write", path, e))?;
+    Ok(())
 }
 
 #[cfg(test)]

@@ -24,7 +24,7 @@ use std::prelude::rust_2021::*;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::driver::bem_handoff::{malformed, numbers_or, push_row};
+use crate::driver::bem_handoff::{malformed, numbers_or, push_row, read_parsed, write_text};
 use crate::driver::error::RunResult;
 use crate::driver::output::OutputError;
 
@@ -86,8 +86,7 @@ pub fn write(path: &Path, s: &SphHandoffFile) -> RunResult<()> {
         )
         .into());
     }
-    std::fs::write(path, to_text(s)).map_err(|e| OutputError::io("write", path, e))?;
-    Ok(())
+    write_text(path, &to_text(s))
 }
 
 /// Parses the text of a file (see the [module docs](self)).
@@ -139,8 +138,7 @@ pub fn from_text(text: &str) -> Result<SphHandoffFile, OutputError> {
 
 /// Reads the file `path`.
 pub fn read(path: &Path) -> RunResult<SphHandoffFile> {
-    let text = std::fs::read_to_string(path).map_err(|e| OutputError::io("read", path, e))?;
-    Ok(from_text(&text)?)
+    read_parsed(path, from_text)
 }
 
 #[cfg(test)]
