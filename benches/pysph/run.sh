@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Side-by-side SPH throughput: PySPH 1.0b2 beside `examples/sph_bench.rs` on the same 3-D lattice
 # (N = 46³ = 97 336, h = 1.3 dx, f64; PySPH: continuity + momentum with Tait water, see
-# lattice.py), both pinned to the same
+# lattice.py, and its MAGMA2 equations, the counterpart of undex's reconstructed path, see
+# magma2.py), both pinned to the same
 # thread count, alternating rounds, medians and ratios per figure (issue 15's table).
 #
 # Not part of .ci/run. Installs PySPH 1.0b2 and its build dependencies (Cython, numpy, mako,
@@ -47,6 +48,8 @@ for rec in json.load(open(sys.argv[1])):
 PYEOF
     echo "round $r/$ROUNDS: PySPH" >&2
     taskset -c 0-$((THREADS - 1)) "$PY" benches/pysph/lattice.py >> output/bench/side_by_side.txt
+    echo "round $r/$ROUNDS: PySPH MAGMA2" >&2
+    taskset -c 0-$((THREADS - 1)) "$PY" benches/pysph/magma2.py >> output/bench/side_by_side.txt
 done
 "$PY" - output/bench/side_by_side.txt "$THREADS" <<'PYEOF'
 import statistics, sys, datetime, subprocess
@@ -74,6 +77,11 @@ rows = [
     ("whole step, reconstructed", "step_reconstructed", "step_raw"),
     ("undex step with reused lists, per evaluation, raw", "reuse_step_raw", "step_raw"),
     ("undex step with reused lists, per evaluation, reconstructed", "reuse_step_reconstructed", "step_raw"),
+    # Like with like: PySPH's MAGMA2 equations (correction matrix, corrected gradients, limited
+    # midpoint reconstruction: magma2.py) beside undex's reconstructed path.
+    ("rates only, reconstructed vs PySPH MAGMA2", "rates_reconstructed", "rates_reconstructed"),
+    ("whole step, reconstructed vs PySPH MAGMA2", "step_reconstructed", "step_reconstructed"),
+    ("undex step with reused lists, reconstructed vs PySPH MAGMA2", "reuse_step_reconstructed", "step_reconstructed"),
 ]
 for name, ku, kp in rows:
     u = med.get(("undex", ku)); p = med.get(("pysph", kp))
