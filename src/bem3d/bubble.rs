@@ -46,6 +46,7 @@
 
 use super::assemble::Mesh;
 use super::panel::{cross, dot, influence_geom, sub, Bem3dRules, PanelGeom};
+use super::rigid::RigidSurface;
 use crate::bem::bubble::{adiabatic_gas_energy, adiabatic_gas_pressure};
 use crate::bem::linalg::{lu_factor, lu_solve};
 use crate::error::{finite, positive, Error, Result};
@@ -314,16 +315,71 @@ struct Work<'a> {
     k1: &'a mut [f64],
     k: &'a mut [f64],
     tmp: &'a mut [f64],
+    /// The rigid structure beside the bubble and its blocks ([`super::rigid`]), if any.
+    rigid: Option<RigidWork<'a>>,
 }
 
-fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
-    let need = workspace_len(n);
+/// The mixed solve's blocks of the workspace, after the bubble's own ([`workspace_len_rigid`]).
+struct RigidWork<'a> {
+    surface: &'a RigidSurface<'a>,
+    /// Fingerprint of the structure whose solution the committed blocks hold (2 f64).
+    tag: &'a mut [f64],
+    a: &'a mut [f64],
+    piv: &'a mut [f64],
+    /// Solution (q on the bubble, φ on the structure) of the state being evaluated.
+    sol: &'a mut [f64],
+    /// φ on the structure of the current nodes.
+    phir: &'a mut [f64],
+}
+
+/// Workspace (f64) of [`start_rigid`], [`step_rigid`], [`refresh_rigid`] for `n` bubble nodes
+/// beside a structure of `n_r` nodes: the bubble's [`workspace_len`]`(n)` (same layout, so the
+/// getters read it unchanged) followed by the mixed system's `N² + 2N` (`N = n + n_r`), 2 for the
+/// structure's fingerprint and `n_r` for φ on the structure; `None` on overflow. (With a structure
+/// the bubble's own `n²` block is unused.)
+pub const fn workspace_len_rigid(n: usize, n_r: usize) -> Option<usize> {
+    let base = workspace_len(n);
+    if base == usize::MAX {
+        return None;
+    }
+    match super::rigid::mixed_workspace_len(n, n_r) {
+        Some(m) => match base.checked_add(m) {
+            Some(v) => v.checked_add(2 + n_r),
+            None => None,
+        },
+        None => None,
+    }
+}
+
+fn split_work_with<'a>(ws: &'a mut [f64], n: usize, rigid: Option<&'a RigidSurface<'a>>) -> Result<Work<'a>> {
+    let nr = rigid.map_or(0, |r| r.n_nodes());
+    let need = match rigid {
+        None => workspace_len(n),
+        Some(_) => workspace_len_rigid(n, nr).unwrap_or(usize::MAX),
+    };
     if ws.len() < need {
         return Err(Error::WorkspaceTooSmall {
             needed: need,
             got: ws.len(),
         });
     }
+    let (ws, ext) = ws.split_at_mut(workspace_len(n));
+    let rigid = rigid.map(|surface| {
+        let m = n + nr;
+        let (tag, rest) = ext.split_at_mut(2);
+        let (a, rest) = rest.split_at_mut(m * m);
+        let (piv, rest) = rest.split_at_mut(m);
+        let (sol, rest) = rest.split_at_mut(m);
+        let (phir, _) = rest.split_at_mut(nr);
+        RigidWork {
+            surface,
+            tag,
+            a,
+            piv,
+            sol,
+            phir,
+        }
+    });
     let (s, rest) = ws.split_at_mut(n * n);
     let (piv, rest) = rest.split_at_mut(n);
     let (krow, rest) = rest.split_at_mut(ROW_BLOCK * n);
@@ -351,6 +407,7 @@ fn split_work(ws: &mut [f64], n: usize) -> Result<Work<'_>> {
         k1,
         k,
         tmp,
+        rigid,
     })
 }
 
@@ -544,9 +601,17 @@ fn evaluate(
             value: volume,
         });
     }
-    assemble_system(p, &mesh, phi, w);
-    lu_factor(w.s, n, w.piv)?;
-    lu_solve(w.s, n, w.piv, w.qs);
+    match w.rigid.as_mut() {
+        None => {
+            assemble_system(p, &mesh, phi, w);
+            lu_factor(w.s, n, w.piv)?;
+            lu_solve(w.s, n, w.piv, w.qs);
+        }
+        Some(r) => {
+            super::rigid::mixed_solve_into(p, &mesh, phi, r.surface, r.a, r.piv, r.sol)?;
+            w.qs.copy_from_slice(&r.sol[..n]);
+        }
+    }
     node_geometry(&mesh, phi, w);
     let p_gas = p.gas_pressure(volume);
     let d2 = p.delta * p.delta;
@@ -764,12 +829,30 @@ pub fn start(
     phi: &mut [f64],
     ws: &mut [f64],
 ) -> Result<()> {
+    start_rigid(p, None, tri, radius, center, phi0, st, x, phi, ws)
+}
+
+/// [`start`] beside a rigid structure ([`super::rigid`]; `None`: [`start`]); `ws` has
+/// [`workspace_len_rigid`]`(n, n_r)` f64. φ on the structure: [`rigid_potential`].
+#[allow(clippy::too_many_arguments)]
+pub fn start_rigid(
+    p: &Bubble3dParams,
+    rigid: Option<&RigidSurface<'_>>,
+    tri: &[u32],
+    radius: f64,
+    center: [f64; 3],
+    phi0: f64,
+    st: &mut Bubble3dState,
+    x: &mut [f64],
+    phi: &mut [f64],
+    ws: &mut [f64],
+) -> Result<()> {
     p.validate()?;
     positive(radius, "radius")?;
     finite(phi0, "phi0")?;
     let n = phi.len();
     check_nodes(n, tri, x, phi)?;
-    let mut w = split_work(ws, n)?;
+    let mut w = split_work_with(ws, n, rigid)?;
     let mut s = Bubble3dState {
         n_nodes: n,
         ..Default::default()
@@ -797,8 +880,25 @@ fn commit(w: &mut Work<'_>, x: &mut [f64], phi: &mut [f64]) {
     let n = phi.len();
     x.copy_from_slice(&w.y0[..3 * n]);
     phi.copy_from_slice(&w.y0[3 * n..]);
+    keep_velocity(w);
+}
+
+/// The velocity, ∂φ/∂n (and φ on a structure, with its fingerprint) of the state just solved
+/// become those of the current nodes.
+fn keep_velocity(w: &mut Work<'_>) {
     w.k1.copy_from_slice(w.k);
     w.q.copy_from_slice(w.qs);
+    let n = w.q.len();
+    if let Some(r) = w.rigid.as_mut() {
+        r.phir.copy_from_slice(&r.sol[n..]);
+        r.tag.copy_from_slice(&fingerprint_tag(r.surface));
+    }
+}
+
+/// The structure's fingerprint as two exactly representable f64.
+fn fingerprint_tag(r: &RigidSurface<'_>) -> [f64; 2] {
+    let fp = r.fingerprint();
+    [(fp >> 32) as f64, (fp & 0xffff_ffff) as f64]
 }
 
 /// Solves for the velocity of the current nodes and fills `st.diag` (after setting the nodes by
@@ -811,14 +911,26 @@ pub fn refresh(
     phi: &[f64],
     ws: &mut [f64],
 ) -> Result<()> {
+    refresh_rigid(p, None, st, tri, x, phi, ws)
+}
+
+/// [`refresh`] beside a rigid structure ([`start_rigid`]).
+pub fn refresh_rigid(
+    p: &Bubble3dParams,
+    rigid: Option<&RigidSurface<'_>>,
+    st: &mut Bubble3dState,
+    tri: &[u32],
+    x: &[f64],
+    phi: &[f64],
+    ws: &mut [f64],
+) -> Result<()> {
     p.validate()?;
     let n = st.n_nodes;
     check_nodes(n, tri, x, phi)?;
-    let mut w = split_work(ws, n)?;
+    let mut w = split_work_with(ws, n, rigid)?;
     let mut s = *st;
     solve_state(p, &mut s, tri, x, phi, &mut w)?;
-    w.k1.copy_from_slice(w.k);
-    w.q.copy_from_slice(w.qs);
+    keep_velocity(&mut w);
     *st = s;
     Ok(())
 }
@@ -834,17 +946,34 @@ pub fn step(
     phi: &mut [f64],
     ws: &mut [f64],
 ) -> Result<()> {
+    step_rigid(p, None, st, tri, x, phi, ws)
+}
+
+/// [`step`] beside a rigid structure ([`start_rigid`]). A workspace whose velocity was solved with
+/// another structure (its fingerprint) is re-solved first, as after [`refine_at_wall`].
+pub fn step_rigid(
+    p: &Bubble3dParams,
+    rigid: Option<&RigidSurface<'_>>,
+    st: &mut Bubble3dState,
+    tri: &[u32],
+    x: &mut [f64],
+    phi: &mut [f64],
+    ws: &mut [f64],
+) -> Result<()> {
     p.validate()?;
     let n = st.n_nodes;
     check_nodes(n, tri, x, phi)?;
     finite(st.t, "3-D BEM state time")?;
-    let mut w = split_work(ws, n)?;
+    let mut w = split_work_with(ws, n, rigid)?;
     let mut s = *st;
-    if s.velocity_valid != 1 {
+    let stale = w
+        .rigid
+        .as_ref()
+        .is_some_and(|r| r.tag[..] != fingerprint_tag(r.surface)[..]);
+    if s.velocity_valid != 1 || stale {
         s.velocity_valid = 0;
         solve_state(p, &mut s, tri, x, phi, &mut w)?;
-        w.k1.copy_from_slice(w.k);
-        w.q.copy_from_slice(w.qs);
+        keep_velocity(&mut w);
     }
     let ms = s.diag.max_speed;
     let dt = (p.dphi / (1.0 + 0.5 * ms * ms + s.diag.p_gas)).min(p.dt_max);
@@ -1147,6 +1276,29 @@ pub fn normal_derivative(st: &Bubble3dState, ws: &[f64], q: &mut [f64]) -> Resul
     }
     let off = n * n + n + ROW_BLOCK * n + n;
     q.copy_from_slice(&ws[off..off + n]);
+    Ok(())
+}
+
+/// φ on the `n_r` nodes of the structure beside the current nodes (`out`, n_r), from a workspace
+/// of [`workspace_len_rigid`] after [`start_rigid`], [`refresh_rigid`] or [`step_rigid`].
+pub fn rigid_potential(st: &Bubble3dState, n_r: usize, ws: &[f64], out: &mut [f64]) -> Result<()> {
+    let n = st.n_nodes;
+    if st.velocity_valid != 1 {
+        return Err(Error::InvalidState {
+            what: "no velocity in the workspace (call refresh)",
+        });
+    }
+    let need = workspace_len_rigid(n, n_r).unwrap_or(usize::MAX);
+    if ws.len() < need || out.len() != n_r {
+        return Err(Error::LengthMismatch {
+            what: "structure potential output (n_r) or workspace",
+            expected: n_r,
+            got: out.len(),
+        });
+    }
+    let m = n + n_r;
+    let off = workspace_len(n) + 2 + m * m + 2 * m;
+    out.copy_from_slice(&ws[off..off + n_r]);
     Ok(())
 }
 

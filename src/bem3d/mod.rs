@@ -11,6 +11,7 @@
 //! * [`bubble`]: bubble dynamics (state, RK4 step, gas law, gravity, wall by images, tangential
 //!   smoothing, jet detector, volume / centroid / energy / Kelvin impulse).
 //! * [`field`]: the flow at host points (φ, ∇φ, ∂φ/∂t, pressure) from a bubble state.
+//! * [`rigid`]: rigid structures as Neumann panels beside the bubble (the mixed system, its cache).
 //! * [`mesh`]: icosahedral and octahedral sphere meshes on caller buffers, node normals and conforming
 //!   local refinement by longest-edge bisection (Rivara 1984).
 //!
@@ -41,11 +42,13 @@ pub mod bubble;
 pub mod field;
 pub mod mesh;
 pub mod panel;
+pub mod rigid;
 
 pub use assemble::{
     assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh, MIN_ASPECT,
 };
 pub use bubble::{Bubble3dDiagnostics, Bubble3dParams, Bubble3dState, WallRefine};
+pub use rigid::RigidSurface;
 pub use mesh::{
     node_normals, oriented_icosphere, refine_marked, refine_scratch_len, sphere_counts, sphere_mesh, EdgeSplit,
     SphereBase, MAX_DIVISIONS,

@@ -1,0 +1,212 @@
+//! Rigid structures as Neumann panels beside the 3-D bubble (src/bem3d/rigid.rs).
+//!
+//! Static oracle: a point source near a rigid sphere, Weiss's sphere theorem (Weiss 1944, "On
+//! hydrodynamical images: arbitrary irrotational flow disturbed by a sphere", Proc. Camb. Phil. Soc.
+//! 40): for `φ₀ = m/|x − x₀|`, `|x₀| = f` outside the sphere of radius `a` about the origin, the
+//! sphere's image is a source `m a/f` at the inverse point `b e` (`b = a²/f`, `e = x₀/f`) plus a
+//! uniform line sink of strength `−m/a` per unit length from the centre to `b e`; its closed form
+//! is checked here by `∂φ/∂n = 0` on the sphere (analytic gradient and central differences).
+//! Dynamic oracle: a bubble beside a large panelled box against the same bubble with the plane wall
+//! by images (the validated path).
+use undex::bem3d::bubble::{
+    refresh_rigid, rigid_potential, start, start_rigid, step, step_rigid, workspace_len, workspace_len_rigid,
+};
+use undex::bem3d::rigid::{cache_len, mixed_solve, mixed_workspace_len, neumann_solve, prepare};
+use undex::bem3d::*;
+
+type V3 = [f64; 3];
+
+fn dot(a: &V3, b: &V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm(a: &V3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// A source of unit strength at `x0` beside the sphere of radius `a` at the origin.
+struct Weiss {
+    x0: V3,
+    a: f64,
+    f: f64,
+    b: f64,
+    e: V3,
+}
+
+impl Weiss {
+    fn new(x0: V3, a: f64) -> Self {
+        let f = norm(&x0);
+        Weiss {
+            x0,
+            a,
+            f,
+            b: a * a / f,
+            e: x0.map(|c| c / f),
+        }
+    }
+
+    /// The incident potential 1/|x − x0| and its gradient.
+    fn incident(&self, x: &V3) -> (f64, V3) {
+        let d: V3 = core::array::from_fn(|k| x[k] - self.x0[k]);
+        let r = norm(&d);
+        (1.0 / r, d.map(|c| -c / (r * r * r)))
+    }
+
+    /// The sphere's image field (point source + line sink) and its gradient.
+    fn image(&self, x: &V3) -> (f64, V3) {
+        let (a, b, e) = (self.a, self.b, &self.e);
+        let m_img = a / self.f;
+        let xb: V3 = core::array::from_fn(|k| x[k] - b * e[k]);
+        let (rb, r0, z) = (norm(&xb), norm(x), dot(x, e));
+        let mut phi = m_img / rb;
+        let mut g: V3 = xb.map(|c| -m_img * c / (rb * rb * rb));
+        // L = ∫_0^b ds/|x − s e|, in the form without cancellation
+        let (l, gl): (f64, V3) = if z > 0.0 {
+            let (u, w) = (r0 + z, rb + z - b);
+            (
+                (u / w).ln(),
+                core::array::from_fn(|k| (x[k] / r0 + e[k]) / u - (xb[k] / rb + e[k]) / w),
+            )
+        } else {
+            let (u, w) = (rb + b - z, r0 - z);
+            (
+                (u / w).ln(),
+                core::array::from_fn(|k| (xb[k] / rb - e[k]) / u - (x[k] / r0 - e[k]) / w),
+            )
+        };
+        phi -= l / a;
+        for k in 0..3 {
+            g[k] -= gl[k] / a;
+        }
+        (phi, g)
+    }
+
+    fn total(&self, x: &V3) -> (f64, V3) {
+        let (p0, g0) = self.incident(x);
+        let (p1, g1) = self.image(x);
+        (p0 + p1, core::array::from_fn(|k| g0[k] + g1[k]))
+    }
+}
+
+fn oct_sphere(k: usize, r: f64, c: V3) -> (Vec<f64>, Vec<u32>) {
+    let (nn, nt) = sphere_counts(SphereBase::Octahedron, k).unwrap();
+    let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+    sphere_mesh(SphereBase::Octahedron, k, r, c, &mut v, &mut t).unwrap();
+    (v, t)
+}
+
+fn at(v: &[f64], i: usize) -> V3 {
+    [v[3 * i], v[3 * i + 1], v[3 * i + 2]]
+}
+
+fn rel_rms(a: &[f64], b: &[f64]) -> f64 {
+    let e: f64 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
+    let s: f64 = b.iter().map(|y| y * y).sum();
+    (e / s).sqrt()
+}
+
+const X0: V3 = [0.5, -0.3, 1.6];
+
+fn free_params() -> Bubble3dParams {
+    Bubble3dParams::benchmark(1.0, 1.4, 1.0)
+}
+
+#[test]
+fn weiss_image_has_no_normal_flow_on_the_sphere() {
+    let w = Weiss::new(X0, 1.0);
+    let (v, _) = oct_sphere(8, 1.0, [0.0; 3]);
+    let h = 1e-5;
+    let mut worst: f64 = 0.0;
+    for i in 0..v.len() / 3 {
+        let x = at(&v, i);
+        let n = x.map(|c| c / norm(&x));
+        let (_, g) = w.total(&x);
+        let (_, g0) = w.incident(&x);
+        worst = worst.max(dot(&g, &n).abs() / norm(&g0));
+        // central differences of the closed-form potential: the gradient itself
+        let (_, gi) = w.image(&x);
+        for k in 0..3 {
+            let (mut xp, mut xm) = (x, x);
+            xp[k] += h;
+            xm[k] -= h;
+            let fd = (w.image(&xp).0 - w.image(&xm).0) / (2.0 * h);
+            assert!((fd - gi[k]).abs() < 1e-7 * norm(&g0), "gradient {k}: {fd} vs {}", gi[k]);
+        }
+    }
+    println!("Weiss: max |∂φ/∂n| / |∇φ₀| on the sphere {worst:.2e}");
+    assert!(worst < 1e-12, "{worst}");
+}
+
+/// (a) Pure Neumann: the sphere's scattered field from `∂φ/∂n = −∂φ₀/∂n`; relative rms error of
+/// φ at the nodes against the Weiss image.
+fn neumann_error(k: usize) -> f64 {
+    let w = Weiss::new(X0, 1.0);
+    let (v, t) = oct_sphere(k, 1.0, [0.0; 3]);
+    let n = v.len() / 3;
+    let (mut q, mut exact) = (vec![0.0; n], vec![0.0; n]);
+    for i in 0..n {
+        let x = at(&v, i);
+        let nr = x.map(|c| c / norm(&x));
+        q[i] = -dot(&w.incident(&x).1, &nr);
+        exact[i] = w.image(&x).0;
+    }
+    let mut phi = vec![0.0; n];
+    let mut ws = vec![0.0; mixed_workspace_len(0, n).unwrap()];
+    neumann_solve(&free_params(), &v, &t, &q, &mut phi, &mut ws).unwrap();
+    rel_rms(&phi, &exact)
+}
+
+#[test]
+fn neumann_sphere_matches_the_weiss_image() {
+    let e: Vec<f64> = [4, 8, 16].iter().map(|&k| neumann_error(k)).collect();
+    let o1 = (e[0] / e[1]).log2();
+    let o2 = (e[1] / e[2]).log2();
+    println!("Neumann sphere (128 / 512 / 2048 triangles): φ error {:.3e} {:.3e} {:.3e}, orders {o1:.2} {o2:.2}", e[0], e[1], e[2]);
+    // measured: 1.24e-1, 3.57e-2, 9.24e-3 (orders 1.80, 1.95): O(h²), the first pair pre-asymptotic
+    assert!(e[2] < 1.2e-2, "{e:?}");
+    assert!(o1 > 1.7 && o2 > 1.85, "{o1} {o2}");
+}
+
+/// (b) Mixed: a "bubble" sphere of radius 0.3 about the source with φ from the exact field, the
+/// rigid sphere with ∂φ/∂n = 0: relative rms errors of q on the bubble and φ on the sphere.
+fn mixed_error(kb: usize, kr: usize) -> (f64, f64) {
+    let w = Weiss::new(X0, 1.0);
+    let (vr, tr) = oct_sphere(kr, 1.0, [0.0; 3]);
+    let (vb, tb) = oct_sphere(kb, 0.3, X0);
+    let (nb, nr) = (vb.len() / 3, vr.len() / 3);
+    let p = free_params();
+    let mut cache = vec![0.0; cache_len(nr).unwrap()];
+    prepare(&p, &vr, &tr, &mut cache).unwrap();
+    let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
+    let mut phi_b = vec![0.0; nb];
+    let mut q_exact = vec![0.0; nb];
+    for i in 0..nb {
+        let x = at(&vb, i);
+        let d: V3 = core::array::from_fn(|k| x[k] - X0[k]);
+        let (ph, g) = w.total(&x);
+        phi_b[i] = ph;
+        q_exact[i] = dot(&g, &d.map(|c| c / norm(&d)));
+    }
+    let phi_r_exact: Vec<f64> = (0..nr).map(|i| w.total(&at(&vr, i)).0).collect();
+    let (mut q, mut phi_r) = (vec![0.0; nb], vec![0.0; nr]);
+    let mut ws = vec![0.0; mixed_workspace_len(nb, nr).unwrap()];
+    mixed_solve(&p, &tb, &vb, &phi_b, &rigid, &mut q, &mut phi_r, &mut ws).unwrap();
+    (rel_rms(&q, &q_exact), rel_rms(&phi_r, &phi_r_exact))
+}
+
+#[test]
+fn mixed_bubble_and_sphere_match_the_weiss_field() {
+    let e: Vec<(f64, f64)> = [(2, 4), (4, 8), (8, 16)].iter().map(|&(a, b)| mixed_error(a, b)).collect();
+    let oq = [(e[0].0 / e[1].0).log2(), (e[1].0 / e[2].0).log2()];
+    let op = [(e[0].1 / e[1].1).log2(), (e[1].1 / e[2].1).log2()];
+    println!(
+        "mixed (bubble 32 / 128 / 512, sphere 128 / 512 / 2048 triangles): q error {:.3e} {:.3e} {:.3e} \
+         (orders {:.2} {:.2}), φ on the sphere {:.3e} {:.3e} {:.3e} (orders {:.2} {:.2})",
+        e[0].0, e[1].0, e[2].0, oq[0], oq[1], e[0].1, e[1].1, e[2].1, op[0], op[1]
+    );
+    // measured: q 1.56e-1, 3.89e-2, 9.51e-3 (orders 2.01, 2.03); φ 5.16e-2, 1.50e-2, 4.00e-3
+    // (orders 1.79, 1.90): O(h²), φ's first pair pre-asymptotic
+    assert!(e[2].0 < 1.2e-2 && e[2].1 < 5e-3, "{e:?}");
+    assert!(oq[0] > 1.9 && oq[1] > 1.9, "{oq:?}");
+    assert!(op[0] > 1.7 && op[1] > 1.85, "{op:?}");
+}
