@@ -210,3 +210,185 @@ fn mixed_bubble_and_sphere_match_the_weiss_field() {
     assert!(oq[0] > 1.9 && oq[1] > 1.9, "{oq:?}");
     assert!(op[0] > 1.7 && op[1] > 1.85, "{op:?}");
 }
+
+/// Closed box surface on the lattice `xs × ys × zs` (increasing coordinates): the boundary nodes,
+/// each boundary quad split in two, counter-clockwise seen from outside (the water).
+fn box_mesh(xs: &[f64], ys: &[f64], zs: &[f64]) -> (Vec<f64>, Vec<u32>) {
+    use std::collections::HashMap;
+    let (nx, ny, nz) = (xs.len() - 1, ys.len() - 1, zs.len() - 1);
+    let mut id: HashMap<[usize; 3], u32> = HashMap::new();
+    let (mut v, mut t) = (Vec::new(), Vec::new());
+    let mut node = |c: [usize; 3], v: &mut Vec<f64>| -> u32 {
+        *id.entry(c).or_insert_with(|| {
+            v.extend_from_slice(&[xs[c[0]], ys[c[1]], zs[c[2]]]);
+            (v.len() / 3 - 1) as u32
+        })
+    };
+    let dims = [nx, ny, nz];
+    // each face: fixed axis `a` at index 0 or its end; (u, v) the other two axes with u × v outward
+    for a in 0..3 {
+        for side in 0..2 {
+            let (mut u, mut w) = ((a + 1) % 3, (a + 2) % 3);
+            if side == 0 {
+                core::mem::swap(&mut u, &mut w);
+            }
+            let fixed = if side == 0 { 0 } else { dims[a] };
+            for i in 0..dims[u] {
+                for j in 0..dims[w] {
+                    let c = |di: usize, dj: usize| {
+                        let mut c = [0; 3];
+                        c[a] = fixed;
+                        c[u] = i + di;
+                        c[w] = j + dj;
+                        c
+                    };
+                    let q = [c(0, 0), c(1, 0), c(1, 1), c(0, 1)].map(|c| node(c, &mut v));
+                    t.extend_from_slice(&[q[0], q[1], q[2], q[0], q[2], q[3]]);
+                }
+            }
+        }
+    }
+    (v, t)
+}
+
+#[test]
+fn box_mesh_is_closed_and_outward() {
+    let (v, t) = box_mesh(&[-1.0, 0.0, 2.0], &[0.0, 1.0], &[-0.5, 0.0, 0.25, 0.5]);
+    let mesh = Mesh::new(&v, &t).unwrap();
+    let (vol, _) = undex::bem3d::bubble::volume_moments(&mesh);
+    assert!((vol - 3.0).abs() < 1e-12, "{vol}");
+    // closed: every directed edge once, its reverse once
+    let mut edges = std::collections::HashSet::new();
+    for tri in t.chunks(3) {
+        for k in 0..3 {
+            assert!(edges.insert((tri[k], tri[(k + 1) % 3])));
+        }
+    }
+    assert!(edges.iter().all(|&(a, b)| edges.contains(&(b, a))));
+}
+
+/// Coordinates ±`s` (mirrored, with 0) of a graded lattice line.
+fn mirrored(s: &[f64]) -> Vec<f64> {
+    let mut v: Vec<f64> = s.iter().rev().map(|x| -x).collect();
+    v.push(0.0);
+    v.extend_from_slice(s);
+    v
+}
+
+/// Vertex of the parabola through three samples (t, r).
+fn parabola_peak(t: [f64; 3], r: [f64; 3]) -> (f64, f64) {
+    let d1 = (r[1] - r[0]) / (t[1] - t[0]);
+    let d2 = (r[2] - r[1]) / (t[2] - t[1]);
+    let c = (d2 - d1) / (t[2] - t[0]);
+    let b = d1 - c * (t[0] + t[1]);
+    let tm = -b / (2.0 * c);
+    let a = r[1] - b * t[1] - c * t[1] * t[1];
+    (tm, a + b * tm + c * tm * tm)
+}
+
+/// Growth of an ε = 100 bubble (icosphere `k`, R0 = 0.1651 at the origin) to its maximum, beside
+/// the structure `rigid` (free-field parameters) or with `p`'s wall by images: (R_max, t(R_max),
+/// centroid z at R_max, max |E/E₀ − 1|, steps).
+fn grow(p: &Bubble3dParams, k: usize, rigid: Option<&RigidSurface<'_>>) -> [f64; 5] {
+    let r0 = 0.16510;
+    let (nn, nt) = sphere_counts(SphereBase::Icosahedron, k).unwrap();
+    let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+    sphere_mesh(SphereBase::Icosahedron, k, r0, [0.0; 3], &mut x, &mut tri).unwrap();
+    let len = match rigid {
+        Some(r) => workspace_len_rigid(nn, r.n_nodes()).unwrap(),
+        None => workspace_len(nn),
+    };
+    let mut ws = vec![0.0; len];
+    let mut phi = vec![0.0; nn];
+    let mut st = Bubble3dState::default();
+    start_rigid(p, rigid, &tri, r0, [0.0; 3], 0.0, &mut st, &mut x, &mut phi, &mut ws).unwrap();
+    let e0 = st.diag.e_total;
+    let mut hist = vec![(0.0, st.diag.r_eq, st.diag.centroid[2])];
+    let mut drift: f64 = 0.0;
+    loop {
+        step_rigid(p, rigid, &mut st, &tri, &mut x, &mut phi, &mut ws).unwrap();
+        drift = drift.max((st.diag.e_total / e0 - 1.0).abs());
+        hist.push((st.t, st.diag.r_eq, st.diag.centroid[2]));
+        let m = hist.len();
+        if m >= 3 && hist[m - 2].1 > hist[m - 1].1 && hist[m - 2].1 >= hist[m - 3].1 {
+            let (a, b, c) = (hist[m - 3], hist[m - 2], hist[m - 1]);
+            let (tm, rm) = parabola_peak([a.0, b.0, c.0], [a.1, b.1, c.1]);
+            let zc = b.2 + (tm - b.0) * (c.2 - a.2) / (c.0 - a.0);
+            return [rm, tm, zc, drift, st.steps as f64];
+        }
+        assert!(st.t < 2.0, "no maximum");
+    }
+}
+
+/// The plate: a closed box, top face on the wall plane z = −γ, `half` the half-width, graded
+/// lattice `s` (the positive coordinates) in x and y, thickness 0.5.
+fn plate(gamma: f64, s: &[f64]) -> (Vec<f64>, Vec<u32>) {
+    let l = mirrored(s);
+    box_mesh(&l, &l, &[-gamma - 0.5, -gamma])
+}
+
+/// Bubble beside a panelled plate against the same bubble with the plane wall by images.
+fn plate_against_image_wall(plates: &[&[f64]], k: usize) -> Vec<[f64; 3]> {
+    let gamma = 1.5;
+    let r0 = 0.16510;
+    let pw = Bubble3dParams::near_wall(100.0, 1.4, r0, gamma, 0.0, [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]);
+    let wall = grow(&pw, k, None);
+    let free = grow(&Bubble3dParams { has_wall: 0, ..pw }, k, None);
+    println!(
+        "image wall γ = {gamma}: R_max {:.5}, t(R_max) {:.5}, centroid z {:+.5}, energy {:.2e}, {} steps; \
+         free field: R_max {:.5}, t(R_max) {:.5}",
+        wall[0], wall[1], wall[2], wall[3], wall[4], free[0], free[1]
+    );
+    let pf = Bubble3dParams { has_wall: 0, ..pw };
+    let mut out = Vec::new();
+    for s in plates {
+        let (v, t) = plate(gamma, s);
+        let mut cache = vec![0.0; cache_len(v.len() / 3).unwrap()];
+        prepare(&pf, &v, &t, &mut cache).unwrap();
+        let rigid = RigidSurface::new(&pf, &v, &t, &cache).unwrap();
+        let b = grow(&pf, k, Some(&rigid));
+        // relative differences against the image wall; the centroid shift relative to the wall's
+        let d = [
+            b[0] / wall[0] - 1.0,
+            b[1] / wall[1] - 1.0,
+            b[2] / wall[2] - 1.0,
+        ];
+        println!(
+            "plate half-width {}, {} nodes / {} triangles: R_max {:.5} ({:+.3} %), t(R_max) {:.5} ({:+.3} %), \
+             centroid z {:+.5} ({:+.2} %), energy {:.2e}",
+            s[s.len() - 1],
+            v.len() / 3,
+            t.len() / 3,
+            b[0],
+            100.0 * d[0],
+            b[1],
+            100.0 * d[1],
+            b[2],
+            100.0 * d[2],
+            b[3]
+        );
+        out.push(d);
+    }
+    // the wall must matter at this stand-off (t(R_max) +12 % over the free field), and the largest
+    // plate must carry more than half of that effect
+    assert!((free[1] / wall[1] - 1.0).abs() > 2.0 * out[out.len() - 1][1].abs(), "{out:?}");
+    out
+}
+
+/// Ignored: ≈ 2 min (dev profile, loaded 2-core machine). Measured 2026-12-22 (80-triangle bubble,
+/// γ = 1.5, plates of half-width 2 / 4.5, 242 / 450 nodes, graded): R_max −0.124 % / −0.078 %,
+/// t(R_max) −7.42 % / −4.08 %, centroid z −22.4 % / −0.31 % against the image wall; the finite
+/// plate lets flux round its edges, an error that falls slowly with the half-width (t(R_max):
+/// ×0.55 for ×2.25 in width).
+#[test]
+#[ignore]
+fn bubble_beside_a_plate_approaches_the_image_wall() {
+    let small: &[f64] = &[0.3, 0.6, 1.0, 1.5, 2.0];
+    let large: &[f64] = &[0.3, 0.6, 1.0, 1.5, 2.2, 3.2, 4.5];
+    let d = plate_against_image_wall(&[small, large], 2);
+    for q in 0..3 {
+        assert!(d[1][q].abs() < d[0][q].abs(), "{d:?}");
+    }
+    // the measured values above, with 25 % margin
+    assert!(d[1][0].abs() < 1e-3 && d[1][1].abs() < 0.05 && d[1][2].abs() < 0.02, "{d:?}");
+}
