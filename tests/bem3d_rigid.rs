@@ -392,3 +392,68 @@ fn bubble_beside_a_plate_approaches_the_image_wall() {
     // the measured values above, with 25 % margin
     assert!(d[1][0].abs() < 1e-3 && d[1][1].abs() < 0.05 && d[1][2].abs() < 0.02, "{d:?}");
 }
+
+/// A small sphere far from the bubble changes nothing to first order: thirty steps with the structure
+/// against thirty without (radius 0.2 at 30 bubble radii: its effect on the bubble is of order
+/// (a/d)³), φ on the structure against the free bubble's own potential there (the sphere's
+/// disturbance of the nearly uniform field there is O(a/d)); a cache prepared for another wall is
+/// refused, and a failing step leaves everything as it was.
+#[test]
+fn distant_structure_leaves_the_bubble_free() {
+    let r0 = 0.16510;
+    let p = Bubble3dParams::benchmark(100.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * r0 * r0 * r0);
+    let (vr, tr) = oct_sphere(4, 0.2, [30.0 * r0, 0.0, 0.0]);
+    let nr = vr.len() / 3;
+    let mut cache = vec![0.0; cache_len(nr).unwrap()];
+    prepare(&p, &vr, &tr, &mut cache).unwrap();
+    let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
+    let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 2).unwrap();
+    let (mut x0, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+    sphere_mesh(SphereBase::Icosahedron, 2, r0, [0.0; 3], &mut x0, &mut tri).unwrap();
+    let (mut xa, mut xb) = (x0.clone(), x0.clone());
+    let (mut pa, mut pb) = (vec![0.0; nn], vec![0.0; nn]);
+    let (mut sa, mut sb) = (Bubble3dState::default(), Bubble3dState::default());
+    let mut wa = vec![0.0; workspace_len(nn)];
+    let mut wb = vec![0.0; workspace_len_rigid(nn, nr).unwrap()];
+    start(&p, &tri, r0, [0.0; 3], 0.0, &mut sa, &mut xa, &mut pa, &mut wa).unwrap();
+    start_rigid(&p, Some(&rigid), &tri, r0, [0.0; 3], 0.0, &mut sb, &mut xb, &mut pb, &mut wb).unwrap();
+    for _ in 0..30 {
+        step(&p, &mut sa, &tri, &mut xa, &mut pa, &mut wa).unwrap();
+        step_rigid(&p, Some(&rigid), &mut sb, &tri, &mut xb, &mut pb, &mut wb).unwrap();
+    }
+    let dr = sb.diag.r_eq / sa.diag.r_eq - 1.0;
+    let de = sb.diag.e_total / sa.diag.e_total - 1.0;
+    println!("distant sphere: t = {:.4}, ΔR_eq/R_eq {dr:.2e}, ΔE/E {de:.2e}", sa.t);
+    assert!((sa.t / sb.t - 1.0).abs() < 1e-6);
+    assert!(dr.abs() < 1e-6 && de.abs() < 1e-6, "{dr} {de}");
+    // φ on the structure against the free bubble's potential at its nodes
+    let mut phir = vec![0.0; nr];
+    rigid_potential(&sb, nr, &wb, &mut phir).unwrap();
+    let mut q = vec![0.0; nn];
+    undex::bem3d::bubble::normal_derivative(&sa, &wa, &mut q).unwrap();
+    let mut free = vec![0.0; nr];
+    undex::bem3d::bubble::potential_at(&p, &tri, &xa, &pa, &q, &vr, &mut free).unwrap();
+    let e = rel_rms(&phir, &free);
+    println!("φ on the distant sphere against the free bubble's field: {e:.2e}");
+    assert!(e < 2e-2, "{e}");
+    // a cache for another wall is refused; a failing step changes nothing
+    let pw = Bubble3dParams::near_wall(100.0, 1.4, r0, 1.5, 0.0, [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]);
+    assert!(matches!(
+        RigidSurface::new(&pw, &vr, &tr, &cache),
+        Err(undex::Error::InvalidState { .. })
+    ));
+    let (xs, ps, ss, ws) = (xb.clone(), pb.clone(), sb, wb.clone());
+    let bad = Bubble3dParams { dphi: -1.0, ..p };
+    assert!(step_rigid(&bad, Some(&rigid), &mut sb, &tri, &mut xb, &mut pb, &mut wb).is_err());
+    let mut short = wb[..wb.len() - 1].to_vec();
+    assert!(matches!(
+        step_rigid(&p, Some(&rigid), &mut sb, &tri, &mut xb, &mut pb, &mut short),
+        Err(undex::Error::WorkspaceTooSmall { .. })
+    ));
+    assert!(xs == xb && ps == pb && ss == sb && ws == wb);
+    // the refresh of the same nodes reproduces the committed structure potential
+    refresh_rigid(&p, Some(&rigid), &mut sb, &tri, &xb, &pb, &mut wb).unwrap();
+    let mut phir2 = vec![0.0; nr];
+    rigid_potential(&sb, nr, &wb, &mut phir2).unwrap();
+    assert_eq!(phir, phir2);
+}
