@@ -1015,6 +1015,38 @@ typedef struct UndexBubble3dState {
 } UndexBubble3dState;
 
 /**
+ * A closed rigid structure beside a 3-D bubble (`undex::bem3d::rigid`): its nodes (3 n_nodes
+ * doubles), triangles (3 n_triangles `uint32_t`, counter-clockwise seen from the water) and the
+ * cache `undex_bem3d_rigid_prepare` filled for it and the same wall (cache_len doubles). Read only.
+ */
+typedef struct UndexRigid3d {
+    /**
+     * Node coordinates, 3 per node.
+     */
+    const double *vertices;
+    /**
+     * Number of nodes.
+     */
+    size_t n_nodes;
+    /**
+     * Node indices, 3 per triangle.
+     */
+    const uint32_t *triangles;
+    /**
+     * Number of triangles.
+     */
+    size_t n_triangles;
+    /**
+     * The prepared cache (`undex_bem3d_rigid_cache_len(n_nodes)` doubles).
+     */
+    const double *cache;
+    /**
+     * Its length.
+     */
+    size_t cache_len;
+} UndexRigid3d;
+
+/**
  * φ, ∇φ, ∂φ/∂t and the pressure at one point: nondimensional from [`Flow3d::at`] (pressure as
  * (p − p_v)/Δp), SI from [`Flow3d::at_si`].
  */
@@ -1051,6 +1083,24 @@ typedef struct UndexPanelGradient {
      */
     double dlp[3][3];
 } UndexPanelGradient;
+
+/**
+ * Local refinement of the bubble surface next to the wall ([`refine_at_wall`]): a triangle is
+ * refined when its size `h = √(4A/√3)` (the side of the equilateral triangle of its area `A`;
+ * one 4-triangle split halves it) exceeds `max(h_min, alpha · gap)`, `gap` the smallest wall gap
+ * of its corners, so that the panels facing a thin film come down to `h_min` and the mesh is
+ * graded away from the wall (a size at most `alpha` times the distance to the wall).
+ */
+typedef struct UndexWallRefine {
+    /**
+     * Smallest triangle size the criterion asks for [-] (> 0).
+     */
+    double h_min;
+    /**
+     * Grading: largest size / wall gap away from the film [-] (≥ 0).
+     */
+    double alpha;
+} UndexWallRefine;
 
 /**
  * The state handed from SPH to the BEM, and what was measured to check it (plain scalars, shared
@@ -2123,6 +2173,28 @@ UndexStatus undex_bem3d_bubble_start(const struct UndexBubble3dParams *params,
                                      struct UndexBubble3dState *state_out);
 
 /**
+ * [`undex_bem3d_bubble_start`] beside a rigid structure (`rigid`, NULL: none; `ws` of
+ * `undex_bem3d_bubble_rigid_workspace_len`).
+ *
+ * # Safety
+ * As [`undex_bem3d_bubble_start`]; `rigid` NULL or a readable [`Rigid3d`] whose buffers are
+ * readable for their lengths.
+ */
+UndexStatus undex_bem3d_bubble_start_rigid(const struct UndexBubble3dParams *params,
+                                           const struct UndexRigid3d *rigid,
+                                           const uint32_t *triangles,
+                                           size_t n_triangles,
+                                           double radius,
+                                           const double *centre,
+                                           double phi0,
+                                           double *vertices,
+                                           double *phi,
+                                           size_t n_nodes,
+                                           double *ws,
+                                           size_t ws_len,
+                                           struct UndexBubble3dState *state_out);
+
+/**
  * Advances the 3-D bubble by one RK4 step (`undex::bem3d::bubble::step`: Δt from the Δφ rule,
  * smoothing when due, the jet detector, `UNDEX_STATUS_FILM_CLOSED` below the film gap,
  * `UNDEX_STATUS_BEM_UNRESOLVED` on the energy / time-step guards). Atomic: on error `vertices`,
@@ -2141,6 +2213,24 @@ UndexStatus undex_bem3d_bubble_step(const struct UndexBubble3dParams *params,
                                     size_t n_nodes,
                                     double *ws,
                                     size_t ws_len);
+
+/**
+ * [`undex_bem3d_bubble_step`] beside a rigid structure (`rigid`, NULL: none; the structure of the
+ * previous call, or the velocity is re-solved first).
+ *
+ * # Safety
+ * As [`undex_bem3d_bubble_step`] and [`undex_bem3d_bubble_start_rigid`].
+ */
+UndexStatus undex_bem3d_bubble_step_rigid(const struct UndexBubble3dParams *params,
+                                          const struct UndexRigid3d *rigid,
+                                          struct UndexBubble3dState *state,
+                                          const uint32_t *triangles,
+                                          size_t n_triangles,
+                                          double *vertices,
+                                          double *phi,
+                                          size_t n_nodes,
+                                          double *ws,
+                                          size_t ws_len);
 
 /**
  * Copies the diagnostics of the current 3-D state (volume, centroid, Kelvin impulse, energies, gas
@@ -2172,6 +2262,24 @@ UndexStatus undex_bem3d_bubble_refresh(const struct UndexBubble3dParams *params,
                                        size_t n_nodes,
                                        double *ws,
                                        size_t ws_len);
+
+/**
+ * [`undex_bem3d_bubble_refresh`] beside a rigid structure (`rigid`, NULL: none); φ on the
+ * structure then from `undex_bem3d_bubble_rigid_potential`.
+ *
+ * # Safety
+ * As [`undex_bem3d_bubble_refresh`] and [`undex_bem3d_bubble_start_rigid`].
+ */
+UndexStatus undex_bem3d_bubble_refresh_rigid(const struct UndexBubble3dParams *params,
+                                             const struct UndexRigid3d *rigid,
+                                             struct UndexBubble3dState *state,
+                                             const uint32_t *triangles,
+                                             size_t n_triangles,
+                                             const double *vertices,
+                                             const double *phi,
+                                             size_t n_nodes,
+                                             double *ws,
+                                             size_t ws_len);
 
 /**
  * ∂φ/∂n (outward from the bubble) at the current nodes of a 3-D bubble into `q_out` (`n_nodes`
@@ -2257,6 +2365,97 @@ UndexStatus undex_bem3d_panel_gradient(const double *x,
                                        const double *vertices,
                                        struct UndexPanelInfluence *out,
                                        struct UndexPanelGradient *grad_out);
+
+/**
+ * Writes the cache length (doubles) of a rigid structure of `n_nodes` nodes (`n² + 4`).
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem3d_rigid_cache_len(size_t n_nodes, size_t *out_len);
+
+/**
+ * Prepares the cache of a closed rigid structure (`undex::bem3d::rigid::prepare`: the constant
+ * structure–structure block of the mixed system with the wall of `params`, and a fingerprint of
+ * the structure and the wall that the bubble calls check): `vertices` 3 n_nodes doubles,
+ * `triangles` 3 n_triangles `uint32_t` counter-clockwise seen from the water (volume > 0), every
+ * node in the water; `cache` of `undex_bem3d_rigid_cache_len(n_nodes)` doubles, written only on
+ * success.
+ *
+ * # Safety
+ * `params` readable, `vertices` and `triangles` readable for their lengths, `cache` cache_len
+ * writable doubles.
+ */
+UndexStatus undex_bem3d_rigid_prepare(const struct UndexBubble3dParams *params,
+                                      const double *vertices,
+                                      size_t n_nodes,
+                                      const uint32_t *triangles,
+                                      size_t n_triangles,
+                                      double *cache,
+                                      size_t cache_len);
+
+/**
+ * Writes the workspace length (doubles) of the 3-D bubble calls for `n_nodes` bubble nodes beside
+ * a structure of `n_rigid` nodes (`n² + 48 n + (n + n_r)² + 2 (n + n_r) + 2 + n_r`).
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem3d_bubble_rigid_workspace_len(size_t n_nodes, size_t n_rigid, size_t *out_len);
+
+/**
+ * φ on the `n_rigid` nodes of the structure beside the current nodes (`phi_out`, n_rigid doubles;
+ * `undex::bem3d::bubble::rigid_potential`), from a workspace of
+ * `undex_bem3d_bubble_rigid_workspace_len` after `_start_rigid`, `_refresh_rigid` or `_step_rigid`;
+ * refused when not finite.
+ *
+ * # Safety
+ * `state` readable, `ws` ws_len readable doubles, `phi_out` n_rigid writable doubles.
+ */
+UndexStatus undex_bem3d_bubble_rigid_potential(const struct UndexBubble3dState *state,
+                                               const double *ws,
+                                               size_t ws_len,
+                                               size_t n_nodes,
+                                               double *phi_out,
+                                               size_t n_rigid);
+
+/**
+ * Writes the scratch length (entries of each of `keys`, `mids`) of
+ * `undex_bem3d_bubble_refine_at_wall` for `n_triangles` triangles (`3 n_triangles`).
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem3d_refine_scratch_len(size_t n_triangles, size_t *out_len);
+
+/**
+ * One pass of local refinement of the bubble surface next to the wall
+ * (`undex::bem3d::bubble::refine_at_wall`, controls `*refine`): the first `state->n_nodes` nodes of
+ * `vertices` (3 per node) and `phi`, the first `n_triangles` triangles of `triangles`; the spare
+ * capacity (`node_capacity` nodes, `tri_capacity` triangles) takes the new ones; `keys`, `mids`
+ * scratch of `undex_bem3d_refine_scratch_len(n_triangles)` entries. On success `state->n_nodes`
+ * and `*n_triangles_out` hold the new counts and, when they changed, the velocity is marked
+ * invalid (call `undex_bem3d_bubble_refresh` with a workspace for the new count). A capacity
+ * shortfall is `UNDEX_STATUS_WORKSPACE_TOO_SMALL`; on any error nothing but the scratch is written.
+ *
+ * # Safety
+ * `params`, `refine` readable; `state` readable and writable; `vertices` 3 node_capacity and
+ * `phi` node_capacity writable doubles; `triangles` 3 tri_capacity writable `uint32_t`; `keys`
+ * and `mids` scratch_len writable entries; `n_triangles_out` writable.
+ */
+UndexStatus undex_bem3d_bubble_refine_at_wall(const struct UndexBubble3dParams *params,
+                                              const struct UndexWallRefine *refine,
+                                              struct UndexBubble3dState *state,
+                                              double *vertices,
+                                              double *phi,
+                                              size_t node_capacity,
+                                              uint32_t *triangles,
+                                              size_t n_triangles,
+                                              size_t tri_capacity,
+                                              uint64_t *keys,
+                                              uint32_t *mids,
+                                              size_t scratch_len,
+                                              size_t *n_triangles_out);
 
 /**
  * Volume [m³] enclosed by the surface of revolution of the meridian (r, z) of `n` nodes, top pole

@@ -48,9 +48,13 @@
 use super::{disjoint, guard, in_ref, mul, out_mut, slice_mut, slice_ref, Buf};
 use crate::bem::BemScaling;
 use crate::bem3d::bubble::{
-    node_rates, normal_derivative, refresh as bubble_refresh, start as bubble_start, step as bubble_step,
-    workspace_len as bubble_workspace_len,
+    node_rates, normal_derivative, refine_at_wall, refresh_rigid as bubble_refresh, rigid_potential,
+    start_rigid as bubble_start, step_rigid as bubble_step, workspace_len as bubble_workspace_len,
+    workspace_len_rigid,
 };
+use crate::bem3d::mesh::refine_scratch_len;
+use crate::bem3d::rigid::{cache_len as rigid_cache_len, prepare as rigid_prepare};
+use crate::bem3d::{RigidSurface, WallRefine};
 use crate::bem3d::field::{
     field_at_si, field_workspace_len, influence_gradient, surface_blocks, Field3dSample, PanelGradient,
 };
@@ -561,7 +565,7 @@ unsafe fn bubble_views<'a>(
     node: (*mut f64, *mut f64, usize),
     ws: (*mut f64, usize),
     state: *mut Bubble3dState,
-    extra: Buf,
+    extra: &[Buf],
 ) -> Result<(
     &'a Bubble3dParams,
     &'a [u32],
@@ -576,7 +580,7 @@ unsafe fn bubble_views<'a>(
     let n3 = mul(3, n_nodes, "3 n_nodes")?;
     let t3 = mul(3, n_triangles, "3 n_triangles")?;
     disjoint(
-        &[&[Buf::of("params", params, 1), Buf::of("triangles", triangles, t3), extra]],
+        &[&[Buf::of("params", params, 1), Buf::of("triangles", triangles, t3)], extra],
         &[&bubble_bufs(vertices, phi, n_nodes, ws, state)],
     )?;
     // SAFETY: caller contract; lengths are checked products, the buffers checked disjoint above.
@@ -615,8 +619,113 @@ pub unsafe extern "C" fn undex_bem3d_bubble_start(
     ws_len: usize,
     state_out: *mut Bubble3dState,
 ) -> Status {
+    // SAFETY: caller contract (a NULL structure).
+    unsafe {
+        undex_bem3d_bubble_start_rigid(
+            params,
+            core::ptr::null(),
+            triangles,
+            n_triangles,
+            radius,
+            centre,
+            phi0,
+            vertices,
+            phi,
+            n_nodes,
+            ws,
+            ws_len,
+            state_out,
+        )
+    }
+}
+
+/// A closed rigid structure beside a 3-D bubble (`undex::bem3d::rigid`): its nodes (3 n_nodes
+/// doubles), triangles (3 n_triangles `uint32_t`, counter-clockwise seen from the water) and the
+/// cache `undex_bem3d_rigid_prepare` filled for it and the same wall (cache_len doubles). Read only.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct Rigid3d {
+    /// Node coordinates, 3 per node.
+    pub vertices: *const f64,
+    /// Number of nodes.
+    pub n_nodes: usize,
+    /// Node indices, 3 per triangle.
+    pub triangles: *const u32,
+    /// Number of triangles.
+    pub n_triangles: usize,
+    /// The prepared cache (`undex_bem3d_rigid_cache_len(n_nodes)` doubles).
+    pub cache: *const f64,
+    /// Its length.
+    pub cache_len: usize,
+}
+
+/// The structure's record (copied) and the input buffers it names (none for NULL).
+///
+/// # Safety
+/// `rigid` NULL or readable, its pointers as [`Rigid3d`] says.
+unsafe fn rigid_bufs(rigid: *const Rigid3d) -> Result<(Option<Rigid3d>, [Buf; 4])> {
+    let none = Buf::of("none", core::ptr::null::<f64>(), 0);
+    if rigid.is_null() {
+        return Ok((None, [none; 4]));
+    }
+    // SAFETY: caller contract; copied, no borrow kept.
+    let r = *unsafe { in_ref(rigid, "rigid") }?;
+    check_count(r.n_nodes, "rigid n_nodes")?;
+    check_count(r.n_triangles, "rigid n_triangles")?;
+    Ok((
+        Some(r),
+        [
+            Buf::of("rigid", rigid, 1),
+            Buf::of("rigid vertices", r.vertices, mul(3, r.n_nodes, "3 rigid n_nodes")?),
+            Buf::of("rigid triangles", r.triangles, mul(3, r.n_triangles, "3 rigid n_triangles")?),
+            Buf::of("rigid cache", r.cache, r.cache_len),
+        ],
+    ))
+}
+
+/// Views a structure (after [`rigid_bufs`] and the disjointness check): the mesh checks of
+/// [`mesh_view`], the cache against its fingerprint.
+///
+/// # Safety
+/// As [`rigid_bufs`].
+unsafe fn rigid_view<'a>(p: &Bubble3dParams, r: Option<Rigid3d>) -> Result<Option<RigidSurface<'a>>> {
+    let Some(r) = r else { return Ok(None) };
+    // SAFETY: caller contract; lengths are checked products.
+    let m = unsafe { mesh_view(r.vertices, r.n_nodes, r.triangles, r.n_triangles) }?;
+    let v = unsafe { slice_ref(r.vertices, 3 * r.n_nodes, "rigid vertices") }?;
+    let t = unsafe { slice_ref(r.triangles, 3 * r.n_triangles, "rigid triangles") }?;
+    let c = unsafe { slice_ref(r.cache, r.cache_len, "rigid cache") }?;
+    debug_assert_eq!(m.n_nodes(), r.n_nodes);
+    RigidSurface::new(p, v, t, c).map(Some)
+}
+
+/// [`undex_bem3d_bubble_start`] beside a rigid structure (`rigid`, NULL: none; `ws` of
+/// `undex_bem3d_bubble_rigid_workspace_len`).
+///
+/// # Safety
+/// As [`undex_bem3d_bubble_start`]; `rigid` NULL or a readable [`Rigid3d`] whose buffers are
+/// readable for their lengths.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_bubble_start_rigid(
+    params: *const Bubble3dParams,
+    rigid: *const Rigid3d,
+    triangles: *const u32,
+    n_triangles: usize,
+    radius: f64,
+    centre: *const f64,
+    phi0: f64,
+    vertices: *mut f64,
+    phi: *mut f64,
+    n_nodes: usize,
+    ws: *mut f64,
+    ws_len: usize,
+    state_out: *mut Bubble3dState,
+) -> Status {
     guard(|| {
         // SAFETY: caller contract.
+        let (r, rb) = unsafe { rigid_bufs(rigid) }?;
+        let extra = [Buf::of("centre", centre, 3), rb[0], rb[1], rb[2], rb[3]];
         let (p, t, v, f, w) = unsafe {
             bubble_views(
                 params,
@@ -624,14 +733,15 @@ pub unsafe extern "C" fn undex_bem3d_bubble_start(
                 (vertices, phi, n_nodes),
                 (ws, ws_len),
                 state_out,
-                Buf::of("centre", centre, 3),
+                &extra,
             )
         }?;
         let c = unsafe { slice_ref(centre, 3, "centre") }?;
         check_coords(c, "centre")?;
         check_coords(&[radius], "radius")?;
+        let rs = unsafe { rigid_view(p, r) }?;
         let st = unsafe { out_mut(state_out, "state_out") }?;
-        bubble_start(p, t, radius, [c[0], c[1], c[2]], phi0, st, v, f, w)
+        bubble_start(p, rs.as_ref(), t, radius, [c[0], c[1], c[2]], phi0, st, v, f, w)
     })
 }
 
@@ -656,8 +766,45 @@ pub unsafe extern "C" fn undex_bem3d_bubble_step(
     ws: *mut f64,
     ws_len: usize,
 ) -> Status {
+    // SAFETY: caller contract (a NULL structure).
+    unsafe {
+        undex_bem3d_bubble_step_rigid(
+            params,
+            core::ptr::null(),
+            state,
+            triangles,
+            n_triangles,
+            vertices,
+            phi,
+            n_nodes,
+            ws,
+            ws_len,
+        )
+    }
+}
+
+/// [`undex_bem3d_bubble_step`] beside a rigid structure (`rigid`, NULL: none; the structure of the
+/// previous call, or the velocity is re-solved first).
+///
+/// # Safety
+/// As [`undex_bem3d_bubble_step`] and [`undex_bem3d_bubble_start_rigid`].
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_bubble_step_rigid(
+    params: *const Bubble3dParams,
+    rigid: *const Rigid3d,
+    state: *mut Bubble3dState,
+    triangles: *const u32,
+    n_triangles: usize,
+    vertices: *mut f64,
+    phi: *mut f64,
+    n_nodes: usize,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
     guard(|| {
         // SAFETY: caller contract.
+        let (r, rb) = unsafe { rigid_bufs(rigid) }?;
         let (p, t, v, f, w) = unsafe {
             bubble_views(
                 params,
@@ -665,9 +812,10 @@ pub unsafe extern "C" fn undex_bem3d_bubble_step(
                 (vertices, phi, n_nodes),
                 (ws, ws_len),
                 state,
-                Buf::of("none", core::ptr::null::<f64>(), 0),
+                &rb,
             )
         }?;
+        let rs = unsafe { rigid_view(p, r) }?;
         let st = unsafe { out_mut(state, "state") }?;
         if st.n_nodes != n_nodes {
             return Err(Error::LengthMismatch {
@@ -676,7 +824,7 @@ pub unsafe extern "C" fn undex_bem3d_bubble_step(
                 got: n_nodes,
             });
         }
-        bubble_step(p, st, t, v, f, w)
+        bubble_step(p, rs.as_ref(), st, t, v, f, w)
     })
 }
 
@@ -737,18 +885,59 @@ pub unsafe extern "C" fn undex_bem3d_bubble_refresh(
     ws: *mut f64,
     ws_len: usize,
 ) -> Status {
+    // SAFETY: caller contract (a NULL structure).
+    unsafe {
+        undex_bem3d_bubble_refresh_rigid(
+            params,
+            core::ptr::null(),
+            state,
+            triangles,
+            n_triangles,
+            vertices,
+            phi,
+            n_nodes,
+            ws,
+            ws_len,
+        )
+    }
+}
+
+/// [`undex_bem3d_bubble_refresh`] beside a rigid structure (`rigid`, NULL: none); φ on the
+/// structure then from `undex_bem3d_bubble_rigid_potential`.
+///
+/// # Safety
+/// As [`undex_bem3d_bubble_refresh`] and [`undex_bem3d_bubble_start_rigid`].
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_bubble_refresh_rigid(
+    params: *const Bubble3dParams,
+    rigid: *const Rigid3d,
+    state: *mut Bubble3dState,
+    triangles: *const u32,
+    n_triangles: usize,
+    vertices: *const f64,
+    phi: *const f64,
+    n_nodes: usize,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
     guard(|| {
         check_count(n_nodes, "n_nodes")?;
         check_count(n_triangles, "n_triangles")?;
         let n3 = mul(3, n_nodes, "3 n_nodes")?;
         let t3 = mul(3, n_triangles, "3 n_triangles")?;
+        // SAFETY: caller contract.
+        let (r, rb) = unsafe { rigid_bufs(rigid) }?;
         disjoint(
-            &[&[
-                Buf::of("params", params, 1),
-                Buf::of("triangles", triangles, t3),
-                Buf::of("vertices", vertices, n3),
-                Buf::of("phi", phi, n_nodes),
-            ]],
+            &[
+                &[
+                    Buf::of("params", params, 1),
+                    Buf::of("triangles", triangles, t3),
+                    Buf::of("vertices", vertices, n3),
+                    Buf::of("phi", phi, n_nodes),
+                ],
+                &rb,
+            ],
             &[&[Buf::of("ws", ws, ws_len), Buf::of("state", state, 1)]],
         )?;
         // SAFETY: caller contract; lengths are checked products, the writable ranges disjoint.
@@ -759,6 +948,7 @@ pub unsafe extern "C" fn undex_bem3d_bubble_refresh(
         let w = unsafe { slice_mut(ws, ws_len, "ws") }?;
         let st = unsafe { out_mut(state, "state") }?;
         check_coords(v, "vertices")?;
+        let rs = unsafe { rigid_view(p, r) }?;
         if st.n_nodes != n_nodes {
             return Err(Error::LengthMismatch {
                 what: "state n_nodes",
@@ -766,7 +956,7 @@ pub unsafe extern "C" fn undex_bem3d_bubble_refresh(
                 got: n_nodes,
             });
         }
-        bubble_refresh(p, st, t, v, f, w)
+        bubble_refresh(p, rs.as_ref(), st, t, v, f, w)
     })
 }
 
@@ -1018,6 +1208,236 @@ pub unsafe extern "C" fn undex_bem3d_panel_gradient(
         let go = unsafe { out_mut(grad_out, "grad_out") }?;
         *o = f;
         *go = g;
+        Ok(())
+    })
+}
+
+/// Writes the cache length (doubles) of a rigid structure of `n_nodes` nodes (`n² + 4`).
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_rigid_cache_len(n_nodes: usize, out_len: *mut usize) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        let len = super::add(mul(n_nodes, n_nodes, "n_nodes²")?, 4, "rigid cache")?;
+        debug_assert_eq!(Some(len), rigid_cache_len(n_nodes));
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out_len, "out_len") }? = len;
+        Ok(())
+    })
+}
+
+/// Prepares the cache of a closed rigid structure (`undex::bem3d::rigid::prepare`: the constant
+/// structure–structure block of the mixed system with the wall of `params`, and a fingerprint of
+/// the structure and the wall that the bubble calls check): `vertices` 3 n_nodes doubles,
+/// `triangles` 3 n_triangles `uint32_t` counter-clockwise seen from the water (volume > 0), every
+/// node in the water; `cache` of `undex_bem3d_rigid_cache_len(n_nodes)` doubles, written only on
+/// success.
+///
+/// # Safety
+/// `params` readable, `vertices` and `triangles` readable for their lengths, `cache` cache_len
+/// writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_rigid_prepare(
+    params: *const Bubble3dParams,
+    vertices: *const f64,
+    n_nodes: usize,
+    triangles: *const u32,
+    n_triangles: usize,
+    cache: *mut f64,
+    cache_len: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        check_count(n_triangles, "n_triangles")?;
+        disjoint(
+            &[&[
+                Buf::of("params", params, 1),
+                Buf::of("vertices", vertices, mul(3, n_nodes, "3 n_nodes")?),
+                Buf::of("triangles", triangles, mul(3, n_triangles, "3 n_triangles")?),
+            ]],
+            &[&[Buf::of("cache", cache, cache_len)]],
+        )?;
+        // SAFETY: caller contract; lengths are checked products, the output disjoint.
+        let p = unsafe { in_ref(params, "params") }?;
+        let m = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
+        let v = unsafe { slice_ref(vertices, 3 * m.n_nodes(), "vertices") }?;
+        let t = unsafe { slice_ref(triangles, 3 * m.n_triangles(), "triangles") }?;
+        let c = unsafe { slice_mut(cache, cache_len, "cache") }?;
+        rigid_prepare(p, v, t, c)
+    })
+}
+
+/// Writes the workspace length (doubles) of the 3-D bubble calls for `n_nodes` bubble nodes beside
+/// a structure of `n_rigid` nodes (`n² + 48 n + (n + n_r)² + 2 (n + n_r) + 2 + n_r`).
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_bubble_rigid_workspace_len(
+    n_nodes: usize,
+    n_rigid: usize,
+    out_len: *mut usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        check_count(n_rigid, "n_rigid")?;
+        let base = super::add(
+            mul(n_nodes, n_nodes, "n_nodes²")?,
+            mul(48, n_nodes, "48 n_nodes")?,
+            "workspace",
+        )?;
+        let m = super::add(n_nodes, n_rigid, "n_nodes + n_rigid")?;
+        let mixed = super::add(mul(m, m, "(n + n_r)²")?, mul(2, m, "2 (n + n_r)")?, "workspace")?;
+        let len = super::add(
+            super::add(base, mixed, "workspace")?,
+            super::add(2, n_rigid, "workspace")?,
+            "workspace",
+        )?;
+        debug_assert_eq!(Some(len), workspace_len_rigid(n_nodes, n_rigid));
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out_len, "out_len") }? = len;
+        Ok(())
+    })
+}
+
+/// φ on the `n_rigid` nodes of the structure beside the current nodes (`phi_out`, n_rigid doubles;
+/// `undex::bem3d::bubble::rigid_potential`), from a workspace of
+/// `undex_bem3d_bubble_rigid_workspace_len` after `_start_rigid`, `_refresh_rigid` or `_step_rigid`;
+/// refused when not finite.
+///
+/// # Safety
+/// `state` readable, `ws` ws_len readable doubles, `phi_out` n_rigid writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_bubble_rigid_potential(
+    state: *const Bubble3dState,
+    ws: *const f64,
+    ws_len: usize,
+    n_nodes: usize,
+    phi_out: *mut f64,
+    n_rigid: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        check_count(n_rigid, "n_rigid")?;
+        disjoint(
+            &[&[Buf::of("state", state, 1), Buf::of("ws", ws, ws_len)]],
+            &[&[Buf::of("phi_out", phi_out, n_rigid)]],
+        )?;
+        // SAFETY: caller contract; checked disjoint above.
+        let st = unsafe { in_ref(state, "state") }?;
+        let w = unsafe { slice_ref(ws, ws_len, "ws") }?;
+        if st.n_nodes != n_nodes {
+            return Err(Error::LengthMismatch {
+                what: "state n_nodes",
+                expected: st.n_nodes,
+                got: n_nodes,
+            });
+        }
+        let out = unsafe { slice_mut(phi_out, n_rigid, "phi_out") }?;
+        let need = workspace_len_rigid(n_nodes, n_rigid).unwrap_or(usize::MAX);
+        if w.len() < need {
+            return Err(Error::LengthMismatch {
+                what: "structure potential workspace",
+                expected: need,
+                got: w.len(),
+            });
+        }
+        all_finite(&w[need - n_rigid..need])?;
+        rigid_potential(st, n_rigid, w, out)
+    })
+}
+
+/// Writes the scratch length (entries of each of `keys`, `mids`) of
+/// `undex_bem3d_bubble_refine_at_wall` for `n_triangles` triangles (`3 n_triangles`).
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_refine_scratch_len(n_triangles: usize, out_len: *mut usize) -> Status {
+    guard(|| {
+        check_count(n_triangles, "n_triangles")?;
+        let len = mul(3, n_triangles, "3 n_triangles")?;
+        debug_assert_eq!(len, refine_scratch_len(n_triangles));
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out_len, "out_len") }? = len;
+        Ok(())
+    })
+}
+
+/// One pass of local refinement of the bubble surface next to the wall
+/// (`undex::bem3d::bubble::refine_at_wall`, controls `*refine`): the first `state->n_nodes` nodes of
+/// `vertices` (3 per node) and `phi`, the first `n_triangles` triangles of `triangles`; the spare
+/// capacity (`node_capacity` nodes, `tri_capacity` triangles) takes the new ones; `keys`, `mids`
+/// scratch of `undex_bem3d_refine_scratch_len(n_triangles)` entries. On success `state->n_nodes`
+/// and `*n_triangles_out` hold the new counts and, when they changed, the velocity is marked
+/// invalid (call `undex_bem3d_bubble_refresh` with a workspace for the new count). A capacity
+/// shortfall is `UNDEX_STATUS_WORKSPACE_TOO_SMALL`; on any error nothing but the scratch is written.
+///
+/// # Safety
+/// `params`, `refine` readable; `state` readable and writable; `vertices` 3 node_capacity and
+/// `phi` node_capacity writable doubles; `triangles` 3 tri_capacity writable `uint32_t`; `keys`
+/// and `mids` scratch_len writable entries; `n_triangles_out` writable.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_bubble_refine_at_wall(
+    params: *const Bubble3dParams,
+    refine: *const WallRefine,
+    state: *mut Bubble3dState,
+    vertices: *mut f64,
+    phi: *mut f64,
+    node_capacity: usize,
+    triangles: *mut u32,
+    n_triangles: usize,
+    tri_capacity: usize,
+    keys: *mut u64,
+    mids: *mut u32,
+    scratch_len: usize,
+    n_triangles_out: *mut usize,
+) -> Status {
+    guard(|| {
+        check_count(node_capacity, "node_capacity")?;
+        check_count(tri_capacity, "tri_capacity")?;
+        check_count(n_triangles, "n_triangles")?;
+        let n3 = mul(3, node_capacity, "3 node_capacity")?;
+        let t3 = mul(3, tri_capacity, "3 tri_capacity")?;
+        disjoint(
+            &[&[Buf::of("params", params, 1), Buf::of("refine", refine, 1)]],
+            &[&[
+                Buf::of("state", state, 1),
+                Buf::of("vertices", vertices, n3),
+                Buf::of("phi", phi, node_capacity),
+                Buf::of("triangles", triangles, t3),
+                Buf::of("keys", keys, scratch_len),
+                Buf::of("mids", mids, scratch_len),
+                Buf::of("n_triangles_out", n_triangles_out, 1),
+            ]],
+        )?;
+        // SAFETY: caller contract; lengths are checked products, the outputs disjoint.
+        let p = unsafe { in_ref(params, "params") }?;
+        let r = unsafe { in_ref(refine, "refine") }?;
+        let st = unsafe { out_mut(state, "state") }?;
+        let v = unsafe { slice_mut(vertices, n3, "vertices") }?;
+        let f = unsafe { slice_mut(phi, node_capacity, "phi") }?;
+        let t = unsafe { slice_mut(triangles, t3, "triangles") }?;
+        let k = unsafe { slice_mut(keys, scratch_len, "keys") }?;
+        let m = unsafe { slice_mut(mids, scratch_len, "mids") }?;
+        let out = unsafe { out_mut(n_triangles_out, "n_triangles_out") }?;
+        let n = st.n_nodes;
+        if n == 0 || n > node_capacity || n_triangles > tri_capacity {
+            return Err(Error::LengthMismatch {
+                what: "state n_nodes (≤ node_capacity) or n_triangles (≤ tri_capacity)",
+                expected: node_capacity,
+                got: n,
+            });
+        }
+        check_coords(&v[..3 * n], "vertices")?;
+        let mut s = *st;
+        // the counts stay within the capacities, themselves ≤ MAX_COUNT
+        let (_, nt) = refine_at_wall(p, r, &mut s, v, f, t, n_triangles, k, m)?;
+        *st = s;
+        *out = nt;
         Ok(())
     })
 }
