@@ -116,7 +116,7 @@ static void test_statuses_and_refinement(void) {
     const double o[3] = {0, 0, -3.0}, c0[3] = {0, 0, 0};
     Mesh r = oct(4, 1.0, o);
     UndexBubble3dParams p, pw;
-    CHECK_OK(undex_bem3d_bubble_params_benchmark(100.0, 1.4, 4.0 / 3.0 * M_PI * 0.1651 * 0.1651 * 0.1651, &p));
+    CHECK_OK(undex_bem3d_bubble_params_benchmark(100.0, 1.4, 4.0 / 3.0 * 3.14159265358979323846 * 0.1651 * 0.1651 * 0.1651, &p));
     pw = p;
     pw.has_wall = 1;
     pw.wall_point[2] = -5.0;
@@ -164,7 +164,12 @@ static void test_statuses_and_refinement(void) {
     CHECK_OK(undex_bem3d_bubble_rigid_potential(&st, ws, wl, nn, pr, r.nn));
     /* the structure sees the growing bubble's potential, negative and largest nearest to it */
     double pmin = 0.0;
-    for (size_t i = 0; i < r.nn; i++) CHECK(pr[i] < 0.0), pmin = fmin(pmin, pr[i]);
+    int all_negative = 1;
+    for (size_t i = 0; i < r.nn; i++) {
+        all_negative &= pr[i] < 0.0;
+        pmin = fmin(pmin, pr[i]);
+    }
+    CHECK(all_negative);
     CHECK(pmin < 0.0);
     /* wall refinement: the bubble near the wall (refine everything larger than h_min) */
     UndexBubble3dParams pr2 = p;

@@ -161,7 +161,10 @@ fn neumann_sphere_matches_the_weiss_image() {
     let e: Vec<f64> = [4, 8, 16].iter().map(|&k| neumann_error(k)).collect();
     let o1 = (e[0] / e[1]).log2();
     let o2 = (e[1] / e[2]).log2();
-    println!("Neumann sphere (128 / 512 / 2048 triangles): φ error {:.3e} {:.3e} {:.3e}, orders {o1:.2} {o2:.2}", e[0], e[1], e[2]);
+    println!(
+        "Neumann sphere (128 / 512 / 2048 triangles): φ error {:.3e} {:.3e} {:.3e}, orders {o1:.2} {o2:.2}",
+        e[0], e[1], e[2]
+    );
     // measured: 1.24e-1, 3.57e-2, 9.24e-3 (orders 1.80, 1.95): O(h²), the first pair pre-asymptotic
     assert!(e[2] < 1.2e-2, "{e:?}");
     assert!(o1 > 1.7 && o2 > 1.85, "{o1} {o2}");
@@ -196,7 +199,10 @@ fn mixed_error(kb: usize, kr: usize) -> (f64, f64) {
 
 #[test]
 fn mixed_bubble_and_sphere_match_the_weiss_field() {
-    let e: Vec<(f64, f64)> = [(2, 4), (4, 8), (8, 16)].iter().map(|&(a, b)| mixed_error(a, b)).collect();
+    let e: Vec<(f64, f64)> = [(2, 4), (4, 8), (8, 16)]
+        .iter()
+        .map(|&(a, b)| mixed_error(a, b))
+        .collect();
     let oq = [(e[0].0 / e[1].0).log2(), (e[1].0 / e[2].0).log2()];
     let op = [(e[0].1 / e[1].1).log2(), (e[1].1 / e[2].1).log2()];
     println!(
@@ -348,11 +354,7 @@ fn plate_against_image_wall(plates: &[&[f64]], k: usize) -> Vec<[f64; 3]> {
         let rigid = RigidSurface::new(&pf, &v, &t, &cache).unwrap();
         let b = grow(&pf, k, Some(&rigid));
         // relative differences against the image wall; the centroid shift relative to the wall's
-        let d = [
-            b[0] / wall[0] - 1.0,
-            b[1] / wall[1] - 1.0,
-            b[2] / wall[2] - 1.0,
-        ];
+        let d = [b[0] / wall[0] - 1.0, b[1] / wall[1] - 1.0, b[2] / wall[2] - 1.0];
         println!(
             "plate half-width {}, {} nodes / {} triangles: R_max {:.5} ({:+.3} %), t(R_max) {:.5} ({:+.3} %), \
              centroid z {:+.5} ({:+.2} %), energy {:.2e}",
@@ -371,7 +373,10 @@ fn plate_against_image_wall(plates: &[&[f64]], k: usize) -> Vec<[f64; 3]> {
     }
     // the wall must matter at this stand-off (t(R_max) +12 % over the free field), and the largest
     // plate must carry more than half of that effect
-    assert!((free[1] / wall[1] - 1.0).abs() > 2.0 * out[out.len() - 1][1].abs(), "{out:?}");
+    assert!(
+        (free[1] / wall[1] - 1.0).abs() > 2.0 * out[out.len() - 1][1].abs(),
+        "{out:?}"
+    );
     out
 }
 
@@ -390,7 +395,10 @@ fn bubble_beside_a_plate_approaches_the_image_wall() {
         assert!(d[1][q].abs() < d[0][q].abs(), "{d:?}");
     }
     // the measured values above, with 25 % margin
-    assert!(d[1][0].abs() < 1e-3 && d[1][1].abs() < 0.05 && d[1][2].abs() < 0.02, "{d:?}");
+    assert!(
+        d[1][0].abs() < 1e-3 && d[1][1].abs() < 0.05 && d[1][2].abs() < 0.02,
+        "{d:?}"
+    );
 }
 
 /// A small sphere far from the bubble changes nothing to first order: thirty steps with the structure
@@ -416,7 +424,19 @@ fn distant_structure_leaves_the_bubble_free() {
     let mut wa = vec![0.0; workspace_len(nn)];
     let mut wb = vec![0.0; workspace_len_rigid(nn, nr).unwrap()];
     start(&p, &tri, r0, [0.0; 3], 0.0, &mut sa, &mut xa, &mut pa, &mut wa).unwrap();
-    start_rigid(&p, Some(&rigid), &tri, r0, [0.0; 3], 0.0, &mut sb, &mut xb, &mut pb, &mut wb).unwrap();
+    start_rigid(
+        &p,
+        Some(&rigid),
+        &tri,
+        r0,
+        [0.0; 3],
+        0.0,
+        &mut sb,
+        &mut xb,
+        &mut pb,
+        &mut wb,
+    )
+    .unwrap();
     for _ in 0..30 {
         step(&p, &mut sa, &tri, &mut xa, &mut pa, &mut wa).unwrap();
         step_rigid(&p, Some(&rigid), &mut sb, &tri, &mut xb, &mut pb, &mut wb).unwrap();

@@ -1403,3 +1403,284 @@ fn fuzz3_panel_gradient(rng: &mut Rng, case: usize, v: &[f64]) -> bool {
     check("bem3d panel_gradient", case, s, &all);
     s == Status::Ok
 }
+
+/// A rigid structure for [`bem3d_rigid_entry_points`]: an octahedral sphere of radius 0.3 below the
+/// bubble, possibly perturbed (a coordinate, an index), and its cache length.
+fn fuzz_structure(rng: &mut Rng) -> (Vec<f64>, Vec<u32>) {
+    use undex::bem3d::{sphere_counts, sphere_mesh, SphereBase};
+    let k = 1 + rng.below(2) as usize;
+    let (nn, nt) = sphere_counts(SphereBase::Octahedron, k).unwrap();
+    let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+    sphere_mesh(SphereBase::Octahedron, k, 0.3, [0.0, 0.0, -0.7], &mut v, &mut t).unwrap();
+    if rng.below(8) == 0 {
+        let i = rng.below(v.len() as u64) as usize;
+        v[i] = rng.any();
+    }
+    if rng.below(10) == 0 {
+        let i = rng.below(t.len() as u64) as usize;
+        t[i] = rng.below(nn as u64 + 2) as u32;
+    }
+    if rng.below(10) == 0 {
+        t.swap(0, 1); // one triangle turned: not closed and oriented, maybe refused by the volume
+    }
+    (v, t)
+}
+
+/// The rigid-structure family: garbage structures, caches (length, a corrupted entry, another
+/// wall), parameters and workspaces; prepare, start, a step, the structure potential and a wall
+/// refinement pass. OK results equal the core's bit for bit; a failing call leaves its outputs.
+#[test]
+fn bem3d_rigid_entry_points() {
+    use undex::bem3d::bubble::{start_rigid, step_rigid, workspace_len_rigid};
+    use undex::bem3d::rigid::{cache_len, prepare};
+    use undex::bem3d::{sphere_counts, sphere_mesh, Bubble3dParams, Bubble3dState, RigidSurface, SphereBase};
+    use undex::ffi::bem3d as b;
+    let mut rng = Rng(seed() ^ 31);
+    let total = (cases() / 200).max(4);
+    let (mut ok_prepare, mut ok_step) = (0, 0);
+    for case in 0..total {
+        let mut p = Bubble3dParams::benchmark(100.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * 0.008);
+        match rng.below(6) {
+            0 => p.epsilon = rng.any(),
+            1 => {
+                p.has_wall = rng.below(3) as u32;
+                p.wall_point = [0.0, 0.0, -rng.near(1.5)];
+            }
+            2 => p.dphi = rng.any(),
+            _ => {}
+        }
+        let (rv, rt) = fuzz_structure(&mut rng);
+        let (nr, nrt) = (rv.len() / 3, rt.len() / 3);
+        let want = nr * nr + 4;
+        let cl = if rng.below(8) == 0 { want + 1 } else { want };
+        let mut cache = vec![SENTINEL; cl];
+        // SAFETY: buffers of the stated lengths.
+        let s = unsafe { b::undex_bem3d_rigid_prepare(&p, rv.as_ptr(), nr, rt.as_ptr(), nrt, cache.as_mut_ptr(), cl) };
+        check("bem3d rigid prepare", case, s, &cache);
+        if s != Status::Ok {
+            assert!(
+                cache.iter().all(|x| x.to_bits() == SENTINEL.to_bits()),
+                "prepare wrote, case {case}"
+            );
+            continue;
+        }
+        let mut core_cache = vec![0.0; cache_len(nr).unwrap()];
+        prepare(&p, &rv, &rt, &mut core_cache).unwrap();
+        assert!(
+            same_bits(&cache, &core_cache),
+            "prepare differs from the core, case {case}"
+        );
+        ok_prepare += 1;
+        match rng.below(8) {
+            0 => cache[rng.below(cl as u64) as usize] = rng.any(),
+            1 => p.wall_point[2] -= 0.5, // another wall than the one prepared
+            _ => {}
+        }
+        let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 1).unwrap();
+        let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+        sphere_mesh(SphereBase::Icosahedron, 1, 0.2, [0.0; 3], &mut v, &mut t).unwrap();
+        let wl = workspace_len_rigid(nn, nr).unwrap();
+        let ws_len = if rng.below(8) == 0 { wl - 1 } else { wl };
+        let rig = b::Rigid3d {
+            vertices: rv.as_ptr(),
+            n_nodes: nr,
+            triangles: rt.as_ptr(),
+            n_triangles: nrt,
+            cache: cache.as_ptr(),
+            cache_len: cl,
+        };
+        let (mut ws, mut phi) = (vec![0.0; ws_len], vec![SENTINEL; nn]);
+        let mut st = Bubble3dState::default();
+        let v_in = v.clone();
+        // SAFETY: buffers of the stated lengths.
+        let s = unsafe {
+            b::undex_bem3d_bubble_start_rigid(
+                &p,
+                &rig,
+                t.as_ptr(),
+                nt,
+                0.2,
+                [0.0; 3].as_ptr(),
+                0.0,
+                v.as_mut_ptr(),
+                phi.as_mut_ptr(),
+                nn,
+                ws.as_mut_ptr(),
+                ws_len,
+                &mut st,
+            )
+        };
+        check("bem3d rigid start", case, s, &phi);
+        // the core on the same inputs
+        let core = RigidSurface::new(&p, &rv, &rt, &cache);
+        let (mut cv, mut cphi, mut cws, mut cst) = (v_in.clone(), vec![SENTINEL; nn], vec![0.0; wl], st);
+        let cs = core.and_then(|r| {
+            start_rigid(
+                &p,
+                Some(&r),
+                &t,
+                0.2,
+                [0.0; 3],
+                0.0,
+                &mut cst,
+                &mut cv,
+                &mut cphi,
+                &mut cws[..ws_len],
+            )
+        });
+        assert_eq!(
+            s,
+            cs.as_ref().map_or_else(|e| e.status(), |_| Status::Ok),
+            "start status, case {case}"
+        );
+        if s != Status::Ok {
+            assert!(
+                same_bits(&v, &v_in) && same_bits(&phi, &cphi),
+                "start wrote, case {case}"
+            );
+            continue;
+        }
+        assert!(
+            same_bits(&v, &cv) && same_bits(&phi, &cphi) && st == cst,
+            "start differs, case {case}"
+        );
+        let (v0, phi0, st0) = (v.clone(), phi.clone(), st);
+        // SAFETY: as above.
+        let s = unsafe {
+            b::undex_bem3d_bubble_step_rigid(
+                &p,
+                &rig,
+                &mut st,
+                t.as_ptr(),
+                nt,
+                v.as_mut_ptr(),
+                phi.as_mut_ptr(),
+                nn,
+                ws.as_mut_ptr(),
+                ws_len,
+            )
+        };
+        check_in_place("bem3d rigid step", case, s, &[v.clone(), phi.clone()].concat());
+        let r = RigidSurface::new(&p, &rv, &rt, &cache).unwrap();
+        let cs = step_rigid(&p, Some(&r), &mut cst, &t, &mut cv, &mut cphi, &mut cws[..ws_len]);
+        assert_eq!(
+            s,
+            cs.as_ref().map_or_else(|e| e.status(), |_| Status::Ok),
+            "step status, case {case}"
+        );
+        if s != Status::Ok {
+            assert!(v == v0 && phi == phi0 && st == st0, "step wrote, case {case}");
+            continue;
+        }
+        assert!(
+            same_bits(&v, &cv) && same_bits(&phi, &cphi) && st == cst,
+            "step differs, case {case}"
+        );
+        ok_step += 1;
+        let n_out = if rng.below(6) == 0 { nr + 1 } else { nr };
+        let mut pr = vec![SENTINEL; n_out];
+        // SAFETY: as above.
+        let s = unsafe { b::undex_bem3d_bubble_rigid_potential(&st, ws.as_ptr(), ws_len, nn, pr.as_mut_ptr(), n_out) };
+        check("bem3d rigid potential", case, s, &pr);
+        if s == Status::Ok {
+            let mut cp = vec![0.0; nr];
+            undex::bem3d::bubble::rigid_potential(&cst, nr, &cws, &mut cp).unwrap();
+            assert!(same_bits(&pr, &cp), "rigid potential differs, case {case}");
+        } else {
+            assert!(
+                pr.iter().all(|x| x.to_bits() == SENTINEL.to_bits()),
+                "potential wrote, case {case}"
+            );
+        }
+        fuzz3_refine(&mut rng, case, &p, st, &v, &phi, &t);
+    }
+    println!("bem3d rigid family: {total} cases, {ok_prepare} prepared, {ok_step} OK steps");
+    assert!(ok_step > 0, "no OK step");
+}
+
+/// A wall refinement pass with garbage controls and capacities: OK equals the core bit for bit,
+/// a failure writes nothing but the scratch.
+fn fuzz3_refine(
+    rng: &mut Rng,
+    case: usize,
+    p: &undex::bem3d::Bubble3dParams,
+    st: undex::bem3d::Bubble3dState,
+    v: &[f64],
+    phi: &[f64],
+    t: &[u32],
+) {
+    use undex::bem3d::bubble::refine_at_wall;
+    use undex::bem3d::WallRefine;
+    use undex::ffi::bem3d as b;
+    let mut p = *p;
+    p.has_wall = 1;
+    p.wall_point = [0.0, 0.0, -0.25];
+    let r = WallRefine {
+        h_min: if rng.below(6) == 0 { rng.any() } else { 0.05 },
+        alpha: if rng.below(6) == 0 { rng.any() } else { 0.5 },
+    };
+    let (nn, nt) = (st.n_nodes, t.len() / 3);
+    let ncap = if rng.below(4) == 0 { nn + 1 } else { 4 * nn };
+    let tcap = 4 * nt;
+    let sl = if rng.below(8) == 0 { 3 * nt - 1 } else { 3 * nt };
+    let mut x = vec![0.0; 3 * ncap];
+    x[..3 * nn].copy_from_slice(v);
+    let mut f = vec![0.0; ncap];
+    f[..nn].copy_from_slice(phi);
+    let mut tt = vec![0u32; 3 * tcap];
+    tt[..3 * nt].copy_from_slice(t);
+    let (mut keys, mut mids) = (vec![0u64; sl], vec![0u32; sl]);
+    let (x0, f0, t0) = (x.clone(), f.clone(), tt.clone());
+    let (mut s1, mut nt_out) = (st, usize::MAX);
+    // SAFETY: buffers of the stated capacities.
+    let s = unsafe {
+        b::undex_bem3d_bubble_refine_at_wall(
+            &p,
+            &r,
+            &mut s1,
+            x.as_mut_ptr(),
+            f.as_mut_ptr(),
+            ncap,
+            tt.as_mut_ptr(),
+            nt,
+            tcap,
+            keys.as_mut_ptr(),
+            mids.as_mut_ptr(),
+            sl,
+            &mut nt_out,
+        )
+    };
+    check_in_place("bem3d refine at wall", case, s, &x);
+    let (mut cx, mut cf, mut ct, mut cs1) = (x0.clone(), f0.clone(), t0.clone(), st);
+    let (mut ck, mut cm) = (vec![0u64; sl], vec![0u32; sl]);
+    let cr = refine_at_wall(&p, &r, &mut cs1, &mut cx, &mut cf, &mut ct, nt, &mut ck, &mut cm);
+    assert_eq!(
+        s,
+        cr.as_ref().map_or_else(|e| e.status(), |_| Status::Ok),
+        "refine status, case {case}"
+    );
+    if s == Status::Ok {
+        assert!(
+            same_bits(&x, &cx) && same_bits(&f, &cf) && tt == ct && s1 == cs1,
+            "refine differs, case {case}"
+        );
+        assert_eq!(nt_out, cr.unwrap().1, "case {case}");
+    } else {
+        assert!(
+            same_bits(&x, &x0) && same_bits(&f, &f0) && tt == t0 && s1 == st && nt_out == usize::MAX,
+            "refine wrote, case {case}"
+        );
+    }
+}
+
+/// [`check`] for a call that updates its outputs in place (a failure leaves them as they were,
+/// checked by the caller): no panic, OK only with finite outputs.
+fn check_in_place(family: &str, case: usize, st: Status, outs: &[f64]) {
+    assert_ne!(st, Status::Panic, "PANIC status: {family}, case {case}");
+    if st == Status::Ok {
+        assert!(
+            outs.iter().all(|x| x.is_finite()),
+            "OK with non-finite output: {family}, case {case}"
+        );
+    }
+}

@@ -48,7 +48,6 @@ pub use assemble::{
     assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh, MIN_ASPECT,
 };
 pub use bubble::{Bubble3dDiagnostics, Bubble3dParams, Bubble3dState, WallRefine};
-pub use rigid::RigidSurface;
 pub use mesh::{
     node_normals, oriented_icosphere, refine_marked, refine_scratch_len, sphere_counts, sphere_mesh, EdgeSplit,
     SphereBase, MAX_DIVISIONS,
@@ -56,3 +55,4 @@ pub use mesh::{
 pub use panel::{
     influence, influence_exact, influence_geom, normal_area, solid_angle, Bem3dRules, PanelGeom, PanelInfluence,
 };
+pub use rigid::RigidSurface;

@@ -447,7 +447,9 @@ pub fn neumann_solve(
     lu_factor(a, n, piv)?;
     lu_solve(a, n, piv, b);
     if !b.iter().all(|v| v.is_finite()) {
-        return Err(Error::NonFinite { what: "Neumann solution" });
+        return Err(Error::NonFinite {
+            what: "Neumann solution",
+        });
     }
     phi.copy_from_slice(b);
     Ok(())

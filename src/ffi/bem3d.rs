@@ -49,19 +49,18 @@ use super::{disjoint, guard, in_ref, mul, out_mut, slice_mut, slice_ref, Buf};
 use crate::bem::BemScaling;
 use crate::bem3d::bubble::{
     node_rates, normal_derivative, refine_at_wall, refresh_rigid as bubble_refresh, rigid_potential,
-    start_rigid as bubble_start, step_rigid as bubble_step, workspace_len as bubble_workspace_len,
-    workspace_len_rigid,
+    start_rigid as bubble_start, step_rigid as bubble_step, workspace_len as bubble_workspace_len, workspace_len_rigid,
 };
-use crate::bem3d::mesh::refine_scratch_len;
-use crate::bem3d::rigid::{cache_len as rigid_cache_len, prepare as rigid_prepare};
-use crate::bem3d::{RigidSurface, WallRefine};
 use crate::bem3d::field::{
     field_at_si, field_workspace_len, influence_gradient, surface_blocks, Field3dSample, PanelGradient,
 };
+use crate::bem3d::mesh::refine_scratch_len;
+use crate::bem3d::rigid::{cache_len as rigid_cache_len, prepare as rigid_prepare};
 use crate::bem3d::{
     assemble_rows, influence, influence_block, neumann_from_dirichlet, solve_workspace_len, sphere_counts, sphere_mesh,
     Bem3dRules, Bubble3dDiagnostics, Bubble3dParams, Bubble3dState, Mesh, PanelInfluence, SphereBase,
 };
+use crate::bem3d::{RigidSurface, WallRefine};
 use crate::error::{Error, Result};
 use crate::Status;
 
@@ -580,7 +579,10 @@ unsafe fn bubble_views<'a>(
     let n3 = mul(3, n_nodes, "3 n_nodes")?;
     let t3 = mul(3, n_triangles, "3 n_triangles")?;
     disjoint(
-        &[&[Buf::of("params", params, 1), Buf::of("triangles", triangles, t3)], extra],
+        &[
+            &[Buf::of("params", params, 1), Buf::of("triangles", triangles, t3)],
+            extra,
+        ],
         &[&bubble_bufs(vertices, phi, n_nodes, ws, state)],
     )?;
     // SAFETY: caller contract; lengths are checked products, the buffers checked disjoint above.
@@ -677,7 +679,11 @@ unsafe fn rigid_bufs(rigid: *const Rigid3d) -> Result<(Option<Rigid3d>, [Buf; 4]
         [
             Buf::of("rigid", rigid, 1),
             Buf::of("rigid vertices", r.vertices, mul(3, r.n_nodes, "3 rigid n_nodes")?),
-            Buf::of("rigid triangles", r.triangles, mul(3, r.n_triangles, "3 rigid n_triangles")?),
+            Buf::of(
+                "rigid triangles",
+                r.triangles,
+                mul(3, r.n_triangles, "3 rigid n_triangles")?,
+            ),
             Buf::of("rigid cache", r.cache, r.cache_len),
         ],
     ))
