@@ -477,3 +477,115 @@ fn distant_structure_leaves_the_bubble_free() {
     rigid_potential(&sb, nr, &wb, &mut phir2).unwrap();
     assert_eq!(phir, phir2);
 }
+
+/// The field at host points with a structure (`Flow3d::new_rigid`): the bubble sphere about the
+/// source with the exact Weiss potential; φ and ∇φ at points in the water (between the bubble and
+/// the sphere, behind the sphere, just off its surface) against the exact field: relative errors
+/// on two meshes; a point inside the structure is refused.
+fn flow_errors(kb: usize, kr: usize) -> (f64, f64) {
+    use undex::bem3d::field::{flow_workspace_len_rigid, Flow3d};
+    let w = Weiss::new(X0, 1.0);
+    let (vr, tr) = oct_sphere(kr, 1.0, [0.0; 3]);
+    let (vb, tb) = oct_sphere(kb, 0.3, X0);
+    let (nb, nr) = (vb.len() / 3, vr.len() / 3);
+    let p = free_params();
+    let mut cache = vec![0.0; cache_len(nr).unwrap()];
+    prepare(&p, &vr, &tr, &mut cache).unwrap();
+    let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
+    let phi_b: Vec<f64> = (0..nb).map(|i| w.total(&at(&vb, i)).0).collect();
+    let mut ws = vec![0.0; flow_workspace_len_rigid(nb, nr).unwrap()];
+    let flow = Flow3d::new_rigid(&p, Some(&rigid), &tb, &vb, &phi_b, &mut ws).unwrap();
+    let f = norm(&X0);
+    let pts: [V3; 5] = [
+        X0.map(|c| 1.2 * c / f), // between the sphere (r = 1) and the bubble (r ≥ 1.40)
+        [-1.3, 0.2, -0.5],
+        [1.5, 1.0, 0.3],
+        [0.63, 0.0, 0.84], // 1.05 from the centre
+        [0.0, -0.8, 0.75], // 1.097 from the centre
+    ];
+    let (mut ep, mut eg): (f64, f64) = (0.0, 0.0);
+    for y in &pts {
+        let s = flow.at(y).unwrap();
+        let (phi, g) = w.total(y);
+        ep = ep.max((s.phi - phi).abs() / phi.abs());
+        let d: V3 = core::array::from_fn(|k| s.velocity[k] - g[k]);
+        eg = eg.max(norm(&d) / norm(&g));
+    }
+    assert!(matches!(
+        flow.at(&[0.1, 0.2, 0.3]),
+        Err(undex::Error::OutOfRange { .. })
+    ));
+    assert_eq!(flow.rigid_phi().len(), nr);
+    (ep, eg)
+}
+
+#[test]
+fn field_beside_a_structure_matches_the_weiss_field() {
+    let a = flow_errors(4, 8);
+    let b = flow_errors(8, 16);
+    let (op, og) = ((a.0 / b.0).log2(), (a.1 / b.1).log2());
+    println!(
+        "field with a structure (bubble 128 / 512, sphere 512 / 2048 triangles): φ {:.3e} {:.3e} (order {op:.2}), \
+         ∇φ {:.3e} {:.3e} (order {og:.2})",
+        a.0, b.0, a.1, b.1
+    );
+    // measured: φ 2.06e-2, 5.48e-3 (order 1.91), ∇φ 4.65e-2, 1.21e-2 (order 1.94)
+    assert!(b.0 < 1e-2 && b.1 < 2e-2, "{a:?} {b:?}");
+    assert!(op > 1.7 && og > 1.7, "{op} {og}");
+}
+
+/// ∂φ/∂t of the field with a structure against the change of φ at a host point over one step of
+/// the stepper with the structure: `(φ(t₁) − φ(t₀))/Δt = ½(φ_t(t₀) + φ_t(t₁)) + O(Δt²)` (the moving
+/// mesh's O(h²) error is the larger term, as in `tests/bem3d_field.rs`).
+#[test]
+fn field_time_derivative_beside_a_structure_matches_the_step() {
+    use undex::bem3d::field::{flow_workspace_len_rigid, Flow3d};
+    let r0 = 0.3;
+    let p = Bubble3dParams::benchmark(2.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * r0 * r0 * r0);
+    let (vr, tr) = oct_sphere(8, 0.5, [0.0, 0.0, -1.0]);
+    let nr = vr.len() / 3;
+    let mut cache = vec![0.0; cache_len(nr).unwrap()];
+    prepare(&p, &vr, &tr, &mut cache).unwrap();
+    let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
+    let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 4).unwrap();
+    let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+    sphere_mesh(SphereBase::Icosahedron, 4, r0, [0.0; 3], &mut x, &mut tri).unwrap();
+    let mut phi = vec![0.0; nn];
+    let mut ws = vec![0.0; workspace_len_rigid(nn, nr).unwrap()];
+    let mut st = Bubble3dState::default();
+    // a growing bubble: φ = −R Ṙ on its surface, Ṙ = 0.2
+    start_rigid(
+        &p,
+        Some(&rigid),
+        &tri,
+        r0,
+        [0.0; 3],
+        -r0 * 0.2,
+        &mut st,
+        &mut x,
+        &mut phi,
+        &mut ws,
+    )
+    .unwrap();
+    let y = [0.45, 0.1, -0.2];
+    let mut fws = vec![0.0; flow_workspace_len_rigid(nn, nr).unwrap()];
+    let s0 = Flow3d::new_rigid(&p, Some(&rigid), &tri, &x, &phi, &mut fws)
+        .unwrap()
+        .at(&y)
+        .unwrap();
+    let t0 = st.t;
+    step_rigid(&p, Some(&rigid), &mut st, &tri, &mut x, &mut phi, &mut ws).unwrap();
+    let s1 = Flow3d::new_rigid(&p, Some(&rigid), &tri, &x, &phi, &mut fws)
+        .unwrap()
+        .at(&y)
+        .unwrap();
+    let dt = st.t - t0;
+    let lhs = (s1.phi - s0.phi) / dt;
+    let rhs = 0.5 * (s0.phi_t + s1.phi_t);
+    println!(
+        "φ_t beside a structure (320 triangles): Δφ/Δt {lhs:.6e}, mean φ_t {rhs:.6e}, rel. {:.2e}",
+        lhs / rhs - 1.0
+    );
+    // measured −4.9e-4 (tests/bem3d_field.rs's free-field bound at 180 triangles: 2e-2)
+    assert!((lhs / rhs - 1.0).abs() < 2e-2, "{lhs} {rhs}");
+}

@@ -60,8 +60,10 @@
 
 use super::assemble::Mesh;
 use super::bubble::{node_rates, normal_derivative, refresh, workspace_len as bubble_workspace_len};
+use super::bubble::{refresh_rigid, rigid_potential, workspace_len_rigid};
 use super::bubble::{Bubble3dParams, Bubble3dState};
 use super::panel::{cross, dot, normal_area, solid_angle, sub, PanelGeom, PanelInfluence};
+use super::rigid::{mixed_solve_into, mixed_workspace_len, RigidSurface};
 use crate::bem::linalg::{lu_factor, lu_solve};
 use crate::bem::BemScaling;
 use crate::error::{Error, Result};
@@ -276,6 +278,28 @@ pub const fn flow_workspace_len(n: usize) -> usize {
     scratch_len(n).saturating_add(n.saturating_mul(7))
 }
 
+/// Workspace (f64) of [`Flow3d::new_rigid`] for `n` bubble nodes beside a structure of `n_r` nodes:
+/// the scratch of the rigid refresh or of the second mixed solve, whichever is longer, then
+/// `7 n + 2 n_r` (`None` on overflow; `n_r = 0` is not [`flow_workspace_len`]: use that one
+/// without a structure).
+pub const fn flow_workspace_len_rigid(n: usize, n_r: usize) -> Option<usize> {
+    let (a, b) = match (workspace_len_rigid(n, n_r), mixed_workspace_len(n, n_r)) {
+        (Some(a), Some(b)) => (a, b),
+        _ => return None,
+    };
+    let scratch = if a > b { a } else { b };
+    match n.checked_mul(7) {
+        Some(s7) => match scratch.checked_add(s7) {
+            Some(v) => match n_r.checked_mul(2) {
+                Some(r2) => v.checked_add(r2),
+                None => None,
+            },
+            None => None,
+        },
+        None => None,
+    }
+}
+
 /// Workspace (f64) of [`field_at_si`] for `n` nodes and `m` points (saturating).
 pub const fn field_workspace_len(n: usize, m: usize) -> usize {
     flow_workspace_len(n).saturating_add(m.saturating_mul(SAMPLE_LEN))
@@ -291,6 +315,8 @@ pub struct Flow3d<'a> {
     phit: &'a [f64],
     qt: &'a [f64],
     p_gas: f64,
+    /// The structure beside the bubble: its mesh, φ and φ_t at its nodes (∂/∂n of both 0).
+    rigid: Option<(Mesh<'a>, &'a [f64], &'a [f64])>,
 }
 
 impl<'a> Flow3d<'a> {
@@ -319,12 +345,7 @@ impl<'a> Flow3d<'a> {
         };
         let bw = &mut scratch[..bubble_workspace_len(n)];
         refresh(p, &mut st, tri, x, phi, bw)?;
-        normal_derivative(&st, bw, q)?;
-        node_rates(&st, bw, vel, phit)?;
-        for i in 0..n {
-            let u = [vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]];
-            phit[i] -= dot(&u, &u); // φ_t = Dφ/Dt − u·∇φ, the nodes moving with the fluid
-        }
+        surface_data(&st, bw, q, vel, phit)?;
         let mesh = Mesh::new(x, tri)?;
         neumann_with_image(p, &mesh, phit, scratch, qt)?;
         Ok(Flow3d {
@@ -335,7 +356,78 @@ impl<'a> Flow3d<'a> {
             phit,
             qt,
             p_gas: st.diag.p_gas,
+            rigid: None,
         })
+    }
+
+    /// [`Self::new`] beside a rigid structure (`None`: [`Self::new`]): both boundary problems are
+    /// the mixed ones of [`super::rigid`] (∂φ/∂n = ∂φ_t/∂n = 0 on the fixed structure), `ws` of
+    /// [`flow_workspace_len_rigid`]`(n, n_r)`; [`Self::at`] then adds the structure's double layer
+    /// (φ and φ_t at its nodes) and refuses points inside it. φ and φ_t on the structure:
+    /// [`Self::rigid_phi`], [`Self::rigid_phi_t`].
+    pub fn new_rigid(
+        p: &Bubble3dParams,
+        rigid: Option<&RigidSurface<'a>>,
+        tri: &'a [u32],
+        x: &'a [f64],
+        phi: &'a [f64],
+        ws: &'a mut [f64],
+    ) -> Result<Self> {
+        let Some(r) = rigid else {
+            return Self::new(p, tri, x, phi, ws);
+        };
+        p.validate()?;
+        let (n, nr) = (phi.len(), r.n_nodes());
+        let need = flow_workspace_len_rigid(n, nr).unwrap_or(usize::MAX);
+        if ws.len() < need {
+            return Err(Error::WorkspaceTooSmall {
+                needed: need,
+                got: ws.len(),
+            });
+        }
+        let (scratch, rest) = ws.split_at_mut(need - 7 * n - 2 * nr);
+        let (q, rest) = rest.split_at_mut(n);
+        let (vel, rest) = rest.split_at_mut(3 * n);
+        let (phit, rest) = rest.split_at_mut(n);
+        let (qt, rest) = rest.split_at_mut(n);
+        let (phir, rest) = rest.split_at_mut(nr);
+        let (phitr, _) = rest.split_at_mut(nr);
+        let mut st = Bubble3dState {
+            n_nodes: n,
+            ..Default::default()
+        };
+        let bw = &mut scratch[..workspace_len_rigid(n, nr).unwrap_or(usize::MAX)];
+        refresh_rigid(p, Some(r), &mut st, tri, x, phi, bw)?;
+        surface_data(&st, bw, q, vel, phit)?;
+        rigid_potential(&st, nr, bw, phir)?;
+        let mesh = Mesh::new(x, tri)?;
+        let m = n + nr;
+        let (a, rest) = scratch.split_at_mut(m * m);
+        let (piv, rest) = rest.split_at_mut(m);
+        let sol = &mut rest[..m];
+        mixed_solve_into(p, &mesh, phit, r, a, piv, sol)?;
+        qt.copy_from_slice(&sol[..n]);
+        phitr.copy_from_slice(&sol[n..]);
+        Ok(Flow3d {
+            p: *p,
+            mesh,
+            phi,
+            q,
+            phit,
+            qt,
+            p_gas: st.diag.p_gas,
+            rigid: Some((*r.mesh(), phir, phitr)),
+        })
+    }
+
+    /// φ at the structure's nodes (empty without a structure).
+    pub fn rigid_phi(&self) -> &[f64] {
+        self.rigid.as_ref().map_or(&[], |r| r.1)
+    }
+
+    /// ∂φ/∂t at the structure's nodes (empty without a structure).
+    pub fn rigid_phi_t(&self) -> &[f64] {
+        self.rigid.as_ref().map_or(&[], |r| r.2)
     }
 
     /// ∂φ/∂n at the nodes (outward from the bubble).
@@ -379,6 +471,22 @@ impl<'a> Flow3d<'a> {
         }
         let mut acc = [0.0; 10]; // φ, ∇φ, φ_t, ∇φ_t, solid angle
         self.accumulate(y, false, &mut acc);
+        if let Some((rm, phir, phitr)) = &self.rigid {
+            let mut ar = [0.0; 10];
+            accumulate_panels(rm, phir, None, phitr, None, y, false, &mut ar);
+            let winding = -ar[9] / (4.0 * PI);
+            if !(winding < 0.5) {
+                return Err(Error::OutOfRange {
+                    what: "field point inside the rigid structure (winding number of its surface)",
+                    value: winding,
+                    min: 0.0,
+                    max: 0.5,
+                });
+            }
+            for k in 0..8 {
+                acc[k] += ar[k];
+            }
+        }
         let winding = -acc[9] / (4.0 * PI);
         if !(winding < 0.5) {
             return Err(Error::OutOfRange {
@@ -392,6 +500,9 @@ impl<'a> Flow3d<'a> {
             let yi = reflect(p, y);
             let mut ai = [0.0; 10];
             self.accumulate(&yi, true, &mut ai);
+            if let Some((rm, phir, phitr)) = &self.rigid {
+                accumulate_panels(rm, phir, None, phitr, None, &yi, true, &mut ai);
+            }
             // ∇ of φ(R y) is R ∇φ(R y): reflect the image's gradients
             for off in [1, 5] {
                 let g = reflect_vec(p, &[ai[off], ai[off + 1], ai[off + 2]]);
@@ -435,28 +546,65 @@ impl<'a> Flow3d<'a> {
         Ok(s)
     }
 
-    /// Adds the representation formula's sums at `y` over the real panels into `acc`: φ, ∇φ, φ_t,
-    /// ∇φ_t, and (when not `image`) the total solid angle.
+    /// Adds the representation formula's sums at `y` over the bubble's panels into `acc`: φ, ∇φ,
+    /// φ_t, ∇φ_t, and (when not `image`) the total solid angle.
     fn accumulate(&self, y: &[f64; 3], image: bool, acc: &mut [f64; 10]) {
-        let m = &self.mesh;
-        for t in 0..m.n_triangles() {
-            let idx = m.triangle(t);
-            let (f, g) = influence_gradient(y, &PanelGeom::new(&m.panel(t)));
-            for j in 0..3 {
-                let i = idx[j];
-                let (ph, q, pt, qt) = (self.phi[i], self.q[i], self.phit[i], self.qt[i]);
-                acc[0] += f.dlp[j] * ph - f.slp[j] * q;
-                acc[4] += f.dlp[j] * pt - f.slp[j] * qt;
-                for d in 0..3 {
-                    acc[1 + d] += g.dlp[j][d] * ph - g.slp[j][d] * q;
-                    acc[5 + d] += g.dlp[j][d] * pt - g.slp[j][d] * qt;
-                }
-                if !image {
-                    acc[9] += 4.0 * PI * f.dlp[j];
-                }
+        accumulate_panels(
+            &self.mesh,
+            self.phi,
+            Some(self.q),
+            self.phit,
+            Some(self.qt),
+            y,
+            image,
+            acc,
+        );
+    }
+}
+
+/// The representation formula's sums at `y` over the panels of `m` with nodal φ, ∂φ/∂n (`None`: 0,
+/// a rigid structure), φ_t, ∂φ_t/∂n into `acc` (φ, ∇φ, φ_t, ∇φ_t; the solid angle when not `image`).
+#[allow(clippy::too_many_arguments)]
+fn accumulate_panels(
+    m: &Mesh<'_>,
+    phi: &[f64],
+    q: Option<&[f64]>,
+    phit: &[f64],
+    qt: Option<&[f64]>,
+    y: &[f64; 3],
+    image: bool,
+    acc: &mut [f64; 10],
+) {
+    for t in 0..m.n_triangles() {
+        let idx = m.triangle(t);
+        let (f, g) = influence_gradient(y, &PanelGeom::new(&m.panel(t)));
+        for j in 0..3 {
+            let i = idx[j];
+            let (ph, pt) = (phi[i], phit[i]);
+            let (qi, qti) = (q.map_or(0.0, |q| q[i]), qt.map_or(0.0, |q| q[i]));
+            acc[0] += f.dlp[j] * ph - f.slp[j] * qi;
+            acc[4] += f.dlp[j] * pt - f.slp[j] * qti;
+            for d in 0..3 {
+                acc[1 + d] += g.dlp[j][d] * ph - g.slp[j][d] * qi;
+                acc[5 + d] += g.dlp[j][d] * pt - g.slp[j][d] * qti;
+            }
+            if !image {
+                acc[9] += 4.0 * PI * f.dlp[j];
             }
         }
     }
+}
+
+/// ∂φ/∂n, the node velocities and φ_t = Dφ/Dt − |u|² (the nodes move with the fluid) of a
+/// refreshed state from its workspace.
+fn surface_data(st: &Bubble3dState, bw: &[f64], q: &mut [f64], vel: &mut [f64], phit: &mut [f64]) -> Result<()> {
+    normal_derivative(st, bw, q)?;
+    node_rates(st, bw, vel, phit)?;
+    for i in 0..q.len() {
+        let u = [vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]];
+        phit[i] -= dot(&u, &u);
+    }
+    Ok(())
 }
 
 /// Reflection of the point `x` in the wall plane.
