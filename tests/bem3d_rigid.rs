@@ -589,3 +589,98 @@ fn field_time_derivative_beside_a_structure_matches_the_step() {
     // measured −4.9e-4 (tests/bem3d_field.rs's free-field bound at 180 triangles: 2e-2)
     assert!((lhs / rhs - 1.0).abs() < 2e-2, "{lhs} {rhs}");
 }
+
+/// The flow on the structure's surface (`Flow3d::rigid_surface`): the Weiss set-up's surface
+/// velocity at the sphere's nodes against the exact (tangential) gradient, on two meshes.
+fn surface_velocity_error(kb: usize, kr: usize) -> f64 {
+    use undex::bem3d::field::{flow_workspace_len_rigid, Flow3d};
+    let w = Weiss::new(X0, 1.0);
+    let (vr, tr) = oct_sphere(kr, 1.0, [0.0; 3]);
+    let (vb, tb) = oct_sphere(kb, 0.3, X0);
+    let (nb, nr) = (vb.len() / 3, vr.len() / 3);
+    let p = free_params();
+    let mut cache = vec![0.0; cache_len(nr).unwrap()];
+    prepare(&p, &vr, &tr, &mut cache).unwrap();
+    let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
+    let phi_b: Vec<f64> = (0..nb).map(|i| w.total(&at(&vb, i)).0).collect();
+    let mut ws = vec![0.0; flow_workspace_len_rigid(nb, nr).unwrap()];
+    let flow = Flow3d::new_rigid(&p, Some(&rigid), &tb, &vb, &phi_b, &mut ws).unwrap();
+    let (mut u, mut pr) = (vec![0.0; 3 * nr], vec![0.0; nr]);
+    flow.rigid_surface(&mut u, &mut pr).unwrap();
+    let (mut e2, mut s2) = (0.0, 0.0);
+    for i in 0..nr {
+        let g = w.total(&at(&vr, i)).1;
+        for k in 0..3 {
+            e2 += (u[3 * i + k] - g[k]).powi(2);
+            s2 += g[k] * g[k];
+        }
+    }
+    (e2 / s2).sqrt()
+}
+
+#[test]
+fn structure_surface_velocity_matches_the_weiss_field() {
+    let a = surface_velocity_error(4, 8);
+    let b = surface_velocity_error(8, 16);
+    let o = (a / b).log2();
+    println!("surface velocity on the sphere (512 / 2048 triangles): {a:.3e} {b:.3e} (order {o:.2})");
+    // measured 1.06e-1, 3.02e-2 (order 1.81): the area-weighted linear-element surface gradient
+    // converges at about O(h²) on these meshes (φ on the sphere itself: 1.5e-2, 4.0e-3)
+    assert!(b < 3.5e-2 && o > 1.6, "{a} {b} {o}");
+}
+
+/// φ_t on the (fixed) structure's nodes against the change of φ there over one step:
+/// `(φ_r(t₁) − φ_r(t₀))/Δt = ½(φ_t(t₀) + φ_t(t₁))`, and the surface pressure against Bernoulli from
+/// the same numbers.
+#[test]
+fn structure_time_derivative_matches_the_step() {
+    use undex::bem3d::field::{flow_workspace_len_rigid, Flow3d};
+    let r0 = 0.3;
+    let p = Bubble3dParams::benchmark(2.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * r0 * r0 * r0);
+    let (vr, tr) = oct_sphere(8, 0.5, [0.0, 0.0, -1.0]);
+    let nr = vr.len() / 3;
+    let mut cache = vec![0.0; cache_len(nr).unwrap()];
+    prepare(&p, &vr, &tr, &mut cache).unwrap();
+    let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
+    let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 4).unwrap();
+    let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+    sphere_mesh(SphereBase::Icosahedron, 4, r0, [0.0; 3], &mut x, &mut tri).unwrap();
+    let mut phi = vec![0.0; nn];
+    let mut ws = vec![0.0; workspace_len_rigid(nn, nr).unwrap()];
+    let mut st = Bubble3dState::default();
+    start_rigid(
+        &p,
+        Some(&rigid),
+        &tri,
+        r0,
+        [0.0; 3],
+        -r0 * 0.2,
+        &mut st,
+        &mut x,
+        &mut phi,
+        &mut ws,
+    )
+    .unwrap();
+    let mut fws = vec![0.0; flow_workspace_len_rigid(nn, nr).unwrap()];
+    let (u, mut pr) = (vec![0.0; 3 * nr], vec![0.0; nr]);
+    let mut u = u;
+    let (a0, t0) = {
+        let f = Flow3d::new_rigid(&p, Some(&rigid), &tri, &x, &phi, &mut fws).unwrap();
+        f.rigid_surface(&mut u, &mut pr).unwrap();
+        // Bernoulli from the flow's own numbers
+        for i in 0..nr {
+            let u2: f64 = (0..3).map(|k| u[3 * i + k] * u[3 * i + k]).sum();
+            assert!((pr[i] - (1.0 - f.rigid_phi_t()[i] - 0.5 * u2)).abs() < 1e-12);
+        }
+        ((f.rigid_phi().to_vec(), f.rigid_phi_t().to_vec()), st.t)
+    };
+    step_rigid(&p, Some(&rigid), &mut st, &tri, &mut x, &mut phi, &mut ws).unwrap();
+    let f1 = Flow3d::new_rigid(&p, Some(&rigid), &tri, &x, &phi, &mut fws).unwrap();
+    let dt = st.t - t0;
+    let lhs: Vec<f64> = (0..nr).map(|i| (f1.rigid_phi()[i] - a0.0[i]) / dt).collect();
+    let rhs: Vec<f64> = (0..nr).map(|i| 0.5 * (f1.rigid_phi_t()[i] + a0.1[i])).collect();
+    let e = rel_rms(&lhs, &rhs);
+    println!("φ_t on the structure against Δφ/Δt over a step: {e:.2e} (rms, relative)");
+    // measured 4.5e-4 (the fixed nodes see no mesh motion; O(Δt²) and the mesh's change)
+    assert!(e < 2e-2, "{e}");
+}

@@ -425,6 +425,49 @@ impl<'a> Flow3d<'a> {
         self.rigid.as_ref().map_or(&[], |r| r.1)
     }
 
+    /// The flow on the structure's surface at its nodes: the velocity (3 per node; tangential, the
+    /// area-weighted mean of the linear elements' surface gradients of φ projected on the plane of
+    /// the area-weighted node normal, as the bubble's) into `velocity`, and the pressure
+    /// `1 − φ_t − ½|u|² − δ² (x − x_ref)·up` (nondimensional, the convention of [`Self::at`]) into
+    /// `pressure` (1 per node): the load on the structure. Errors: no structure (`InvalidState`),
+    /// lengths, a non-finite result; outputs written only on success.
+    pub fn rigid_surface(&self, velocity: &mut [f64], pressure: &mut [f64]) -> Result<()> {
+        let Some((m, phir, phitr)) = &self.rigid else {
+            return Err(Error::InvalidState {
+                what: "no rigid structure in this flow (Flow3d::new_rigid)",
+            });
+        };
+        let nr = m.n_nodes();
+        if velocity.len() != 3 * nr || pressure.len() != nr {
+            return Err(Error::LengthMismatch {
+                what: "structure surface outputs (velocity 3 n_r, pressure n_r)",
+                expected: nr,
+                got: pressure.len(),
+            });
+        }
+        let d2 = self.p.delta * self.p.delta;
+        let node = |i: usize| {
+            let u = surface_velocity(m, phir, i);
+            let h = dot(&sub(&m.node(i), &self.p.x_ref), &self.p.up);
+            (u, 1.0 - phitr[i] - 0.5 * dot(&u, &u) - d2 * h)
+        };
+        // check every node first, then write: nothing written on error
+        for i in 0..nr {
+            let (u, pr) = node(i);
+            if !(u.iter().all(|v| v.is_finite()) && pr.is_finite()) {
+                return Err(Error::NonFinite {
+                    what: "structure surface flow",
+                });
+            }
+        }
+        for i in 0..nr {
+            let (u, pr) = node(i);
+            velocity[3 * i..3 * i + 3].copy_from_slice(&u);
+            pressure[i] = pr;
+        }
+        Ok(())
+    }
+
     /// ∂φ/∂t at the structure's nodes (empty without a structure).
     pub fn rigid_phi_t(&self) -> &[f64] {
         self.rigid.as_ref().map_or(&[], |r| r.2)
@@ -605,6 +648,40 @@ fn surface_data(st: &Bubble3dState, bw: &[f64], q: &mut [f64], vel: &mut [f64], 
         phit[i] -= dot(&u, &u);
     }
     Ok(())
+}
+
+/// Surface velocity of φ (nodal values `phi` on `m`) at node `i`: the area-weighted mean of the
+/// linear elements' surface gradients over the node's triangles, projected on the plane of the
+/// area-weighted node normal (a pass over the triangles per node: O(n T), small beside the dense
+/// solve the structure already costs).
+fn surface_velocity(m: &Mesh<'_>, phi: &[f64], i: usize) -> [f64; 3] {
+    let (mut g, mut nrm, mut w) = ([0.0; 3], [0.0; 3], 0.0);
+    for t in 0..m.n_triangles() {
+        let idx = m.triangle(t);
+        if !idx.contains(&i) {
+            continue;
+        }
+        let a = m.panel(t);
+        let nn = cross(&sub(&a[1], &a[0]), &sub(&a[2], &a[0])); // 2 A n
+        let area2 = sqrt(dot(&nn, &nn));
+        let un: [f64; 3] = core::array::from_fn(|k| nn[k] / area2);
+        for j in 0..3 {
+            // ∇N_j = n × (a_{j+2} − a_{j+1}) / 2A, weighted by 2A
+            let e = cross(&un, &sub(&a[(j + 2) % 3], &a[(j + 1) % 3]));
+            for k in 0..3 {
+                g[k] += phi[idx[j]] * e[k];
+            }
+        }
+        for k in 0..3 {
+            nrm[k] += nn[k];
+        }
+        w += area2;
+    }
+    let l = sqrt(dot(&nrm, &nrm));
+    let nv = nrm.map(|c| c / l);
+    let gi = g.map(|c| c / w);
+    let gn = dot(&gi, &nv);
+    core::array::from_fn(|k| gi[k] - gn * nv[k])
 }
 
 /// Reflection of the point `x` in the wall plane.
