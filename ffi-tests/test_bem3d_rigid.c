@@ -207,8 +207,74 @@ static void test_statuses_and_refinement(void) {
     free(cache), free(ws), free(v), free(phi), free(t), free(r.v), free(r.t);
 }
 
+/* The field at host points and the load on the structure through C, Weiss set-up, unit scaling. */
+static void test_field_and_load(void) {
+    const double o[3] = {0, 0, 0};
+    Mesh r = oct(8, 1.0, o), b = oct(4, 0.3, X0);
+    UndexBubble3dParams p;
+    CHECK_OK(undex_bem3d_bubble_params_benchmark(1.0, 1.4, 1.0, &p));
+    UndexBemScaling sc;
+    sc.density = 1.0, sc.p_inf = 1.0, sc.p_vapour = 0.0, sc.length = 1.0, sc.pressure = 1.0, sc.velocity = 1.0;
+    sc.time = 1.0;
+    size_t cl, fl, ll;
+    CHECK_OK(undex_bem3d_rigid_cache_len(r.nn, &cl));
+    double *cache = malloc(cl * sizeof *cache);
+    CHECK_OK(undex_bem3d_rigid_prepare(&p, r.v, r.nn, r.t, r.nt, cache, cl));
+    UndexRigid3d rig = {r.v, r.nn, r.t, r.nt, cache, cl};
+    double *phi = malloc(b.nn * sizeof *phi), g[3];
+    for (size_t i = 0; i < b.nn; i++) phi[i] = weiss(b.v + 3 * i, g);
+    const double f = sqrt(dot3(X0, X0));
+    const double pts[9] = {1.2 * X0[0] / f, 1.2 * X0[1] / f, 1.2 * X0[2] / f, -1.3, 0.2, -0.5, 0.1, 0.2, 0.3};
+    CHECK_OK(undex_bem3d_field_rigid_workspace_len(b.nn, r.nn, 2, &fl));
+    CHECK_OK(undex_bem3d_field_rigid_workspace_len(b.nn, r.nn, 0, &ll));
+    CHECK(ll < fl);
+    double *ws = malloc(fl * sizeof *ws);
+    UndexField3dSample out[3];
+    memset(out, 0, sizeof out);
+    CHECK_OK(undex_bem3d_field_rigid(&p, &sc, &rig, b.t, b.nt, b.v, phi, b.nn, 2, pts, out, ws, fl));
+    for (int k = 0; k < 2; k++) {
+        const double ex = weiss(pts + 3 * k, g);
+        /* tests/bem3d_rigid.rs at these meshes: at most 2.1e-2 over five points */
+        CHECK_CLOSE(out[k].phi, ex, 2.5e-2);
+    }
+    /* a point inside the structure: refused, out untouched */
+    UndexField3dSample keep[3];
+    memcpy(keep, out, sizeof out);
+    size_t fl3;
+    CHECK_OK(undex_bem3d_field_rigid_workspace_len(b.nn, r.nn, 3, &fl3));
+    double *ws3 = malloc(fl3 * sizeof *ws3);
+    CHECK_STATUS(undex_bem3d_field_rigid(&p, &sc, &rig, b.t, b.nt, b.v, phi, b.nn, 3, pts, out, ws3, fl3),
+                 UNDEX_STATUS_OUT_OF_RANGE);
+    CHECK(memcmp(keep, out, sizeof out) == 0);
+    CHECK_STATUS(undex_bem3d_field_rigid(&p, &sc, &rig, b.t, b.nt, b.v, phi, b.nn, 2, pts, out, ws, fl - 1),
+                 UNDEX_STATUS_WORKSPACE_TOO_SMALL);
+    /* the load: surface velocity against the exact tangential gradient */
+    double *vel = malloc(3 * r.nn * sizeof *vel), *pr = malloc(r.nn * sizeof *pr);
+    CHECK_STATUS(undex_bem3d_rigid_load(&p, &sc, NULL, b.t, b.nt, b.v, phi, b.nn, vel, pr, r.nn, ws, ll),
+                 UNDEX_STATUS_NULL_POINTER);
+    CHECK_STATUS(undex_bem3d_rigid_load(&p, &sc, &rig, b.t, b.nt, b.v, phi, b.nn, vel, pr, r.nn - 1, ws, ll),
+                 UNDEX_STATUS_LENGTH_MISMATCH);
+    CHECK_STATUS(undex_bem3d_rigid_load(&p, &sc, &rig, b.t, b.nt, b.v, phi, b.nn, vel, vel, r.nn, ws, ll),
+                 UNDEX_STATUS_OVERLAP);
+    CHECK_OK(undex_bem3d_rigid_load(&p, &sc, &rig, b.t, b.nt, b.v, phi, b.nn, vel, pr, r.nn, ws, ll));
+    double e2 = 0, s2 = 0;
+    int finite = 1;
+    for (size_t i = 0; i < r.nn; i++) {
+        weiss(r.v + 3 * i, g);
+        for (int k = 0; k < 3; k++) e2 += pow(vel[3 * i + k] - g[k], 2), s2 += g[k] * g[k];
+        finite &= isfinite(pr[i]);
+    }
+    const double ev = sqrt(e2 / s2);
+    printf("    load on the sphere (512 triangles): surface velocity error %.3e\n", ev);
+    /* tests/bem3d_rigid.rs: 1.06e-1 at these meshes */
+    CHECK(ev < 0.12 && finite);
+    free(vel), free(pr), free(ws), free(ws3), free(phi), free(cache);
+    free(r.v), free(r.t), free(b.v), free(b.t);
+}
+
 int main(void) {
     RUN(test_weiss_through_c);
+    RUN(test_field_and_load);
     RUN(test_statuses_and_refinement);
     return check_summary("test_bem3d_rigid");
 }

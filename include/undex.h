@@ -2458,6 +2458,67 @@ UndexStatus undex_bem3d_bubble_refine_at_wall(const struct UndexBubble3dParams *
                                               size_t *n_triangles_out);
 
 /**
+ * Writes the workspace length (doubles) of [`undex_bem3d_field_rigid`] for `n_nodes` bubble
+ * nodes beside a structure of `n_rigid` nodes and `n_points` host points, or (`n_points` = 0) of
+ * [`undex_bem3d_rigid_load`].
+ *
+ * # Safety
+ * `out_len` must be NULL or point to a writable `size_t`.
+ */
+UndexStatus undex_bem3d_field_rigid_workspace_len(size_t n_nodes,
+                                                  size_t n_rigid,
+                                                  size_t n_points,
+                                                  size_t *out_len);
+
+/**
+ * [`undex_bem3d_field`] beside a rigid structure (`rigid`; NULL: none, then `ws` as for
+ * [`undex_bem3d_field`]): φ, velocity, ∂φ/∂t and pressure (SI) at the host points with the
+ * structure's double layer, `UNDEX_STATUS_OUT_OF_RANGE` for a point inside the structure as for
+ * one inside the bubble; `ws` of `undex_bem3d_field_rigid_workspace_len`. `out` written only on
+ * success.
+ *
+ * # Safety
+ * As [`undex_bem3d_field`]; `rigid` NULL or a readable [`Rigid3d`] with readable buffers.
+ */
+UndexStatus undex_bem3d_field_rigid(const struct UndexBubble3dParams *params,
+                                    const struct UndexBemScaling *scaling,
+                                    const struct UndexRigid3d *rigid,
+                                    const uint32_t *triangles,
+                                    size_t n_triangles,
+                                    const double *vertices,
+                                    const double *phi,
+                                    size_t n_nodes,
+                                    size_t n_points,
+                                    const double *points,
+                                    struct UndexField3dSample *out,
+                                    double *ws,
+                                    size_t ws_len);
+
+/**
+ * The load on a rigid structure beside the bubble (`undex::bem3d::field::rigid_load_si`): the
+ * surface velocity [m/s] (`velocity_out`, 3 n_rigid doubles) and pressure [Pa] (`pressure_out`,
+ * n_rigid doubles) at the structure's nodes, p = p∞ − ρ(∂φ/∂t + ½|u|² + g (x − x_ref)·up) with
+ * ∂φ/∂t from the mixed second problem; `ws` of `undex_bem3d_field_rigid_workspace_len(n_nodes,
+ * n_rigid, 0)`. Outputs written only on success.
+ *
+ * # Safety
+ * As [`undex_bem3d_field_rigid`]; `rigid` non-NULL; the outputs writable for their lengths.
+ */
+UndexStatus undex_bem3d_rigid_load(const struct UndexBubble3dParams *params,
+                                   const struct UndexBemScaling *scaling,
+                                   const struct UndexRigid3d *rigid,
+                                   const uint32_t *triangles,
+                                   size_t n_triangles,
+                                   const double *vertices,
+                                   const double *phi,
+                                   size_t n_nodes,
+                                   double *velocity_out,
+                                   double *pressure_out,
+                                   size_t n_rigid,
+                                   double *ws,
+                                   size_t ws_len);
+
+/**
  * Volume [m³] enclosed by the surface of revolution of the meridian (r, z) of `n` nodes, top pole
  * first (see [`meridian::volume`]); the meridian is validated (ends on the axis, r ≥ 0, finite).
  *

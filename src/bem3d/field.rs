@@ -432,7 +432,7 @@ impl<'a> Flow3d<'a> {
     /// `pressure` (1 per node): the load on the structure. Errors: no structure (`InvalidState`),
     /// lengths, a non-finite result; outputs written only on success.
     pub fn rigid_surface(&self, velocity: &mut [f64], pressure: &mut [f64]) -> Result<()> {
-        let Some((m, phir, phitr)) = &self.rigid else {
+        let Some((m, _, _)) = &self.rigid else {
             return Err(Error::InvalidState {
                 what: "no rigid structure in this flow (Flow3d::new_rigid)",
             });
@@ -445,12 +445,7 @@ impl<'a> Flow3d<'a> {
                 got: pressure.len(),
             });
         }
-        let d2 = self.p.delta * self.p.delta;
-        let node = |i: usize| {
-            let u = surface_velocity(m, phir, i);
-            let h = dot(&sub(&m.node(i), &self.p.x_ref), &self.p.up);
-            (u, 1.0 - phitr[i] - 0.5 * dot(&u, &u) - d2 * h)
-        };
+        let node = |i: usize| self.rigid_node(i);
         // check every node first, then write: nothing written on error
         for i in 0..nr {
             let (u, pr) = node(i);
@@ -466,6 +461,18 @@ impl<'a> Flow3d<'a> {
             pressure[i] = pr;
         }
         Ok(())
+    }
+
+    /// Velocity and pressure (nondimensional) at structure node `i` ([`Self::rigid_surface`]);
+    /// zeros without a structure.
+    fn rigid_node(&self, i: usize) -> ([f64; 3], f64) {
+        let Some((m, phir, phitr)) = &self.rigid else {
+            return ([0.0; 3], 0.0);
+        };
+        let d2 = self.p.delta * self.p.delta;
+        let u = surface_velocity(m, phir, i);
+        let h = dot(&sub(&m.node(i), &self.p.x_ref), &self.p.up);
+        (u, 1.0 - phitr[i] - 0.5 * dot(&u, &u) - d2 * h)
     }
 
     /// ∂φ/∂t at the structure's nodes (empty without a structure).
@@ -736,6 +743,41 @@ pub fn field_at_si(
     out: &mut [Field3dSample],
     ws: &mut [f64],
 ) -> Result<()> {
+    field_at_si_rigid(p, None, sc, tri, x, phi, points_m, out, ws)
+}
+
+/// Workspace (f64) of [`field_at_si_rigid`] for `n` bubble nodes, a structure of `n_r` nodes
+/// (0: none, [`field_workspace_len`]) and `m` points; `None` on overflow.
+pub const fn field_workspace_len_rigid(n: usize, n_r: usize, m: usize) -> Option<usize> {
+    let flow = if n_r == 0 {
+        flow_workspace_len(n)
+    } else {
+        match flow_workspace_len_rigid(n, n_r) {
+            Some(v) => v,
+            None => return None,
+        }
+    };
+    match m.checked_mul(SAMPLE_LEN) {
+        Some(ms) => flow.checked_add(ms),
+        None => None,
+    }
+}
+
+/// [`field_at_si`] beside a rigid structure ([`Flow3d::new_rigid`]; `None`: [`field_at_si`]);
+/// `ws` has [`field_workspace_len_rigid`]`(n, n_r, m)` elements. A point inside the structure is
+/// refused as one inside the bubble. All or nothing.
+#[allow(clippy::too_many_arguments)]
+pub fn field_at_si_rigid(
+    p: &Bubble3dParams,
+    rigid: Option<&RigidSurface<'_>>,
+    sc: &BemScaling,
+    tri: &[u32],
+    x: &[f64],
+    phi: &[f64],
+    points_m: &[[f64; 3]],
+    out: &mut [Field3dSample],
+    ws: &mut [f64],
+) -> Result<()> {
     sc.validate()?;
     let m = points_m.len();
     if out.len() != m {
@@ -745,20 +787,63 @@ pub fn field_at_si(
             got: out.len(),
         });
     }
-    let need = field_workspace_len(phi.len(), m);
+    let nr = rigid.map_or(0, |r| r.n_nodes());
+    let need = field_workspace_len_rigid(phi.len(), nr, m).unwrap_or(usize::MAX);
     if ws.len() < need {
         return Err(Error::WorkspaceTooSmall {
             needed: need,
             got: ws.len(),
         });
     }
-    let (fws, stage) = ws.split_at_mut(flow_workspace_len(phi.len()));
-    let flow = Flow3d::new(p, tri, x, phi, fws)?;
+    let (fws, stage) = ws.split_at_mut(need - m * SAMPLE_LEN);
+    let flow = Flow3d::new_rigid(p, rigid, tri, x, phi, fws)?;
     for (pt, dst) in points_m.iter().zip(stage.chunks_exact_mut(SAMPLE_LEN)) {
         dst.copy_from_slice(&flow.at_si(sc, pt)?.to_array());
     }
     for (o, src) in out.iter_mut().zip(stage.chunks_exact(SAMPLE_LEN)) {
         *o = Field3dSample::from_slice(src);
+    }
+    Ok(())
+}
+
+/// The load on the structure in SI ([`Flow3d::rigid_surface`] scaled by `sc`): the surface
+/// velocity [m/s] (3 per structure node) and the pressure [Pa] (1 per node) of the state beside
+/// `rigid`; `ws` of [`flow_workspace_len_rigid`]`(n, n_r)`. Outputs written only on success.
+#[allow(clippy::too_many_arguments)]
+pub fn rigid_load_si(
+    p: &Bubble3dParams,
+    rigid: &RigidSurface<'_>,
+    sc: &BemScaling,
+    tri: &[u32],
+    x: &[f64],
+    phi: &[f64],
+    velocity: &mut [f64],
+    pressure: &mut [f64],
+    ws: &mut [f64],
+) -> Result<()> {
+    sc.validate()?;
+    let nr = rigid.n_nodes();
+    if velocity.len() != 3 * nr || pressure.len() != nr {
+        return Err(Error::LengthMismatch {
+            what: "structure load outputs (velocity 3 n_r, pressure n_r)",
+            expected: nr,
+            got: pressure.len(),
+        });
+    }
+    let flow = Flow3d::new_rigid(p, Some(rigid), tri, x, phi, ws)?;
+    for i in 0..nr {
+        let (u, pr) = flow.rigid_node(i);
+        let (u, pr) = (u.map(|c| c * sc.velocity), sc.pressure_si(pr));
+        if !(u.iter().all(|v| v.is_finite()) && pr.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "structure load (SI)",
+            });
+        }
+    }
+    for i in 0..nr {
+        let (u, pr) = flow.rigid_node(i);
+        velocity[3 * i..3 * i + 3].copy_from_slice(&u.map(|c| c * sc.velocity));
+        pressure[i] = sc.pressure_si(pr);
     }
     Ok(())
 }

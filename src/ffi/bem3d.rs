@@ -52,7 +52,8 @@ use crate::bem3d::bubble::{
     start_rigid as bubble_start, step_rigid as bubble_step, workspace_len as bubble_workspace_len, workspace_len_rigid,
 };
 use crate::bem3d::field::{
-    field_at_si, field_workspace_len, influence_gradient, surface_blocks, Field3dSample, PanelGradient,
+    field_at_si, field_at_si_rigid, field_workspace_len, field_workspace_len_rigid, flow_workspace_len_rigid,
+    influence_gradient, rigid_load_si, surface_blocks, Field3dSample, PanelGradient,
 };
 use crate::bem3d::mesh::refine_scratch_len;
 use crate::bem3d::rigid::{cache_len as rigid_cache_len, prepare as rigid_prepare};
@@ -1445,5 +1446,217 @@ pub unsafe extern "C" fn undex_bem3d_bubble_refine_at_wall(
         *st = s;
         *out = nt;
         Ok(())
+    })
+}
+
+/// Workspace length (doubles) of [`undex_bem3d_field_rigid`] (`n_points` ≥ 1) or of
+/// [`undex_bem3d_rigid_load`] (`n_points` = 0), checked.
+fn field_rigid_len(n_nodes: usize, n_rigid: usize, n_points: usize) -> Result<usize> {
+    check_count(n_nodes, "n_nodes")?;
+    check_count(n_rigid, "n_rigid")?;
+    if n_points > 0 {
+        check_points(n_points)?;
+    }
+    let total = super::add(n_nodes, n_rigid, "n_nodes + n_rigid")?;
+    mul(total, total, "(n_nodes + n_rigid)²")?;
+    let len = if n_points == 0 {
+        flow_workspace_len_rigid(n_nodes, n_rigid)
+    } else {
+        field_workspace_len_rigid(n_nodes, n_rigid, n_points)
+    };
+    len.ok_or(Error::OutOfRange {
+        what: "field workspace length",
+        value: total as f64,
+        min: 1.0,
+        max: MAX_COUNT as f64,
+    })
+}
+
+/// Writes the workspace length (doubles) of [`undex_bem3d_field_rigid`] for `n_nodes` bubble
+/// nodes beside a structure of `n_rigid` nodes and `n_points` host points, or (`n_points` = 0) of
+/// [`undex_bem3d_rigid_load`].
+///
+/// # Safety
+/// `out_len` must be NULL or point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn undex_bem3d_field_rigid_workspace_len(
+    n_nodes: usize,
+    n_rigid: usize,
+    n_points: usize,
+    out_len: *mut usize,
+) -> Status {
+    guard(|| {
+        let len = field_rigid_len(n_nodes, n_rigid, n_points)?;
+        // SAFETY: caller contract.
+        *unsafe { out_mut(out_len, "out_len") }? = len;
+        Ok(())
+    })
+}
+
+/// The inputs the two structure field calls share, checked disjoint from `outs`; views them.
+///
+/// # Safety
+/// As [`undex_bem3d_field_rigid`].
+#[allow(clippy::type_complexity)]
+unsafe fn rigid_field_views<'a>(
+    params: *const Bubble3dParams,
+    scaling: *const BemScaling,
+    rigid: *const Rigid3d,
+    tri: (*const u32, usize),
+    node: (*const f64, *const f64, usize),
+    extra: Buf,
+    outs: &[Buf],
+) -> Result<(
+    &'a Bubble3dParams,
+    &'a BemScaling,
+    Option<Rigid3d>,
+    &'a [u32],
+    &'a [f64],
+    &'a [f64],
+)> {
+    let (triangles, n_triangles) = tri;
+    let (vertices, phi, n_nodes) = node;
+    check_count(n_triangles, "n_triangles")?;
+    let n3 = mul(3, n_nodes, "3 n_nodes")?;
+    let t3 = mul(3, n_triangles, "3 n_triangles")?;
+    // SAFETY: caller contract.
+    let (r, rb) = unsafe { rigid_bufs(rigid) }?;
+    disjoint(
+        &[
+            &[
+                Buf::of("params", params, 1),
+                Buf::of("scaling", scaling, 1),
+                Buf::of("triangles", triangles, t3),
+                Buf::of("vertices", vertices, n3),
+                Buf::of("phi", phi, n_nodes),
+                extra,
+            ],
+            &rb,
+        ],
+        &[outs],
+    )?;
+    // SAFETY: caller contract; lengths are checked products, the writable ranges disjoint.
+    let p = unsafe { in_ref(params, "params") }?;
+    let sc = unsafe { in_ref(scaling, "scaling") }?;
+    let mesh = unsafe { mesh_view(vertices, n_nodes, triangles, n_triangles) }?;
+    debug_assert_eq!(mesh.n_nodes(), n_nodes);
+    let t = unsafe { slice_ref(triangles, t3, "triangles") }?;
+    let v = unsafe { slice_ref(vertices, n3, "vertices") }?;
+    let f = unsafe { slice_ref(phi, n_nodes, "phi") }?;
+    Ok((p, sc, r, t, v, f))
+}
+
+/// [`undex_bem3d_field`] beside a rigid structure (`rigid`; NULL: none, then `ws` as for
+/// [`undex_bem3d_field`]): φ, velocity, ∂φ/∂t and pressure (SI) at the host points with the
+/// structure's double layer, `UNDEX_STATUS_OUT_OF_RANGE` for a point inside the structure as for
+/// one inside the bubble; `ws` of `undex_bem3d_field_rigid_workspace_len`. `out` written only on
+/// success.
+///
+/// # Safety
+/// As [`undex_bem3d_field`]; `rigid` NULL or a readable [`Rigid3d`] with readable buffers.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_field_rigid(
+    params: *const Bubble3dParams,
+    scaling: *const BemScaling,
+    rigid: *const Rigid3d,
+    triangles: *const u32,
+    n_triangles: usize,
+    vertices: *const f64,
+    phi: *const f64,
+    n_nodes: usize,
+    n_points: usize,
+    points: *const f64,
+    out: *mut Field3dSample,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        check_points(n_points)?;
+        let p3 = mul(3, n_points, "3 n_points")?;
+        // SAFETY: caller contract.
+        let (p, sc, r, t, v, f) = unsafe {
+            rigid_field_views(
+                params,
+                scaling,
+                rigid,
+                (triangles, n_triangles),
+                (vertices, phi, n_nodes),
+                Buf::of("points", points, p3),
+                &[Buf::of("out", out, n_points), Buf::of("ws", ws, ws_len)],
+            )
+        }?;
+        let pts = unsafe { slice_ref(points, p3, "points") }?;
+        check_coords(pts, "points")?;
+        let rs = unsafe { rigid_view(p, r) }?;
+        let o = unsafe { slice_mut(out, n_points, "out") }?;
+        let w = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        // SAFETY: [f64; 3] has the size and alignment of three f64 and no padding.
+        let pts = unsafe { core::slice::from_raw_parts(pts.as_ptr() as *const [f64; 3], n_points) };
+        field_at_si_rigid(p, rs.as_ref(), sc, t, v, f, pts, o, w)
+    })
+}
+
+/// The load on a rigid structure beside the bubble (`undex::bem3d::field::rigid_load_si`): the
+/// surface velocity [m/s] (`velocity_out`, 3 n_rigid doubles) and pressure [Pa] (`pressure_out`,
+/// n_rigid doubles) at the structure's nodes, p = p∞ − ρ(∂φ/∂t + ½|u|² + g (x − x_ref)·up) with
+/// ∂φ/∂t from the mixed second problem; `ws` of `undex_bem3d_field_rigid_workspace_len(n_nodes,
+/// n_rigid, 0)`. Outputs written only on success.
+///
+/// # Safety
+/// As [`undex_bem3d_field_rigid`]; `rigid` non-NULL; the outputs writable for their lengths.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn undex_bem3d_rigid_load(
+    params: *const Bubble3dParams,
+    scaling: *const BemScaling,
+    rigid: *const Rigid3d,
+    triangles: *const u32,
+    n_triangles: usize,
+    vertices: *const f64,
+    phi: *const f64,
+    n_nodes: usize,
+    velocity_out: *mut f64,
+    pressure_out: *mut f64,
+    n_rigid: usize,
+    ws: *mut f64,
+    ws_len: usize,
+) -> Status {
+    guard(|| {
+        check_count(n_nodes, "n_nodes")?;
+        check_count(n_rigid, "n_rigid")?;
+        if rigid.is_null() {
+            return Err(Error::NullPointer { what: "rigid" });
+        }
+        let n3 = mul(3, n_rigid, "3 n_rigid")?;
+        // SAFETY: caller contract.
+        let (p, sc, r, t, v, f) = unsafe {
+            rigid_field_views(
+                params,
+                scaling,
+                rigid,
+                (triangles, n_triangles),
+                (vertices, phi, n_nodes),
+                Buf::of("none", core::ptr::null::<f64>(), 0),
+                &[
+                    Buf::of("velocity_out", velocity_out, n3),
+                    Buf::of("pressure_out", pressure_out, n_rigid),
+                    Buf::of("ws", ws, ws_len),
+                ],
+            )
+        }?;
+        let rs = unsafe { rigid_view(p, r) }?.ok_or(Error::NullPointer { what: "rigid" })?;
+        if rs.n_nodes() != n_rigid {
+            return Err(Error::LengthMismatch {
+                what: "n_rigid (the structure's node count)",
+                expected: rs.n_nodes(),
+                got: n_rigid,
+            });
+        }
+        let vo = unsafe { slice_mut(velocity_out, n3, "velocity_out") }?;
+        let po = unsafe { slice_mut(pressure_out, n_rigid, "pressure_out") }?;
+        let w = unsafe { slice_mut(ws, ws_len, "ws") }?;
+        rigid_load_si(p, &rs, sc, t, v, f, vo, po, w)
     })
 }
