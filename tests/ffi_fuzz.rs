@@ -1592,10 +1592,119 @@ fn bem3d_rigid_entry_points() {
                 "potential wrote, case {case}"
             );
         }
+        fuzz3_rigid_field(&mut rng, case, &p, &rig, (&rv, &rt, &cache), (&v, &phi, &t));
         fuzz3_refine(&mut rng, case, &p, st, &v, &phi, &t);
     }
     println!("bem3d rigid family: {total} cases, {ok_prepare} prepared, {ok_step} OK steps");
     assert!(ok_step > 0, "no OK step");
+}
+
+/// The field at a garbage or plain host point and the load on the structure through the C ABI
+/// against the core, bit for bit; failures leave the outputs at the sentinel.
+fn fuzz3_rigid_field(
+    rng: &mut Rng,
+    case: usize,
+    p: &undex::bem3d::Bubble3dParams,
+    rig: &undex::ffi::bem3d::Rigid3d,
+    structure: (&[f64], &[u32], &[f64]),
+    bubble: (&[f64], &[f64], &[u32]),
+) {
+    use undex::bem::BemScaling;
+    use undex::bem3d::field::{field_at_si_rigid, field_workspace_len_rigid, rigid_load_si, Field3dSample};
+    use undex::bem3d::RigidSurface;
+    use undex::ffi::bem3d as b;
+    let (rv, rt, cache) = structure;
+    let (v, phi, t) = bubble;
+    let (nn, nt, nr) = (phi.len(), t.len() / 3, rv.len() / 3);
+    let sc = BemScaling {
+        length: 1.0,
+        pressure: 1.0,
+        density: 1.0,
+        velocity: 1.0,
+        time: 1.0,
+        p_inf: 1.0,
+        p_vapour: 0.0,
+    };
+    let y = match rng.below(4) {
+        0 => [rng.any(), 0.0, 0.0],
+        1 => [0.0, 0.0, -0.7], // inside the structure
+        _ => [0.3, rng.near(0.2), 0.1],
+    };
+    let wl = field_workspace_len_rigid(nn, nr, 1).unwrap();
+    let ws_len = if rng.below(8) == 0 { wl - 1 } else { wl };
+    let mut ws = vec![0.0; ws_len];
+    let sentinel = Field3dSample {
+        phi: SENTINEL,
+        velocity: [SENTINEL; 3],
+        phi_t: SENTINEL,
+        pressure: SENTINEL,
+    };
+    let arr = |s: &Field3dSample| [s.phi, s.velocity[0], s.velocity[1], s.velocity[2], s.phi_t, s.pressure];
+    let mut out = [sentinel];
+    // SAFETY: buffers of the stated lengths.
+    let s = unsafe {
+        b::undex_bem3d_field_rigid(
+            p,
+            &sc,
+            rig,
+            t.as_ptr(),
+            nt,
+            v.as_ptr(),
+            phi.as_ptr(),
+            nn,
+            1,
+            y.as_ptr(),
+            out.as_mut_ptr(),
+            ws.as_mut_ptr(),
+            ws_len,
+        )
+    };
+    check("bem3d field rigid", case, s, &arr(&out[0]));
+    let r = RigidSurface::new(p, rv, rt, cache).unwrap();
+    // the C ABI refuses coordinates beyond ±1e50 (MAX_COORD) before the core sees them
+    if !y.iter().all(|c| c.abs() <= undex::ffi::bem3d::MAX_COORD) {
+        assert_ne!(s, Status::Ok, "case {case}");
+        return;
+    }
+    let mut cout = [sentinel];
+    let mut cws = vec![0.0; ws_len];
+    let cs = field_at_si_rigid(p, Some(&r), &sc, t, v, phi, &[y], &mut cout, &mut cws);
+    assert_eq!(
+        s,
+        cs.as_ref().map_or_else(|e| e.status(), |_| Status::Ok),
+        "field status, case {case}, y {y:?}, ws {ws_len} of {wl}, core {cs:?}"
+    );
+    assert!(same_bits(&arr(&out[0]), &arr(&cout[0])), "field differs, case {case}");
+    let ll = undex::bem3d::field::flow_workspace_len_rigid(nn, nr).unwrap();
+    let (mut vel, mut pr) = (vec![SENTINEL; 3 * nr], vec![SENTINEL; nr]);
+    let mut lws = vec![0.0; ll];
+    // SAFETY: buffers of the stated lengths.
+    let s = unsafe {
+        b::undex_bem3d_rigid_load(
+            p,
+            &sc,
+            rig,
+            t.as_ptr(),
+            nt,
+            v.as_ptr(),
+            phi.as_ptr(),
+            nn,
+            vel.as_mut_ptr(),
+            pr.as_mut_ptr(),
+            nr,
+            lws.as_mut_ptr(),
+            ll,
+        )
+    };
+    check("bem3d rigid load", case, s, &[vel.clone(), pr.clone()].concat());
+    let (mut cv, mut cp) = (vec![SENTINEL; 3 * nr], vec![SENTINEL; nr]);
+    let cs = rigid_load_si(p, &r, &sc, t, v, phi, &mut cv, &mut cp, &mut vec![0.0; ll]);
+    assert_eq!(
+        s,
+        cs.as_ref().map_or_else(|e| e.status(), |_| Status::Ok),
+        "load status, case {case}"
+    );
+    assert!(same_bits(&vel, &cv) && same_bits(&pr, &cp), "load differs, case {case}");
 }
 
 /// A wall refinement pass with garbage controls and capacities: OK equals the core bit for bit,
