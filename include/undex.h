@@ -2379,8 +2379,8 @@ UndexStatus undex_bem3d_rigid_cache_len(size_t n_nodes, size_t *out_len);
  * structure–structure block of the mixed system with the wall of `params`, and a fingerprint of
  * the structure and the wall that the bubble calls check): `vertices` 3 n_nodes doubles,
  * `triangles` 3 n_triangles `uint32_t` counter-clockwise seen from the water (volume > 0), every
- * node in the water; `cache` of `undex_bem3d_rigid_cache_len(n_nodes)` doubles, written only on
- * success.
+ * node in the water, the wall point (with a wall) within ±1e50 (`UNDEX_STATUS_OUT_OF_RANGE`);
+ * `cache` of `undex_bem3d_rigid_cache_len(n_nodes)` doubles, written only on success.
  *
  * # Safety
  * `params` readable, `vertices` and `triangles` readable for their lengths, `cache` cache_len

@@ -1239,8 +1239,8 @@ pub unsafe extern "C" fn undex_bem3d_rigid_cache_len(n_nodes: usize, out_len: *m
 /// structure–structure block of the mixed system with the wall of `params`, and a fingerprint of
 /// the structure and the wall that the bubble calls check): `vertices` 3 n_nodes doubles,
 /// `triangles` 3 n_triangles `uint32_t` counter-clockwise seen from the water (volume > 0), every
-/// node in the water; `cache` of `undex_bem3d_rigid_cache_len(n_nodes)` doubles, written only on
-/// success.
+/// node in the water, the wall point (with a wall) within ±1e50 (`UNDEX_STATUS_OUT_OF_RANGE`);
+/// `cache` of `undex_bem3d_rigid_cache_len(n_nodes)` doubles, written only on success.
 ///
 /// # Safety
 /// `params` readable, `vertices` and `triangles` readable for their lengths, `cache` cache_len
@@ -1272,6 +1272,11 @@ pub unsafe extern "C" fn undex_bem3d_rigid_prepare(
         let v = unsafe { slice_ref(vertices, 3 * m.n_nodes(), "vertices") }?;
         let t = unsafe { slice_ref(triangles, 3 * m.n_triangles(), "triangles") }?;
         let c = unsafe { slice_mut(cache, cache_len, "cache") }?;
+        // a wall beyond MAX_COORD would put the image points where the integrals overflow (the
+        // core would then fail after writing the block)
+        if p.has_wall != 0 {
+            check_coords(&p.wall_point, "wall_point")?;
+        }
         rigid_prepare(p, v, t, c)
     })
 }
