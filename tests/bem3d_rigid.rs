@@ -684,3 +684,35 @@ fn structure_time_derivative_matches_the_step() {
     // measured 4.5e-4 (the fixed nodes see no mesh motion; O(Δt²) and the mesh's change)
     assert!(e < 2e-2, "{e}");
 }
+
+/// The bubble integrals with a structure (`q = 0` on it: the kinetic energy is the bubble's
+/// `−½∮φq`, the fixed structure does no work): an ε = 100 bubble (80 triangles) grows to its
+/// maximum beside a rigid sphere (radius 0.5, centre 1.2 below the bubble's); the total energy
+/// is conserved as well as in free field with the same bubble mesh, and the bubble is pushed away
+/// from the sphere while it grows (the structure's image is a source of the bubble's sign: Bjerknes
+/// repulsion, Blake & Gibson 1987, Annu. Rev. Fluid Mech. 19). Measured: energy 4.66e-2 against
+/// 4.20e-2 free (the 80-triangle bubble's error), centroid +0.018 at R_max.
+#[test]
+fn energy_is_conserved_and_a_growing_bubble_is_repelled_by_a_sphere() {
+    let r0 = 0.16510;
+    let p = Bubble3dParams::benchmark(100.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * r0 * r0 * r0);
+    let (vr, tr) = oct_sphere(4, 0.5, [0.0, 0.0, -1.2]);
+    let mut cache = vec![0.0; cache_len(vr.len() / 3).unwrap()];
+    prepare(&p, &vr, &tr, &mut cache).unwrap();
+    let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
+    let free = grow(&p, 2, None);
+    let beside = grow(&p, 2, Some(&rigid));
+    println!(
+        "free: R_max {:.5} at {:.5}, energy {:.2e}; beside the sphere: R_max {:.5} at {:.5}, centroid z {:+.5}, \
+         energy {:.2e}",
+        free[0], free[1], free[3], beside[0], beside[1], beside[2], beside[3]
+    );
+    assert!(
+        beside[3] < 1.25 * free[3] + 2e-3,
+        "energy {} vs free {}",
+        beside[3],
+        free[3]
+    );
+    assert!(beside[2] > 1e-3, "centroid {}", beside[2]);
+    assert!(free[2].abs() < 1e-10, "free centroid {}", free[2]);
+}
