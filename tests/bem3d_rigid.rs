@@ -716,3 +716,58 @@ fn energy_is_conserved_and_a_growing_bubble_is_repelled_by_a_sphere() {
     assert!(beside[2] > 1e-3, "centroid {}", beside[2]);
     assert!(free[2].abs() < 1e-10, "free centroid {}", free[2]);
 }
+
+/// The film between the bubble and a structure: `wall_gap` is the smallest node–structure distance
+/// (against the exact distance to the flat face of a box), and a bubble closer than `film_gap`
+/// fails with `FilmClosed`, writing nothing.
+#[test]
+fn bubble_structure_film_is_checked() {
+    let r0 = 0.2;
+    let p = Bubble3dParams::benchmark(100.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * r0 * r0 * r0);
+    // the box's top face z = −0.3 under the bubble, wider than it
+    let (v, t) = box_mesh(
+        &[-1.0, -0.5, 0.0, 0.5, 1.0],
+        &[-1.0, -0.5, 0.0, 0.5, 1.0],
+        &[-0.8, -0.3],
+    );
+    let mut cache = vec![0.0; cache_len(v.len() / 3).unwrap()];
+    prepare(&p, &v, &t, &mut cache).unwrap();
+    let rigid = RigidSurface::new(&p, &v, &t, &cache).unwrap();
+    let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 2).unwrap();
+    let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
+    sphere_mesh(SphereBase::Icosahedron, 2, r0, [0.0; 3], &mut x, &mut tri).unwrap();
+    let mut phi = vec![0.0; nn];
+    let mut ws = vec![0.0; workspace_len_rigid(nn, v.len() / 3).unwrap()];
+    let mut st = Bubble3dState::default();
+    start_rigid(
+        &p,
+        Some(&rigid),
+        &tri,
+        r0,
+        [0.0; 3],
+        0.0,
+        &mut st,
+        &mut x,
+        &mut phi,
+        &mut ws,
+    )
+    .unwrap();
+    let zmin = (0..nn).map(|i| x[3 * i + 2]).fold(f64::MAX, f64::min);
+    println!(
+        "film: wall_gap {:.6}, lowest node to the face {:.6}",
+        st.diag.wall_gap,
+        zmin + 0.3
+    );
+    assert!((st.diag.wall_gap - (zmin + 0.3)).abs() < 1e-14);
+    // closer than film_gap: refused, nothing written
+    let near = Bubble3dParams {
+        film_gap: st.diag.wall_gap * 1.01,
+        ..p
+    };
+    let (x0, phi0, st0) = (x.clone(), phi.clone(), st);
+    assert!(matches!(
+        refresh_rigid(&near, Some(&rigid), &mut st, &tri, &x, &phi, &mut ws),
+        Err(undex::Error::FilmClosed { .. })
+    ));
+    assert!(x == x0 && phi == phi0 && st == st0);
+}

@@ -249,7 +249,8 @@ pub struct Bubble3dDiagnostics {
     pub e_total: f64,
     /// Gas pressure [-].
     pub p_gas: f64,
-    /// Smallest node–wall gap (NO_GAP = the largest finite double, DBL_MAX, in free field) [-].
+    /// Smallest node–wall gap, or node–structure distance beside a rigid structure (NO_GAP = the
+    /// largest finite double, DBL_MAX, in free field) [-].
     pub wall_gap: f64,
     /// Largest node speed [-].
     pub max_speed: f64,
@@ -590,7 +591,10 @@ fn evaluate(
     }
     let mesh = Mesh::new(x, tri)?;
     let n = mesh.n_nodes();
-    let gap = wall_gap(p, x);
+    let mut gap = wall_gap(p, x);
+    if let Some(r) = w.rigid.as_ref() {
+        gap = gap.min(super::rigid::structure_gap(&mesh, r.surface));
+    }
     if gap < p.film_gap {
         return Err(Error::FilmClosed { gap });
     }

@@ -163,6 +163,62 @@ fn check_structure<'a>(p: &Bubble3dParams, vertices: &'a [f64], triangles: &'a [
     Ok(mesh)
 }
 
+/// Distance from `x` to the triangle `a` (closest point by the Voronoi regions of the vertices,
+/// edges and face; Ericson 2005, "Real-Time Collision Detection", §5.1.5).
+fn point_triangle_distance(x: &[f64; 3], a: &[[f64; 3]; 3]) -> f64 {
+    let ab = sub(&a[1], &a[0]);
+    let ac = sub(&a[2], &a[0]);
+    let ap = sub(x, &a[0]);
+    let at = |u: f64, v: f64| -> [f64; 3] { core::array::from_fn(|k| a[0][k] + u * ab[k] + v * ac[k]) };
+    let dist = |c: [f64; 3]| {
+        let d = sub(x, &c);
+        crate::math::sqrt(dot(&d, &d))
+    };
+    let (d1, d2) = (dot(&ab, &ap), dot(&ac, &ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return dist(a[0]);
+    }
+    let bp = sub(x, &a[1]);
+    let (d3, d4) = (dot(&ab, &bp), dot(&ac, &bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return dist(a[1]);
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return dist(at(d1 / (d1 - d3), 0.0));
+    }
+    let cp = sub(x, &a[2]);
+    let (d5, d6) = (dot(&ab, &cp), dot(&ac, &cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return dist(a[2]);
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return dist(at(0.0, d2 / (d2 - d6)));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        let bc = sub(&a[2], &a[1]);
+        return dist(core::array::from_fn(|k| a[1][k] + w * bc[k]));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    dist(at(vb * denom, vc * denom))
+}
+
+/// Smallest distance from a node of the bubble to the structure's triangles: the film between
+/// them ([`super::bubble`] fails with `FilmClosed` below `film_gap`, as for the wall).
+pub fn structure_gap(bubble: &Mesh<'_>, rigid: &RigidSurface<'_>) -> f64 {
+    let mut g = f64::MAX;
+    for t in 0..rigid.mesh.n_triangles() {
+        let a = rigid.mesh.panel(t);
+        for i in 0..bubble.n_nodes() {
+            g = g.min(point_triangle_distance(&bubble.node(i), &a));
+        }
+    }
+    g
+}
+
 /// Assembles the constant block of a closed rigid structure (`vertices` 3 n_r f64, `triangles`
 /// counter-clockwise seen from the water) with the wall of `p`: `−(K_rr − diag c_r)` into
 /// `cache[CACHE_HEADER..]` and the header (module doc). `cache` has [`cache_len`]`(n_r)` f64.
