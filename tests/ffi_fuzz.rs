@@ -1592,6 +1592,52 @@ fn bem3d_rigid_entry_points() {
                 "potential wrote, case {case}"
             );
         }
+        // refresh of the same nodes (φ perturbed at one node, possibly to garbage): as the core
+        let mut phi2 = phi.clone();
+        phi2[rng.below(nn as u64) as usize] = if rng.below(4) == 0 { rng.any() } else { 0.01 };
+        let (st_keep, ws_keep) = (st, ws.clone());
+        // SAFETY: buffers of the stated lengths.
+        let s = unsafe {
+            b::undex_bem3d_bubble_refresh_rigid(
+                &p,
+                &rig,
+                &mut st,
+                t.as_ptr(),
+                nt,
+                v.as_ptr(),
+                phi2.as_ptr(),
+                nn,
+                ws.as_mut_ptr(),
+                ws_len,
+            )
+        };
+        assert_ne!(s, Status::Panic, "refresh, case {case}");
+        let cs = undex::bem3d::bubble::refresh_rigid(&p, Some(&r), &mut cst, &t, &cv, &phi2, &mut cws[..ws_len]);
+        assert_eq!(
+            s,
+            cs.as_ref().map_or_else(|e| e.status(), |_| Status::Ok),
+            "refresh status, case {case}"
+        );
+        if s == Status::Ok {
+            assert!(
+                st == cst && same_bits(&ws, &cws[..ws_len]),
+                "refresh differs, case {case}"
+            );
+        } else {
+            // the state and the committed velocity, ∂φ/∂n and structure potential are as they were
+            let committed = |st: &undex::bem3d::Bubble3dState, w: &[f64]| {
+                let (mut q, mut u, mut d, mut pr) = (vec![0.0; nn], vec![0.0; 3 * nn], vec![0.0; nn], vec![0.0; nr]);
+                undex::bem3d::bubble::normal_derivative(st, w, &mut q).unwrap();
+                undex::bem3d::bubble::node_rates(st, w, &mut u, &mut d).unwrap();
+                undex::bem3d::bubble::rigid_potential(st, nr, w, &mut pr).unwrap();
+                [q, u, d, pr].concat()
+            };
+            assert!(st == st_keep, "refresh wrote the state, case {case}");
+            assert!(
+                same_bits(&committed(&st, &ws), &committed(&st_keep, &ws_keep)),
+                "refresh changed the committed velocity, case {case}"
+            );
+        }
         fuzz3_rigid_field(&mut rng, case, &p, &rig, (&rv, &rt, &cache), (&v, &phi, &t));
         fuzz3_refine(&mut rng, case, &p, st, &v, &phi, &t);
     }
