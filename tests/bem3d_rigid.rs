@@ -380,7 +380,7 @@ fn plate_against_image_wall(plates: &[&[f64]], k: usize) -> Vec<[f64; 3]> {
     out
 }
 
-/// Ignored: ≈ 2 min (dev profile, loaded 2-core machine). Measured 2026-12-22 (80-triangle bubble,
+/// Ignored: 2–3 min (dev profile, loaded 2-core machine; 183 s in the last run). Measured 2026-12-22 (80-triangle bubble,
 /// γ = 1.5, plates of half-width 2 / 4.5, 242 / 450 nodes, graded): R_max −0.124 % / −0.078 %,
 /// t(R_max) −7.42 % / −4.08 %, centroid z −22.4 % / −0.31 % against the image wall; the finite
 /// plate lets flux round its edges, an error that falls slowly with the half-width (t(R_max):
