@@ -60,8 +60,10 @@
 
 use super::assemble::Mesh;
 use super::bubble::{node_rates, normal_derivative, refresh, workspace_len as bubble_workspace_len};
+use super::bubble::{refresh_rigid, rigid_potential, workspace_len_rigid};
 use super::bubble::{Bubble3dParams, Bubble3dState};
 use super::panel::{cross, dot, normal_area, solid_angle, sub, PanelGeom, PanelInfluence};
+use super::rigid::{mixed_solve_into, mixed_workspace_len, RigidSurface};
 use crate::bem::linalg::{lu_factor, lu_solve};
 use crate::bem::BemScaling;
 use crate::error::{Error, Result};
@@ -276,6 +278,28 @@ pub const fn flow_workspace_len(n: usize) -> usize {
     scratch_len(n).saturating_add(n.saturating_mul(7))
 }
 
+/// Workspace (f64) of [`Flow3d::new_rigid`] for `n` bubble nodes beside a structure of `n_r` nodes:
+/// the scratch of the rigid refresh or of the second mixed solve, whichever is longer, then
+/// `7 n + 2 n_r` (`None` on overflow; `n_r = 0` is not [`flow_workspace_len`]: use that one
+/// without a structure).
+pub const fn flow_workspace_len_rigid(n: usize, n_r: usize) -> Option<usize> {
+    let (a, b) = match (workspace_len_rigid(n, n_r), mixed_workspace_len(n, n_r)) {
+        (Some(a), Some(b)) => (a, b),
+        _ => return None,
+    };
+    let scratch = if a > b { a } else { b };
+    match n.checked_mul(7) {
+        Some(s7) => match scratch.checked_add(s7) {
+            Some(v) => match n_r.checked_mul(2) {
+                Some(r2) => v.checked_add(r2),
+                None => None,
+            },
+            None => None,
+        },
+        None => None,
+    }
+}
+
 /// Workspace (f64) of [`field_at_si`] for `n` nodes and `m` points (saturating).
 pub const fn field_workspace_len(n: usize, m: usize) -> usize {
     flow_workspace_len(n).saturating_add(m.saturating_mul(SAMPLE_LEN))
@@ -291,6 +315,8 @@ pub struct Flow3d<'a> {
     phit: &'a [f64],
     qt: &'a [f64],
     p_gas: f64,
+    /// The structure beside the bubble: its mesh, φ and φ_t at its nodes (∂/∂n of both 0).
+    rigid: Option<(Mesh<'a>, &'a [f64], &'a [f64])>,
 }
 
 impl<'a> Flow3d<'a> {
@@ -319,12 +345,7 @@ impl<'a> Flow3d<'a> {
         };
         let bw = &mut scratch[..bubble_workspace_len(n)];
         refresh(p, &mut st, tri, x, phi, bw)?;
-        normal_derivative(&st, bw, q)?;
-        node_rates(&st, bw, vel, phit)?;
-        for i in 0..n {
-            let u = [vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]];
-            phit[i] -= dot(&u, &u); // φ_t = Dφ/Dt − u·∇φ, the nodes moving with the fluid
-        }
+        surface_data(&st, bw, q, vel, phit)?;
         let mesh = Mesh::new(x, tri)?;
         neumann_with_image(p, &mesh, phit, scratch, qt)?;
         Ok(Flow3d {
@@ -335,7 +356,128 @@ impl<'a> Flow3d<'a> {
             phit,
             qt,
             p_gas: st.diag.p_gas,
+            rigid: None,
         })
+    }
+
+    /// [`Self::new`] beside a rigid structure (`None`: [`Self::new`]): both boundary problems are
+    /// the mixed ones of [`super::rigid`] (∂φ/∂n = ∂φ_t/∂n = 0 on the fixed structure), `ws` of
+    /// [`flow_workspace_len_rigid`]`(n, n_r)`; [`Self::at`] then adds the structure's double layer
+    /// (φ and φ_t at its nodes) and refuses points inside it. φ and φ_t on the structure:
+    /// [`Self::rigid_phi`], [`Self::rigid_phi_t`].
+    pub fn new_rigid(
+        p: &Bubble3dParams,
+        rigid: Option<&RigidSurface<'a>>,
+        tri: &'a [u32],
+        x: &'a [f64],
+        phi: &'a [f64],
+        ws: &'a mut [f64],
+    ) -> Result<Self> {
+        let Some(r) = rigid else {
+            return Self::new(p, tri, x, phi, ws);
+        };
+        p.validate()?;
+        let (n, nr) = (phi.len(), r.n_nodes());
+        let need = flow_workspace_len_rigid(n, nr).unwrap_or(usize::MAX);
+        if ws.len() < need {
+            return Err(Error::WorkspaceTooSmall {
+                needed: need,
+                got: ws.len(),
+            });
+        }
+        let (scratch, rest) = ws.split_at_mut(need - 7 * n - 2 * nr);
+        let (q, rest) = rest.split_at_mut(n);
+        let (vel, rest) = rest.split_at_mut(3 * n);
+        let (phit, rest) = rest.split_at_mut(n);
+        let (qt, rest) = rest.split_at_mut(n);
+        let (phir, rest) = rest.split_at_mut(nr);
+        let (phitr, _) = rest.split_at_mut(nr);
+        let mut st = Bubble3dState {
+            n_nodes: n,
+            ..Default::default()
+        };
+        let bw = &mut scratch[..workspace_len_rigid(n, nr).unwrap_or(usize::MAX)];
+        refresh_rigid(p, Some(r), &mut st, tri, x, phi, bw)?;
+        surface_data(&st, bw, q, vel, phit)?;
+        rigid_potential(&st, nr, bw, phir)?;
+        let mesh = Mesh::new(x, tri)?;
+        let m = n + nr;
+        let (a, rest) = scratch.split_at_mut(m * m);
+        let (piv, rest) = rest.split_at_mut(m);
+        let sol = &mut rest[..m];
+        mixed_solve_into(p, &mesh, phit, r, a, piv, sol)?;
+        qt.copy_from_slice(&sol[..n]);
+        phitr.copy_from_slice(&sol[n..]);
+        Ok(Flow3d {
+            p: *p,
+            mesh,
+            phi,
+            q,
+            phit,
+            qt,
+            p_gas: st.diag.p_gas,
+            rigid: Some((*r.mesh(), phir, phitr)),
+        })
+    }
+
+    /// φ at the structure's nodes (empty without a structure).
+    pub fn rigid_phi(&self) -> &[f64] {
+        self.rigid.as_ref().map_or(&[], |r| r.1)
+    }
+
+    /// The flow on the structure's surface at its nodes: the velocity (3 per node; tangential, the
+    /// area-weighted mean of the linear elements' surface gradients of φ projected on the plane of
+    /// the area-weighted node normal, as the bubble's) into `velocity`, and the pressure
+    /// `1 − φ_t − ½|u|² − δ² (x − x_ref)·up` (nondimensional, the convention of [`Self::at`]) into
+    /// `pressure` (1 per node): the load on the structure. Errors: no structure (`InvalidState`),
+    /// lengths, a non-finite result; outputs written only on success.
+    pub fn rigid_surface(&self, velocity: &mut [f64], pressure: &mut [f64]) -> Result<()> {
+        let Some((m, _, _)) = &self.rigid else {
+            return Err(Error::InvalidState {
+                what: "no rigid structure in this flow (Flow3d::new_rigid)",
+            });
+        };
+        let nr = m.n_nodes();
+        if velocity.len() != 3 * nr || pressure.len() != nr {
+            return Err(Error::LengthMismatch {
+                what: "structure surface outputs (velocity 3 n_r, pressure n_r)",
+                expected: nr,
+                got: pressure.len(),
+            });
+        }
+        let node = |i: usize| self.rigid_node(i);
+        // check every node first, then write: nothing written on error
+        for i in 0..nr {
+            let (u, pr) = node(i);
+            if !(u.iter().all(|v| v.is_finite()) && pr.is_finite()) {
+                return Err(Error::NonFinite {
+                    what: "structure surface flow",
+                });
+            }
+        }
+        for i in 0..nr {
+            let (u, pr) = node(i);
+            velocity[3 * i..3 * i + 3].copy_from_slice(&u);
+            pressure[i] = pr;
+        }
+        Ok(())
+    }
+
+    /// Velocity and pressure (nondimensional) at structure node `i` ([`Self::rigid_surface`]);
+    /// zeros without a structure.
+    fn rigid_node(&self, i: usize) -> ([f64; 3], f64) {
+        let Some((m, phir, phitr)) = &self.rigid else {
+            return ([0.0; 3], 0.0);
+        };
+        let d2 = self.p.delta * self.p.delta;
+        let u = surface_velocity(m, phir, i);
+        let h = dot(&sub(&m.node(i), &self.p.x_ref), &self.p.up);
+        (u, 1.0 - phitr[i] - 0.5 * dot(&u, &u) - d2 * h)
+    }
+
+    /// ∂φ/∂t at the structure's nodes (empty without a structure).
+    pub fn rigid_phi_t(&self) -> &[f64] {
+        self.rigid.as_ref().map_or(&[], |r| r.2)
     }
 
     /// ∂φ/∂n at the nodes (outward from the bubble).
@@ -379,6 +521,22 @@ impl<'a> Flow3d<'a> {
         }
         let mut acc = [0.0; 10]; // φ, ∇φ, φ_t, ∇φ_t, solid angle
         self.accumulate(y, false, &mut acc);
+        if let Some((rm, phir, phitr)) = &self.rigid {
+            let mut ar = [0.0; 10];
+            accumulate_panels(rm, phir, None, phitr, None, y, false, &mut ar);
+            let winding = -ar[9] / (4.0 * PI);
+            if !(winding < 0.5) {
+                return Err(Error::OutOfRange {
+                    what: "field point inside the rigid structure (winding number of its surface)",
+                    value: winding,
+                    min: 0.0,
+                    max: 0.5,
+                });
+            }
+            for k in 0..8 {
+                acc[k] += ar[k];
+            }
+        }
         let winding = -acc[9] / (4.0 * PI);
         if !(winding < 0.5) {
             return Err(Error::OutOfRange {
@@ -392,6 +550,9 @@ impl<'a> Flow3d<'a> {
             let yi = reflect(p, y);
             let mut ai = [0.0; 10];
             self.accumulate(&yi, true, &mut ai);
+            if let Some((rm, phir, phitr)) = &self.rigid {
+                accumulate_panels(rm, phir, None, phitr, None, &yi, true, &mut ai);
+            }
             // ∇ of φ(R y) is R ∇φ(R y): reflect the image's gradients
             for off in [1, 5] {
                 let g = reflect_vec(p, &[ai[off], ai[off + 1], ai[off + 2]]);
@@ -435,28 +596,99 @@ impl<'a> Flow3d<'a> {
         Ok(s)
     }
 
-    /// Adds the representation formula's sums at `y` over the real panels into `acc`: φ, ∇φ, φ_t,
-    /// ∇φ_t, and (when not `image`) the total solid angle.
+    /// Adds the representation formula's sums at `y` over the bubble's panels into `acc`: φ, ∇φ,
+    /// φ_t, ∇φ_t, and (when not `image`) the total solid angle.
     fn accumulate(&self, y: &[f64; 3], image: bool, acc: &mut [f64; 10]) {
-        let m = &self.mesh;
-        for t in 0..m.n_triangles() {
-            let idx = m.triangle(t);
-            let (f, g) = influence_gradient(y, &PanelGeom::new(&m.panel(t)));
-            for j in 0..3 {
-                let i = idx[j];
-                let (ph, q, pt, qt) = (self.phi[i], self.q[i], self.phit[i], self.qt[i]);
-                acc[0] += f.dlp[j] * ph - f.slp[j] * q;
-                acc[4] += f.dlp[j] * pt - f.slp[j] * qt;
-                for d in 0..3 {
-                    acc[1 + d] += g.dlp[j][d] * ph - g.slp[j][d] * q;
-                    acc[5 + d] += g.dlp[j][d] * pt - g.slp[j][d] * qt;
-                }
-                if !image {
-                    acc[9] += 4.0 * PI * f.dlp[j];
-                }
+        accumulate_panels(
+            &self.mesh,
+            self.phi,
+            Some(self.q),
+            self.phit,
+            Some(self.qt),
+            y,
+            image,
+            acc,
+        );
+    }
+}
+
+/// The representation formula's sums at `y` over the panels of `m` with nodal φ, ∂φ/∂n (`None`: 0,
+/// a rigid structure), φ_t, ∂φ_t/∂n into `acc` (φ, ∇φ, φ_t, ∇φ_t; the solid angle when not `image`).
+#[allow(clippy::too_many_arguments)]
+fn accumulate_panels(
+    m: &Mesh<'_>,
+    phi: &[f64],
+    q: Option<&[f64]>,
+    phit: &[f64],
+    qt: Option<&[f64]>,
+    y: &[f64; 3],
+    image: bool,
+    acc: &mut [f64; 10],
+) {
+    for t in 0..m.n_triangles() {
+        let idx = m.triangle(t);
+        let (f, g) = influence_gradient(y, &PanelGeom::new(&m.panel(t)));
+        for j in 0..3 {
+            let i = idx[j];
+            let (ph, pt) = (phi[i], phit[i]);
+            let (qi, qti) = (q.map_or(0.0, |q| q[i]), qt.map_or(0.0, |q| q[i]));
+            acc[0] += f.dlp[j] * ph - f.slp[j] * qi;
+            acc[4] += f.dlp[j] * pt - f.slp[j] * qti;
+            for d in 0..3 {
+                acc[1 + d] += g.dlp[j][d] * ph - g.slp[j][d] * qi;
+                acc[5 + d] += g.dlp[j][d] * pt - g.slp[j][d] * qti;
+            }
+            if !image {
+                acc[9] += 4.0 * PI * f.dlp[j];
             }
         }
     }
+}
+
+/// ∂φ/∂n, the node velocities and φ_t = Dφ/Dt − |u|² (the nodes move with the fluid) of a
+/// refreshed state from its workspace.
+fn surface_data(st: &Bubble3dState, bw: &[f64], q: &mut [f64], vel: &mut [f64], phit: &mut [f64]) -> Result<()> {
+    normal_derivative(st, bw, q)?;
+    node_rates(st, bw, vel, phit)?;
+    for i in 0..q.len() {
+        let u = [vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]];
+        phit[i] -= dot(&u, &u);
+    }
+    Ok(())
+}
+
+/// Surface velocity of φ (nodal values `phi` on `m`) at node `i`: the area-weighted mean of the
+/// linear elements' surface gradients over the node's triangles, projected on the plane of the
+/// area-weighted node normal (a pass over the triangles per node: O(n T), small beside the dense
+/// solve the structure already costs).
+fn surface_velocity(m: &Mesh<'_>, phi: &[f64], i: usize) -> [f64; 3] {
+    let (mut g, mut nrm, mut w) = ([0.0; 3], [0.0; 3], 0.0);
+    for t in 0..m.n_triangles() {
+        let idx = m.triangle(t);
+        if !idx.contains(&i) {
+            continue;
+        }
+        let a = m.panel(t);
+        let nn = cross(&sub(&a[1], &a[0]), &sub(&a[2], &a[0])); // 2 A n
+        let area2 = sqrt(dot(&nn, &nn));
+        let un: [f64; 3] = core::array::from_fn(|k| nn[k] / area2);
+        for j in 0..3 {
+            // ∇N_j = n × (a_{j+2} − a_{j+1}) / 2A, weighted by 2A
+            let e = cross(&un, &sub(&a[(j + 2) % 3], &a[(j + 1) % 3]));
+            for k in 0..3 {
+                g[k] += phi[idx[j]] * e[k];
+            }
+        }
+        for k in 0..3 {
+            nrm[k] += nn[k];
+        }
+        w += area2;
+    }
+    let l = sqrt(dot(&nrm, &nrm));
+    let nv = nrm.map(|c| c / l);
+    let gi = g.map(|c| c / w);
+    let gn = dot(&gi, &nv);
+    core::array::from_fn(|k| gi[k] - gn * nv[k])
 }
 
 /// Reflection of the point `x` in the wall plane.
@@ -511,6 +743,41 @@ pub fn field_at_si(
     out: &mut [Field3dSample],
     ws: &mut [f64],
 ) -> Result<()> {
+    field_at_si_rigid(p, None, sc, tri, x, phi, points_m, out, ws)
+}
+
+/// Workspace (f64) of [`field_at_si_rigid`] for `n` bubble nodes, a structure of `n_r` nodes
+/// (0: none, [`field_workspace_len`]) and `m` points; `None` on overflow.
+pub const fn field_workspace_len_rigid(n: usize, n_r: usize, m: usize) -> Option<usize> {
+    let flow = if n_r == 0 {
+        flow_workspace_len(n)
+    } else {
+        match flow_workspace_len_rigid(n, n_r) {
+            Some(v) => v,
+            None => return None,
+        }
+    };
+    match m.checked_mul(SAMPLE_LEN) {
+        Some(ms) => flow.checked_add(ms),
+        None => None,
+    }
+}
+
+/// [`field_at_si`] beside a rigid structure ([`Flow3d::new_rigid`]; `None`: [`field_at_si`]);
+/// `ws` has [`field_workspace_len_rigid`]`(n, n_r, m)` elements. A point inside the structure is
+/// refused as one inside the bubble. All or nothing.
+#[allow(clippy::too_many_arguments)]
+pub fn field_at_si_rigid(
+    p: &Bubble3dParams,
+    rigid: Option<&RigidSurface<'_>>,
+    sc: &BemScaling,
+    tri: &[u32],
+    x: &[f64],
+    phi: &[f64],
+    points_m: &[[f64; 3]],
+    out: &mut [Field3dSample],
+    ws: &mut [f64],
+) -> Result<()> {
     sc.validate()?;
     let m = points_m.len();
     if out.len() != m {
@@ -520,20 +787,63 @@ pub fn field_at_si(
             got: out.len(),
         });
     }
-    let need = field_workspace_len(phi.len(), m);
+    let nr = rigid.map_or(0, |r| r.n_nodes());
+    let need = field_workspace_len_rigid(phi.len(), nr, m).unwrap_or(usize::MAX);
     if ws.len() < need {
         return Err(Error::WorkspaceTooSmall {
             needed: need,
             got: ws.len(),
         });
     }
-    let (fws, stage) = ws.split_at_mut(flow_workspace_len(phi.len()));
-    let flow = Flow3d::new(p, tri, x, phi, fws)?;
+    let (fws, stage) = ws.split_at_mut(need - m * SAMPLE_LEN);
+    let flow = Flow3d::new_rigid(p, rigid, tri, x, phi, fws)?;
     for (pt, dst) in points_m.iter().zip(stage.chunks_exact_mut(SAMPLE_LEN)) {
         dst.copy_from_slice(&flow.at_si(sc, pt)?.to_array());
     }
     for (o, src) in out.iter_mut().zip(stage.chunks_exact(SAMPLE_LEN)) {
         *o = Field3dSample::from_slice(src);
+    }
+    Ok(())
+}
+
+/// The load on the structure in SI ([`Flow3d::rigid_surface`] scaled by `sc`): the surface
+/// velocity [m/s] (3 per structure node) and the pressure [Pa] (1 per node) of the state beside
+/// `rigid`; `ws` of [`flow_workspace_len_rigid`]`(n, n_r)`. Outputs written only on success.
+#[allow(clippy::too_many_arguments)]
+pub fn rigid_load_si(
+    p: &Bubble3dParams,
+    rigid: &RigidSurface<'_>,
+    sc: &BemScaling,
+    tri: &[u32],
+    x: &[f64],
+    phi: &[f64],
+    velocity: &mut [f64],
+    pressure: &mut [f64],
+    ws: &mut [f64],
+) -> Result<()> {
+    sc.validate()?;
+    let nr = rigid.n_nodes();
+    if velocity.len() != 3 * nr || pressure.len() != nr {
+        return Err(Error::LengthMismatch {
+            what: "structure load outputs (velocity 3 n_r, pressure n_r)",
+            expected: nr,
+            got: pressure.len(),
+        });
+    }
+    let flow = Flow3d::new_rigid(p, Some(rigid), tri, x, phi, ws)?;
+    for i in 0..nr {
+        let (u, pr) = flow.rigid_node(i);
+        let (u, pr) = (u.map(|c| c * sc.velocity), sc.pressure_si(pr));
+        if !(u.iter().all(|v| v.is_finite()) && pr.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "structure load (SI)",
+            });
+        }
+    }
+    for i in 0..nr {
+        let (u, pr) = flow.rigid_node(i);
+        velocity[3 * i..3 * i + 3].copy_from_slice(&u.map(|c| c * sc.velocity));
+        pressure[i] = sc.pressure_si(pr);
     }
     Ok(())
 }

@@ -11,6 +11,7 @@
 //! * [`bubble`]: bubble dynamics (state, RK4 step, gas law, gravity, wall by images, tangential
 //!   smoothing, jet detector, volume / centroid / energy / Kelvin impulse).
 //! * [`field`]: the flow at host points (φ, ∇φ, ∂φ/∂t, pressure) from a bubble state.
+//! * [`rigid`]: rigid structures as Neumann panels beside the bubble (the mixed system, its cache).
 //! * [`mesh`]: icosahedral and octahedral sphere meshes on caller buffers, node normals and conforming
 //!   local refinement by longest-edge bisection (Rivara 1984).
 //!
@@ -41,6 +42,7 @@ pub mod bubble;
 pub mod field;
 pub mod mesh;
 pub mod panel;
+pub mod rigid;
 
 pub use assemble::{
     assemble_rows, exterior_free_term, influence_block, neumann_from_dirichlet, solve_workspace_len, Mesh, MIN_ASPECT,
@@ -53,3 +55,4 @@ pub use mesh::{
 pub use panel::{
     influence, influence_exact, influence_geom, normal_area, solid_angle, Bem3dRules, PanelGeom, PanelInfluence,
 };
+pub use rigid::RigidSurface;
