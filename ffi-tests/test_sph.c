@@ -356,7 +356,7 @@ static void test_gradient_correction(void) {
     CHECK_OK(evaluate_gas_1d(&cfg, &a, n, drho, dv, de));
     const double moment = drho[n / 2] / (-slope * a.rho[n / 2]);
     double worst = 0;
-    for (uint32_t mode = 1; mode <= 2; mode++) {
+    for (uint32_t mode = 1; mode <= 3; mode++) {
         cfg.gradient_correction = mode;
         CHECK_OK(evaluate_gas_1d(&cfg, &a, n, drho, dv, de));
         for (size_t i = 0; i < n; i++) worst = fmax(worst, fabs(drho[i] / a.rho[i] + slope) / fabs(slope));
@@ -366,7 +366,7 @@ static void test_gradient_correction(void) {
            moment, worst);
     CHECK(fabs(moment - 1.0224) < 1e-3);
     CHECK(worst < 1e-12);
-    cfg.gradient_correction = 3;
+    cfg.gradient_correction = 4;
     CHECK_STATUS(evaluate_gas_1d(&cfg, &a, n, drho, dv, de), UNDEX_STATUS_OUT_OF_RANGE);
     free(drho), free(dv), free(de);
     free_arrays(&a);

@@ -141,7 +141,8 @@ pub struct SphConfig {
     pub visc_reconstruct: u32,
     /// Kernel-gradient correction (`SphParams::gradient_correction`, Bonet & Lok 1999): 0 off (the
     /// seed's form), 1 the continuity equation only, 2 continuity, momentum and energy (symmetrised,
-    /// conservative).
+    /// conservative), 3 as 2 with the momentum and energy correction switched off across a
+    /// non-uniform support such as a shock front (`GradientCorrection::FullLimited`).
     pub gradient_correction: u32,
     /// Density diffusion in the continuity equation (`SphParams::density_diffusion`, δ-SPH):
     /// 0 off (the seed's form), 1 Molteni & Colagrossi 2009, 2 the same with the hydrostatic
@@ -243,7 +244,8 @@ impl SphConfig {
             0 => GradientCorrection::Off,
             1 => GradientCorrection::Continuity,
             2 => GradientCorrection::Full,
-            k => return Err(code_err("gradient_correction", k, 2.0)),
+            3 => GradientCorrection::FullLimited,
+            k => return Err(code_err("gradient_correction", k, 3.0)),
         };
         Ok(SphParams {
             kernel,

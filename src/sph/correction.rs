@@ -22,6 +22,12 @@
 //!   equation takes the same pair gradient as the force (total energy conserved pair by pair). On a
 //!   regular lattice L_i = L_j and the pressure gradient is first-order consistent as well. Angular
 //!   momentum is not conserved exactly (the corrected pair force is not along x_ij);
+//! * [`GradientCorrection::FullLimited`]: the momentum and energy pair gradient ½(L̃_i + L̃_j)
+//!   ∇_iW_ij with L̃ = I + ψ (L − I), ψ from the range of h over the support ([`limiter`]): the
+//!   full correction where the support is uniform, the raw gradient across a shock front or a
+//!   contact, where L varies from particle to particle and the symmetrised form would add a force
+//!   ≈ −p ∇L/ρ (a steady water shock +6–8 % with `Full`, within 1 % with this;
+//!   docs/sph_contact.md). Still symmetric in (i, j): momentum and energy conserved as with `Full`;
 //! * the axisymmetric mode: the meridian-plane (r, z) pair gradients are corrected (V_j the
 //!   meridian-plane volume); the continuity hoop term −ρ_i v_r,i/r_i takes the factor
 //!   Σ_j V_j (r_j − r_i)(L_i∇W)_r = 1 (exactly, by construction) in place of the uncorrected D[r],
@@ -53,6 +59,13 @@ pub enum GradientCorrection {
     Continuity = 1,
     /// Continuity with L_i ∇_iW_ij, momentum and energy with ½(L_i + L_j) ∇_iW_ij.
     Full = 2,
+    /// As [`GradientCorrection::Full`], but momentum and energy with ½(L̃_i + L̃_j) ∇_iW_ij,
+    /// L̃ = I + ψ (L − I), where the weight ψ ([`Correction::psi`], [`limiter`]) switches the
+    /// correction of the pair force off where the particle volumes (hence h) vary across the
+    /// support, as in a shock front: there the pair-to-pair variation of ½(L_i + L_j) is a
+    /// spurious force (about −p ∇L/ρ) that over-drives a water shock by 6–8 %
+    /// (docs/sph_contact.md). The continuity keeps the full L_i.
+    FullLimited = 3,
 }
 
 impl GradientCorrection {
@@ -72,6 +85,10 @@ pub struct Correction<const D: usize> {
     pub l: [[f64; D]; D],
     /// 1 where L_i = M_i⁻¹ is applied, 0 where L_i = I (fallback).
     pub active: f64,
+    /// Weight ψ ∈ [0, 1] of the correction in the momentum and energy pair terms with
+    /// [`GradientCorrection::FullLimited`] ([`limiter`]; 1 in a uniform support, 0 in a shock
+    /// front); unused by the other modes.
+    pub psi: f64,
 }
 
 impl<const D: usize> Default for Correction<D> {
@@ -79,6 +96,7 @@ impl<const D: usize> Default for Correction<D> {
         Correction {
             l: identity(),
             active: 0.0,
+            psi: 1.0,
         }
     }
 }
@@ -90,6 +108,7 @@ impl<const D: usize> Correction<D> {
         Correction {
             l: mirrored_gradient(&self.l),
             active: self.active,
+            psi: self.psi,
         }
     }
 }
@@ -99,6 +118,38 @@ impl<const D: usize> Correction<D> {
 /// full support's neighbours on one side) keeps the raw gradient. A half-space (flat free surface or
 /// wall without dummies) gives L ≈ 2 in the normal direction and is corrected.
 pub const L_MAX: f64 = 3.0;
+
+/// Range of h_max/h_min over a particle's fluid neighbours inside the support (the particle
+/// itself included) over which the limiter weight ψ of [`GradientCorrection::FullLimited`] falls
+/// linearly from 1 to 0 ([`limiter`]). A uniform lattice has 1; a smooth expansion or compression
+/// resolved by many particles stays below 1.05 (a Taylor wave of 200 particles: ≈ 1.01); a shock
+/// front, a contact between materials and a lattice grading step exceed 1.1. Chosen from the
+/// piston test (docs/sph_contact.md): ψ = 0 above 1.05 over-damps nothing, a ramp starting at
+/// 1.025 was unstable at n = 800 in the detonation slab.
+pub const PSI_H_RATIO: (f64, f64) = (1.05, 1.10);
+
+/// The limiter weight ψ of [`GradientCorrection::FullLimited`] from the smoothing-length range
+/// [`h_min`, `h_max`] of the support: 1 for h_max/h_min ≤ [`PSI_H_RATIO`].0, 0 from
+/// [`PSI_H_RATIO`].1 on, linear between. Where the volumes vary across the support, L_i varies
+/// from particle to particle (the moment of a non-uniform neighbourhood: 0.99 at the foot of a
+/// water shock, 1.077 at its back, 1.022 on either plateau), and any antisymmetric pair force
+/// built from it carries the spurious Σ_j V_j L_j ∇W ≈ ∇L (times 2 p_i): the correction of the
+/// force is then dropped (the raw pair force, whose telescoping sum is what gives a shock its
+/// Rankine–Hugoniot jump). In uniform or smoothly varying regions, where ∇L is negligible, the
+/// full correction applies.
+#[inline(always)]
+pub fn limiter(h_min: f64, h_max: f64) -> f64 {
+    let (lo, hi) = PSI_H_RATIO;
+    let ratio = h_max / h_min;
+    let t = (hi - ratio) / (hi - lo);
+    if t >= 1.0 {
+        1.0
+    } else if t > 0.0 {
+        t
+    } else {
+        0.0 // also a NaN ratio (h_min = 0 cannot occur for a fluid particle)
+    }
+}
 
 fn identity<const D: usize>() -> [[f64; D]; D] {
     let mut m = [[0.0; D]; D];
@@ -124,10 +175,11 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         return Correction::default();
     }
     let mut m = [[0.0; D]; D];
+    let mut hr = (pi.h, pi.h);
     if D < 3 {
-        moment_sums::<8, K, D>(k, packed, lists.of(i), pi, &mut m);
+        moment_sums::<8, K, D>(k, packed, lists.of(i), pi, &mut m, &mut hr);
     } else {
-        moment_sums::<4, K, D>(k, packed, lists.of(i), pi, &mut m);
+        moment_sums::<4, K, D>(k, packed, lists.of(i), pi, &mut m, &mut hr);
     }
     let Some(l) = right_divide(&identity(), &m) else {
         return Correction::default();
@@ -139,12 +191,17 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     if !ok {
         return Correction::default();
     }
-    Correction { l, active: 1.0 }
+    Correction {
+        l,
+        active: 1.0,
+        psi: limiter(hr.0, hr.1),
+    }
 }
 
 /// M_i over the list `entries` of particle `pi` in list order: groups of `G` entries side by side
 /// ([`moment_lanes`]; the compiler packs the lanes), groups with an axis ghost and the tail one by
-/// one (the sums are those of a loop over single pairs, bit for bit).
+/// one (the sums are those of a loop over single pairs, bit for bit). `hr`: the range (h_min,
+/// h_max) of the fluid neighbours inside the support, widened in place ([`limiter`]).
 #[inline(always)]
 fn moment_sums<const G: usize, K: Kernel, const D: usize>(
     k: &K,
@@ -152,35 +209,38 @@ fn moment_sums<const G: usize, K: Kernel, const D: usize>(
     entries: &[u32],
     pi: &Packed<D>,
     m: &mut [[f64; D]; D],
+    hr: &mut (f64, f64),
 ) {
-    let one = |e: u32, m: &mut [[f64; D]; D]| {
+    let one = |e: u32, m: &mut [[f64; D]; D], hr: &mut (f64, f64)| {
         let j = (e & !GHOST) as usize;
         if e & GHOST != 0 {
-            moment_lanes::<1, K, D>(k, pi, &[&packed[j].mirrored()], m);
+            moment_lanes::<1, K, D>(k, pi, &[&packed[j].mirrored()], m, hr);
         } else {
-            moment_lanes::<1, K, D>(k, pi, &[&packed[j]], m);
+            moment_lanes::<1, K, D>(k, pi, &[&packed[j]], m, hr);
         }
     };
     let mut groups = entries.chunks_exact(G);
     for g in &mut groups {
         if g.iter().any(|&e| e & GHOST != 0) {
-            g.iter().for_each(|&e| one(e, m));
+            g.iter().for_each(|&e| one(e, m, hr));
             continue;
         }
         let pj: [&Packed<D>; G] = core::array::from_fn(|l| &packed[g[l] as usize]);
-        moment_lanes::<G, K, D>(k, pi, &pj, m);
+        moment_lanes::<G, K, D>(k, pi, &pj, m, hr);
     }
-    groups.remainder().iter().for_each(|&e| one(e, m));
+    groups.remainder().iter().for_each(|&e| one(e, m, hr));
 }
 
 /// The moment terms −V_j f x_ij ⊗ x_ij (∇_iW_ij = f x_ij, W with h̄_ij) of `L` neighbours side by
 /// side, added to `m` in lane order; pairs outside the support or coincident add nothing.
+/// The smoothing lengths of the fluid neighbours inside the support widen `hr` = (h_min, h_max).
 #[inline(always)]
 fn moment_lanes<const L: usize, K: Kernel, const D: usize>(
     k: &K,
     pi: &Packed<D>,
     pj: &[&Packed<D>; L],
     m: &mut [[f64; D]; D],
+    hr: &mut (f64, f64),
 ) {
     let mut dx = [[0.0; D]; L];
     let mut r2 = [0.0; L];
@@ -203,6 +263,9 @@ fn moment_lanes<const L: usize, K: Kernel, const D: usize>(
         let h_inv = q2 * inv;
         let f = k.dw_q::<D>(r * h_inv, h_inv) * (r * hbar[l] * inv);
         w[l] = if inside { pj[l].vol * f } else { 0.0 };
+        let hj = if inside && pj[l].wall == 0.0 { pj[l].h } else { pi.h };
+        hr.0 = if hj < hr.0 { hj } else { hr.0 };
+        hr.1 = if hj > hr.1 { hj } else { hr.1 };
     }
     for l in 0..L {
         for a in 0..D {
@@ -227,7 +290,10 @@ pub fn apply<const D: usize>(l: &[[f64; D]; D], x: &[f64; D]) -> [f64; D] {
 
 /// The corrected pair directions of particle i with neighbour j for the separation `dx` = x_i −
 /// x_j (∇_iW_ij = f dx): (L_i dx, the continuity's) and (the momentum and energy's: ½(L_i + L_j) dx
-/// with [`GradientCorrection::Full`], dx otherwise).
+/// with [`GradientCorrection::Full`], ½(L̃_i + L̃_j) dx with [`GradientCorrection::FullLimited`]
+/// (L̃ = I + ψ (L − I), so L̃ x = x + ψ (L x − x)), dx otherwise). Both symmetrised forms are
+/// symmetric in (i, j) and multiply dx, so they change sign with it: the pair force stays
+/// antisymmetric.
 #[inline(always)]
 pub fn pair_directions<const D: usize>(
     mode: GradientCorrection,
@@ -236,13 +302,19 @@ pub fn pair_directions<const D: usize>(
     dx: &[f64; D],
 ) -> ([f64; D], [f64; D]) {
     let a = apply(&ci.l, dx);
-    if mode != GradientCorrection::Full {
-        return (a, *dx);
-    }
-    let b = apply(&cj.l, dx);
+    let b = match mode {
+        GradientCorrection::Full | GradientCorrection::FullLimited => apply(&cj.l, dx),
+        _ => return (a, *dx),
+    };
     let mut g = [0.0; D];
-    for k in 0..D {
-        g[k] = 0.5 * (a[k] + b[k]);
+    if mode == GradientCorrection::Full {
+        for k in 0..D {
+            g[k] = 0.5 * (a[k] + b[k]);
+        }
+    } else {
+        for k in 0..D {
+            g[k] = 0.5 * ((dx[k] + ci.psi * (a[k] - dx[k])) + (dx[k] + cj.psi * (b[k] - dx[k])));
+        }
     }
     (a, g)
 }

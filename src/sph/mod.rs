@@ -224,8 +224,10 @@ pub struct SphParams {
     /// Kernel-gradient correction (Randles & Libersky 1996; Bonet & Lok 1999;
     /// [`correction`]): the continuity equation with the first-order consistent gradient
     /// L_i ∇_iW_ij, and with [`GradientCorrection::Full`] the momentum and energy pair terms with the
-    /// symmetrised ½(L_i + L_j) ∇_iW_ij (still antisymmetric: momentum and energy conserved). One
-    /// more neighbour pass per rate evaluation. Off in the seed's form.
+    /// symmetrised ½(L_i + L_j) ∇_iW_ij (still antisymmetric: momentum and energy conserved);
+    /// [`GradientCorrection::FullLimited`] the same with the force's correction weighted off where
+    /// the support is non-uniform (shock fronts, contacts). One more neighbour pass per rate
+    /// evaluation. Off in the seed's form.
     pub gradient_correction: GradientCorrection,
 }
 

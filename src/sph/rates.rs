@@ -820,7 +820,8 @@ fn contact_continuity_corrected<const D: usize>(
 /// The non-Riemann terms of side a of a pair with the corrected pair gradients
 /// ([`super::correction`]; `ca`, `cb` = L_a, L_b): continuity along L_a x_ab, force, work, viscous
 /// heating and D[r] along the momentum's direction (½(L_a + L_b) x_ab with
-/// [`GradientCorrection::Full`], x_ab otherwise). Seen from b (x_ba = −x_ab, L_b and L_a swapped)
+/// [`GradientCorrection::Full`], ½(L̃_a + L̃_b) x_ab with [`GradientCorrection::FullLimited`], x_ab
+/// otherwise; [`pair_directions`]). Seen from b (x_ba = −x_ab, L_b and L_a swapped)
 /// the momentum's direction changes sign bit for bit, so the pair forces stay antisymmetric.
 #[inline(always)]
 fn accumulate_corrected<const D: usize>(
