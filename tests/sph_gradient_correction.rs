@@ -123,12 +123,13 @@ fn divergence_error<const D: usize>(sys: &SphSystem<D>, a: &[[f64; D]; D], axi: 
 fn check_divergence<const D: usize>(geo: Geometry, n: usize) {
     let axi = geo == Geometry::Axisymmetric;
     for hdx in [1.0, 1.3, 1.6, 2.0] {
-        let mut errs = [0.0; 3];
+        let mut errs = [0.0; 4];
         let mut count = 0;
         for (slot, mode) in [
             GradientCorrection::Off,
             GradientCorrection::Continuity,
             GradientCorrection::Full,
+            GradientCorrection::FullLimited,
         ]
         .into_iter()
         .enumerate()
@@ -140,13 +141,13 @@ fn check_divergence<const D: usize>(geo: Geometry, n: usize) {
         }
         println!(
             "{geo:?} D = {D}, h/dx = {hdx}: |div error| / |A|: raw {:.3e}, corrected {:.3e} (continuity only), \
-             {:.3e} (full), {count} interior particles",
-            errs[0], errs[1], errs[2]
+             {:.3e} (full), {:.3e} (full, limited), {count} interior particles",
+            errs[0], errs[1], errs[2], errs[3]
         );
         assert!(count > 0);
         // The raw gradient is not consistent (the test can fail), the corrected one is exact.
         assert!(errs[0] > 1e-3, "raw error {}", errs[0]);
-        assert!(errs[1] < 1e-12 && errs[2] < 1e-12, "corrected error {errs:?}");
+        assert!(errs[1..].iter().all(|&e| e < 1e-12), "corrected error {errs:?}");
     }
 }
 
@@ -208,6 +209,68 @@ fn corrected_pair_terms_conserve_momentum_and_energy_to_round_off() {
     }
 }
 
+/// A 2-D slab of two ideal gases (γ = 1.4, ρ = 1.6 on x < ½; γ = 3, ρ = 1 beyond), perturbed
+/// lattice (±0.3 dx), h = 1.5 dx on the left and 1.2 dx on the right, each times 1 ± 4 % at
+/// random, random pressures, a linear velocity field (viscosity active), contact Riemann pairs and
+/// the reconstructed viscosity, with the kernel-gradient correction `mode`: after a rebuild and an
+/// evaluation.
+fn two_material_slab(mode: GradientCorrection) -> SphSystem<2> {
+    let n = 16;
+    let dx = 1.0 / n as f64;
+    let mut p = SphParams::new(Geometry::Cartesian, [-1.0; 3], [2.0; 3]);
+    p.gradient_correction = mode;
+    p.contact_riemann = true;
+    p.visc_reconstruct = true;
+    let mats = vec![
+        Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 1.4 }).unwrap()),
+        Material::IdealGas(IdealGas::new(IdealGasParams { gamma: 3.0 }).unwrap()),
+    ];
+    let mut sys = SphSystem::<2>::new(p, mats);
+    let mut rng = Lcg(777);
+    for id in 0..n * n {
+        let x = [
+            ((id % n) as f64 + 0.5 + 0.3 * rng.next()) * dx,
+            ((id / n) as f64 + 0.5 + 0.3 * rng.next()) * dx,
+        ];
+        let v = [-0.8 * x[0] + 0.3 * x[1] + 0.1, 0.2 * x[0] - 0.5 * x[1]];
+        let (rho, hdx, mat) = if x[0] < 0.5 { (1.6, 1.5, 0) } else { (1.0, 1.2, 1) };
+        let h = hdx * dx * (1.0 + 0.04 * rng.next());
+        let e = 2.5 + rng.next();
+        sys.add_fluid(x, v, rho, e, rho * dx * dx, h, mat);
+    }
+    sys.parallel = false;
+    sys.cap = 128;
+    sys.rebuild().unwrap();
+    sys.evaluate().unwrap();
+    sys
+}
+
+#[test]
+fn limited_correction_conserves_momentum_and_energy_across_a_contact() {
+    // `FullLimited`: the momentum and energy pair gradient ½(L̃_i + L̃_j) ∇W, L̃ = I + ψ (L − I),
+    // with ψ between 0 and 1 on this slab (the h range over a support spans 1 to ≈ 1.35: ψ = 1 in
+    // the interior of each side, 0 at the contact, intermediate values between). Oracle: the
+    // conservation laws (Σ m dv/dt = 0, Σ m (de/dt + v·dv/dt) = 0); the rates must also differ
+    // from `Full`'s (the limiter acts) and from the raw momentum's (the correction acts).
+    let lim = two_material_slab(GradientCorrection::FullLimited);
+    let full = two_material_slab(GradientCorrection::Full);
+    let cont = two_material_slab(GradientCorrection::Continuity);
+    let (p, e) = conservation(&lim);
+    let dv_diff = |a: &SphSystem<2>, b: &SphSystem<2>| {
+        a.rates()
+            .iter()
+            .zip(b.rates())
+            .map(|(x, y)| (x.dv[0] - y.dv[0]).abs() + (x.dv[1] - y.dv[1]).abs())
+            .fold(0.0, f64::max)
+    };
+    let scale = lim.rates().iter().map(|r| r.dv[0].abs() + r.dv[1].abs()).fold(0.0, f64::max);
+    let (d_full, d_cont) = (dv_diff(&lim, &full) / scale, dv_diff(&lim, &cont) / scale);
+    println!("FullLimited: momentum {p:.2e}, energy {e:.2e}; max |dv − dv_Full| {d_full:.2e}, |dv − dv_Continuity| {d_cont:.2e} (of max |dv|)");
+    assert!(p < 1e-13, "momentum {p}");
+    assert!(e < 1e-12, "energy {e}");
+    assert!(d_full > 1e-3 && d_cont > 1e-3, "{d_full} {d_cont}");
+}
+
 /// Two streams of ideal gas (γ = 1.4, ρ = 1, p = 1) colliding at ±1 (1-D, `n` particles per unit
 /// length, h = 1.3 dx following the density): two shocks run out from x = 0 and leave the gas
 /// between them at rest at the star state of the exact Riemann problem (ρ*, p*). Runs until the
@@ -263,6 +326,7 @@ fn collision_plateau_matches_the_exact_riemann_solution_at_three_resolutions() {
         GradientCorrection::Off,
         GradientCorrection::Continuity,
         GradientCorrection::Full,
+        GradientCorrection::FullLimited,
     ] {
         for n in ns {
             let (er, ep, pm) = collision_plateau(n, mode);
@@ -274,7 +338,9 @@ fn collision_plateau_matches_the_exact_riemann_solution_at_three_resolutions() {
             assert!(pm < 1e-12, "momentum {pm}");
             match mode {
                 GradientCorrection::Off => assert!(er > 0.015 && ep > 0.015, "raw {er} {ep}"),
-                GradientCorrection::Full => assert!(er.abs() < 0.004 && ep.abs() < 0.004, "full {er} {ep}"),
+                GradientCorrection::Full | GradientCorrection::FullLimited => {
+                    assert!(er.abs() < 0.004 && ep.abs() < 0.004, "{mode:?} {er} {ep}")
+                }
                 GradientCorrection::Continuity => {}
             }
         }
