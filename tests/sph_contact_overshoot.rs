@@ -40,6 +40,13 @@
 //! converged reference at n = 200 and 400, but at n = 800 it is +6.1 / +4.9 / +4.5 %: a residual
 //! contact excess that does not fall with resolution. The three-resolution acceptance test stays
 //! `#[ignore]`d (run with `--ignored`).
+//!
+//! Third round: that residual is `Full`'s own overshoot of a water shock front (the piston tests at
+//! the end): the symmetrised pair force ½(L_i + L_j)∇W carries ≈ −p ∇L/ρ where L varies through
+//! the front. `GradientCorrection::FullLimited` drops the force's correction where the support is
+//! non-uniform: the piston's shock is then on its Hugoniot (within 1 %), and at the contact the
+//! transmitted peak converges from below like the Godunov solver's, 2.5–4 % under it at n = 400 and
+//! 800 (docs/sph_contact.md, "Third round").
 
 mod sph_common;
 
@@ -267,7 +274,7 @@ fn godunov_reference_converges_to_the_impedance_match_at_the_contact() {
 }
 
 #[test]
-#[ignore = "not met: at n = 100 the 0.8 mm point is −8.9 % (the Godunov solver at that resolution: −9.1 %); at n = 800 (not in the test) the 0.2 mm point is +6.1 % (docs/sph_contact.md)"]
+#[ignore = "not met by any scheme: with Full at n = 100 the 0.8 mm point is −8.9 % (the Godunov solver at that resolution: −9.1 %), at n = 800 (not in the test) the 0.2 mm point +6.1 %; with FullLimited n = 100 −4.0 / −11.7 / −15.7 %, from below (docs/sph_contact.md)"]
 fn transmitted_peak_matches_the_reference_at_three_resolutions() {
     // Target: at 0.2, 0.4 and 0.8 mm from the contact the SPH per-particle peak within 5 % of the
     // converged Godunov reference (1600 cells) at n = 100, 200 and 400, with the best scheme found
@@ -326,9 +333,34 @@ fn full_correction_detonation_and_transmitted_peak_at_200_and_400() {
     }
 }
 
-/// The table of docs/sph_contact.md (ignored, ≈ 4 min in release): the SPH transmitted peak
+#[test]
+fn limited_full_correction_tracks_the_reference_at_the_same_resolution() {
+    // The stage's scheme with `GradientCorrection::FullLimited` (the water's shock on its Hugoniot,
+    // test `piston_shock_peaks_on_the_hugoniot_with_limited_full_correction`) against the
+    // independent Godunov solver at the same resolution, n = 400 (dx = 0.05 mm): (1) the arriving
+    // detonation's peak within 3 % (measured −2.0 %; at n = 800 −1.1 %), (2) the transmitted peak at
+    // 0.2 / 0.4 / 0.8 mm within 5 % of it and not above it by more than 1 % (measured −4.0 / −4.0 /
+    // −3.7 %; at n = 800 −2.5 / −2.5 / −2.6 %, converging like the reference, from below; `Full`
+    // lies 4–8 % above the reference at n = 400 and 800, `Continuity` 11–19 % above at 0.2 mm).
+    let (pm, _) = impedance_match(&Jwl::tnt(), &MieGruneisen::water());
+    let n = 400;
+    let (s, det) = sph_run(n, pm, stage_scheme(GradientCorrection::FullLimited));
+    let (g, det_g) = godunov_run(n, pm);
+    let rel: Vec<f64> = (0..3).map(|k| s[k] / g[k] - 1.0).collect();
+    println!(
+        "n = {n}: FullLimited / Godunov(n) − 1 at {:?} m: {rel:+.3?}; detonation {:.2} GPa (Godunov {:.2})",
+        &DIST[..3],
+        det / 1e9,
+        det_g / 1e9
+    );
+    assert!(rel.iter().all(|&r| r > -0.05 && r < 0.01), "{s:?} against {g:?}");
+    assert!((det / det_g - 1.0).abs() < 0.03, "detonation {det} against {det_g}");
+}
+
+/// The table of docs/sph_contact.md (ignored, ≈ 5 min in release): the SPH transmitted peak
 /// against the converged reference at 0.2 / 0.4 / 0.8 / 2.4 mm and the detonation peak for the
-/// seed's pair terms, the stage's scheme and the stage's with `GradientCorrection::Full`, beside
+/// seed's pair terms, the stage's scheme and the stage's with `GradientCorrection::Full` and
+/// `GradientCorrection::FullLimited`, beside
 /// the Godunov solver at the same resolutions.
 #[test]
 #[ignore = "study, about four minutes in release"]
@@ -346,7 +378,13 @@ fn scheme_table() {
         let seed = sph_run(n, pm, |_| {});
         let cont = sph_run(n, pm, stage_scheme(GradientCorrection::Continuity));
         let full = sph_run(n, pm, stage_scheme(GradientCorrection::Full));
-        for (name, (s, det)) in [("seed", seed), ("stage", cont), ("stage, Full", full)] {
+        let lim = sph_run(n, pm, stage_scheme(GradientCorrection::FullLimited));
+        for (name, (s, det)) in [
+            ("seed", seed),
+            ("stage", cont),
+            ("stage, Full", full),
+            ("stage, FullLimited", lim),
+        ] {
             println!("  SPH {name}: {:+.1?} %, detonation {:.2} GPa", rel(&s), det / 1e9);
         }
     }
@@ -413,14 +451,32 @@ fn piston_shock_peaks_on_the_hugoniot() {
 }
 
 #[test]
-#[ignore = "known defect: with GradientCorrection::Full a steady water shock's per-particle peak overshoots the Hugoniot pressure by 6–8 % at every spacing (docs/sph_contact.md)"]
+#[ignore = "known defect of GradientCorrection::Full (FullLimited removes it, next test): a steady water shock's per-particle peak overshoots the Hugoniot pressure by 6–8 % at every spacing (docs/sph_contact.md)"]
 fn piston_shock_peaks_on_the_hugoniot_with_full_correction() {
     // Measured 1.061 / 1.041 / 1.052, 1.063 / 1.073 / 1.080, 1.068 / 1.080 / 1.082 at dx = 0.1,
     // 0.05, 0.025 mm: the residual transmitted excess of `Full` at the contact (n = 800: +6.1 / +4.9
-    // / +4.5 %) is this overshoot.
+    // / +4.5 %) is this overshoot. Cause: L_i varies through the front (the moment M = 0.99 at its
+    // foot, 1.077 at its back, 1.022 on the plateaus), and the symmetrised pair force carries
+    // ≈ −p ∇L/ρ: the pairs at the back of the front are 5–7 % softer than those behind them, and
+    // the particles there overshoot in speed (1.024 u_m) and pressure (1.079 p_m, 4 % above the
+    // Hugoniot pressure of that speed).
     for dx in [0.05e-3, 0.025e-3] {
         let s = piston_peaks(dx, GradientCorrection::Full);
         println!("Full, dx = {dx:e} m: piston peak / p_m {s:.3?}");
+        assert!(s.iter().all(|x| (x - 1.0).abs() < 0.02), "dx = {dx}: {s:?}");
+    }
+}
+
+#[test]
+fn piston_shock_peaks_on_the_hugoniot_with_limited_full_correction() {
+    // `GradientCorrection::FullLimited`: the force's correction weighted off where the support's
+    // h range exceeds 1.05 (off above 1.10), so the front has the raw pair forces and the plateaus
+    // the corrected ones. The same tolerance as the two tests above: within 2 % of p_m at 0.2 /
+    // 0.4 / 0.8 mm at dx = 0.05 and 0.025 mm (measured 1.008 / 1.001 / 1.001 and 1.006 / 1.004 /
+    // 1.008; `Full` 1.063 / 1.073 / 1.080 and 1.068 / 1.080 / 1.082).
+    for dx in [0.05e-3, 0.025e-3] {
+        let s = piston_peaks(dx, GradientCorrection::FullLimited);
+        println!("FullLimited, dx = {dx:e} m: piston peak / p_m {s:.3?}");
         assert!(s.iter().all(|x| (x - 1.0).abs() < 0.02), "dx = {dx}: {s:?}");
     }
 }
