@@ -1426,7 +1426,8 @@ typedef struct UndexSphConfig {
     /**
      * Kernel-gradient correction (`SphParams::gradient_correction`, Bonet & Lok 1999): 0 off (the
      * seed's form), 1 the continuity equation only, 2 continuity, momentum and energy (symmetrised,
-     * conservative).
+     * conservative), 3 as 2 with the momentum and energy correction switched off across a
+     * non-uniform support such as a shock front (`GradientCorrection::FullLimited`).
      */
     uint32_t gradient_correction;
     /**

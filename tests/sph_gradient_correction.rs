@@ -263,7 +263,11 @@ fn limited_correction_conserves_momentum_and_energy_across_a_contact() {
             .map(|(x, y)| (x.dv[0] - y.dv[0]).abs() + (x.dv[1] - y.dv[1]).abs())
             .fold(0.0, f64::max)
     };
-    let scale = lim.rates().iter().map(|r| r.dv[0].abs() + r.dv[1].abs()).fold(0.0, f64::max);
+    let scale = lim
+        .rates()
+        .iter()
+        .map(|r| r.dv[0].abs() + r.dv[1].abs())
+        .fold(0.0, f64::max);
     let (d_full, d_cont) = (dv_diff(&lim, &full) / scale, dv_diff(&lim, &cont) / scale);
     println!("FullLimited: momentum {p:.2e}, energy {e:.2e}; max |dv − dv_Full| {d_full:.2e}, |dv − dv_Continuity| {d_cont:.2e} (of max |dv|)");
     assert!(p < 1e-13, "momentum {p}");
