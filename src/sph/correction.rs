@@ -121,11 +121,12 @@ pub const L_MAX: f64 = 3.0;
 
 /// Range of h_max/h_min over a particle's fluid neighbours inside the support (the particle
 /// itself included) over which the limiter weight ψ of [`GradientCorrection::FullLimited`] falls
-/// linearly from 1 to 0 ([`limiter`]). A uniform lattice has 1; a smooth expansion or compression
-/// resolved by many particles stays below 1.05 (a Taylor wave of 200 particles: ≈ 1.01); a shock
-/// front, a contact between materials and a lattice grading step exceed 1.1. Chosen from the
-/// piston test (docs/sph_contact.md): ψ = 0 above 1.05 over-damps nothing, a ramp starting at
-/// 1.025 was unstable at n = 800 in the detonation slab.
+/// linearly from 1 to 0 ([`limiter`]). A uniform lattice has 1, since h = κ V^(1/D) follows the
+/// volume; across a water shock front ≈ 1.7 (h from 1.3 to 0.75 dx at the piston's 14.5 GPa), at
+/// the products–water contact after the shock ≈ 1.45, at a 2:1 grading step 2. Chosen from the
+/// piston test (docs/sph_contact.md, "Third round"): a step to ψ = 0 at 1.05 and ramps over
+/// 1.025–1.05 and 1.05–1.10 all put the shock within 1 % of its Hugoniot; the ramp 1.025–1.05 was
+/// unstable in the detonation slab at n = 800, this one is not.
 pub const PSI_H_RATIO: (f64, f64) = (1.05, 1.10);
 
 /// The limiter weight ψ of [`GradientCorrection::FullLimited`] from the smoothing-length range
