@@ -773,6 +773,12 @@ impl<const D: usize> SphSystem<D> {
         &self.grad
     }
 
+    /// The kernel-gradient corrections of the last evaluation (empty without
+    /// [`SphParams::gradient_correction`]).
+    pub fn corrections(&self) -> &[crate::sph::Correction<D>] {
+        &self.corr
+    }
+
     /// Neighbour counts of the last rebuild.
     pub fn neighbour_counts(&self) -> &[u32] {
         &self.nbr_count

@@ -36,11 +36,10 @@
 //! the space, a sparse free surface) the correction is not applied: L = I, [`Correction::active`]
 //! = 0, deterministically ([`L_MAX`]).
 
-use super::neighbours::{Neighbours, GHOST};
-use super::rates::Packed;
+use super::neighbours::Neighbours;
+use super::rates::{correction_one, Packed};
 use super::viscosity::{mirrored_gradient, right_divide};
-use crate::kernel::{Kernel, SUPPORT};
-use crate::math::sqrt;
+use crate::kernel::Kernel;
 
 /// Which equations use the corrected kernel gradient ([`super::SphParams::gradient_correction`]).
 #[repr(u32)]
@@ -109,9 +108,10 @@ fn identity<const D: usize>() -> [[f64; D]; D] {
 }
 
 /// The correction of particle `i` from its list: M_i summed over every neighbour inside the
-/// kernel support (W with h̄_ij, the same pairs as the rates; axis ghosts mirrored), then
-/// inverted (Cramer's rule, [`right_divide`]); the identity with `active` = 0 where M is singular
-/// or L has an entry beyond [`L_MAX`]. Wall particles get the identity too (they have no rates).
+/// kernel support (W with h̄_ij, the same pairs as the rates; axis ghosts mirrored), in lane
+/// groups in list order (the moment pass of [`super::rates::velocity_gradient`], which sums both
+/// in one sweep: [`super::rates::gradient_and_correction_with`]), then L from M ([`finish`]).
+/// Wall particles get the identity (they have no rates).
 #[inline]
 pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     k: &K,
@@ -119,17 +119,15 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     lists: &N,
     i: usize,
 ) -> Correction<D> {
-    let pi = &packed[i];
-    if pi.wall != 0.0 {
-        return Correction::default();
-    }
-    let mut m = [[0.0; D]; D];
-    if D < 3 {
-        moment_sums::<8, K, D>(k, packed, lists.of(i), pi, &mut m);
-    } else {
-        moment_sums::<4, K, D>(k, packed, lists.of(i), pi, &mut m);
-    }
-    let Some(l) = right_divide(&identity(), &m) else {
+    correction_one(k, packed, lists, i)
+}
+
+/// The correction from the moment matrix `m` = M_i: L = M⁻¹ (Cramer's rule, [`right_divide`]),
+/// applied; the identity with `active` = 0 where M is singular or L has an entry beyond
+/// [`L_MAX`]. The one place where L is formed from the moments.
+#[inline]
+pub fn finish<const D: usize>(m: &[[f64; D]; D]) -> Correction<D> {
+    let Some(l) = right_divide(&identity(), m) else {
         return Correction::default();
     };
     let ok = l
@@ -140,77 +138,6 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         return Correction::default();
     }
     Correction { l, active: 1.0 }
-}
-
-/// M_i over the list `entries` of particle `pi` in list order: groups of `G` entries side by side
-/// ([`moment_lanes`]; the compiler packs the lanes), groups with an axis ghost and the tail one by
-/// one (the sums are those of a loop over single pairs, bit for bit).
-#[inline(always)]
-fn moment_sums<const G: usize, K: Kernel, const D: usize>(
-    k: &K,
-    packed: &[Packed<D>],
-    entries: &[u32],
-    pi: &Packed<D>,
-    m: &mut [[f64; D]; D],
-) {
-    let one = |e: u32, m: &mut [[f64; D]; D]| {
-        let j = (e & !GHOST) as usize;
-        if e & GHOST != 0 {
-            moment_lanes::<1, K, D>(k, pi, &[&packed[j].mirrored()], m);
-        } else {
-            moment_lanes::<1, K, D>(k, pi, &[&packed[j]], m);
-        }
-    };
-    let mut groups = entries.chunks_exact(G);
-    for g in &mut groups {
-        if g.iter().any(|&e| e & GHOST != 0) {
-            g.iter().for_each(|&e| one(e, m));
-            continue;
-        }
-        let pj: [&Packed<D>; G] = core::array::from_fn(|l| &packed[g[l] as usize]);
-        moment_lanes::<G, K, D>(k, pi, &pj, m);
-    }
-    groups.remainder().iter().for_each(|&e| one(e, m));
-}
-
-/// The moment terms −V_j f x_ij ⊗ x_ij (∇_iW_ij = f x_ij, W with h̄_ij) of `L` neighbours side by
-/// side, added to `m` in lane order; pairs outside the support or coincident add nothing.
-#[inline(always)]
-fn moment_lanes<const L: usize, K: Kernel, const D: usize>(
-    k: &K,
-    pi: &Packed<D>,
-    pj: &[&Packed<D>; L],
-    m: &mut [[f64; D]; D],
-) {
-    let mut dx = [[0.0; D]; L];
-    let mut r2 = [0.0; L];
-    let mut hbar = [0.0; L];
-    let mut w = [0.0; L];
-    for l in 0..L {
-        for a in 0..D {
-            dx[l][a] = pi.x[a] - pj[l].x[a];
-            r2[l] += dx[l][a] * dx[l][a];
-        }
-        hbar[l] = 0.5 * (pi.h + pj[l].h);
-    }
-    for l in 0..L {
-        let rmax = SUPPORT * hbar[l];
-        let inside = r2[l] < rmax * rmax && r2[l] != 0.0;
-        let q2 = if inside { r2[l] } else { rmax * rmax };
-        let r = sqrt(q2);
-        // One division: 1/(r² h̄) gives 1/h̄ and 1/r (as the rate pass forms them).
-        let inv = 1.0 / (q2 * hbar[l]);
-        let h_inv = q2 * inv;
-        let f = k.dw_q::<D>(r * h_inv, h_inv) * (r * hbar[l] * inv);
-        w[l] = if inside { pj[l].vol * f } else { 0.0 };
-    }
-    for l in 0..L {
-        for a in 0..D {
-            for b in 0..D {
-                m[a][b] -= w[l] * dx[l][a] * dx[l][b];
-            }
-        }
-    }
 }
 
 /// L x [m] for a pair separation `x` [m].

@@ -19,7 +19,7 @@
 //! A non-finite or non-positive state, or a particle leaving the domain box, is
 //! [`Error::ParticleLost`]; EoS errors propagate.
 
-use super::correction::{correction, Correction};
+use super::correction::Correction;
 use super::exec::Exec;
 use super::gauges::gauge_pressure;
 use super::geometry::{ring, smoothing_length};
@@ -27,8 +27,8 @@ use super::neighbours::{
     bin, build, grid_for, h_max, lists_hold, Cells, CellsRef, Grid, ListsRef, NeighbourLists, Neighbours, Verlet,
 };
 use super::rates::{
-    finish_rate, hoop_corrected, pack_one, pair_sums_symmetric_with, particle_rate_with, symmetric_block,
-    velocity_gradient_with, Packed, Rate,
+    correction_with, finish_rate, gradient_and_correction_with, hoop_corrected, pack_one, pair_sums_symmetric_with,
+    particle_rate_with, symmetric_block, velocity_gradient_with, Packed, Rate,
 };
 use super::viscosity::VelocityGradient;
 use super::walls::{apply, wall_one, WallAux};
@@ -288,21 +288,7 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
     };
     let packed: &[Packed<D>] = ws.packed;
     let avx2 = exec.avx2();
-    if params.visc_reconstruct {
-        if ws.grad.len() != n {
-            return Err(Error::LengthMismatch {
-                what: "grad (visc_reconstruct)",
-                expected: n,
-                got: ws.grad.len(),
-            });
-        }
-        exec.run(ws.grad, 1, |i, out| {
-            out[0] = velocity_gradient_with(avx2, k, packed, &lists, i);
-            Ok(())
-        })?;
-    }
-    let grad: &[VelocityGradient<D>] = if params.visc_reconstruct { ws.grad } else { &[] };
-    let corr = corrections(exec, k, params, packed, &lists, ws.corr)?;
+    let (grad, corr) = moments(exec, k, params, packed, &lists, ws.grad, ws.corr)?;
     // Every pair once where the lists allow it, with or without the kernel-gradient correction:
     // the reconstructed viscosity pair by pair (measured 1.5–2× faster than its one-sided pass in
     // 3-D), the raw one in lane groups (docs/sph_performance.md).
@@ -317,32 +303,56 @@ pub fn evaluate_with<E: Exec, K: Kernel, const D: usize>(
     Ok(())
 }
 
-/// The kernel-gradient correction pass ([`super::correction::correction`]) into `out` where
-/// [`SphParams::gradient_correction`] asks for it (returns the filled slice), otherwise nothing
-/// (returns an empty slice).
-fn corrections<'c, E: Exec, K: Kernel, const D: usize>(
+/// The moment passes before the rates: the velocity gradients ([`velocity_gradient_with`]) into
+/// `grad` where [`SphParams::visc_reconstruct`] asks for them, the kernel-gradient corrections
+/// ([`super::correction::correction`]) into `corr` where [`SphParams::gradient_correction`] does;
+/// both in one neighbour pass when both are asked for ([`gradient_and_correction_with`], the
+/// same results bit for bit). Returns the filled slices (empty where not asked for).
+#[allow(clippy::type_complexity)]
+fn moments<'c, E: Exec, K: Kernel, const D: usize>(
     exec: &E,
     k: &K,
     params: &SphParams,
     packed: &[Packed<D>],
     lists: &ListsRef<'_>,
-    out: &'c mut [Correction<D>],
-) -> Result<&'c [Correction<D>]> {
-    if !params.gradient_correction.on() {
-        return Ok(&[]);
-    }
-    if out.len() != packed.len() {
+    grad: &'c mut [VelocityGradient<D>],
+    corr: &'c mut [Correction<D>],
+) -> Result<(&'c [VelocityGradient<D>], &'c [Correction<D>])> {
+    let n = packed.len();
+    let (want_g, want_c) = (params.visc_reconstruct, params.gradient_correction.on());
+    if want_g && grad.len() != n {
         return Err(Error::LengthMismatch {
-            what: "corr (gradient_correction)",
-            expected: packed.len(),
-            got: out.len(),
+            what: "grad (visc_reconstruct)",
+            expected: n,
+            got: grad.len(),
         });
     }
-    exec.run(out, 1, |i, o| {
-        o[0] = correction(k, packed, lists, i);
-        Ok(())
-    })?;
-    Ok(out)
+    if want_c && corr.len() != n {
+        return Err(Error::LengthMismatch {
+            what: "corr (gradient_correction)",
+            expected: n,
+            got: corr.len(),
+        });
+    }
+    let avx2 = exec.avx2();
+    match (want_g, want_c) {
+        (true, true) => exec.run2(grad, 1, corr, |i, g, c| {
+            (g[0], *c) = gradient_and_correction_with(avx2, k, packed, lists, i);
+            Ok(())
+        })?,
+        (true, false) => exec.run(grad, 1, |i, g| {
+            g[0] = velocity_gradient_with(avx2, k, packed, lists, i);
+            Ok(())
+        })?,
+        (false, true) => exec.run(corr, 1, |i, c| {
+            c[0] = correction_with(avx2, k, packed, lists, i);
+            Ok(())
+        })?,
+        (false, false) => {}
+    }
+    let grad: &[VelocityGradient<D>] = if want_g { grad } else { &[] };
+    let corr: &[Correction<D>] = if want_c { corr } else { &[] };
+    Ok((grad, corr))
 }
 
 /// The rates of `range` by the symmetric pair pass ([`pair_sums_symmetric_with`], block `b`): the

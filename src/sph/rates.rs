@@ -31,7 +31,7 @@
 //! [`Error::ParticleLost`].
 
 use super::burn::burn_fraction_jwl;
-use super::correction::{pair_directions, Correction, GradientCorrection};
+use super::correction::{finish, pair_directions, Correction, GradientCorrection};
 use super::exec::Avx2;
 use super::geometry::{r_eff, ring};
 use super::neighbours::{Neighbours, GHOST};
@@ -42,6 +42,7 @@ use super::{Particles, SphParams, WALL};
 use crate::eos::{Eos, Material};
 use crate::error::{Error, Result};
 use crate::kernel::{Kernel, SUPPORT};
+use core::mem::MaybeUninit;
 // The SSE2 intrinsic on x86-64, which the compiler packs across the lanes of [`pair_core`].
 use crate::math::sqrt;
 
@@ -1409,7 +1410,7 @@ pub fn velocity_gradient<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     lists: &N,
     i: usize,
 ) -> VelocityGradient<D> {
-    velocity_gradient_impl(k, packed, lists, i, &mut [[0.0; D]; GRAD_KEEP])
+    moments_impl::<true, false, K, N, D>(k, packed, lists, i).0
 }
 
 avx2_dispatch! {
@@ -1426,7 +1427,45 @@ fn velocity_gradient_one<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     lists: &N,
     i: usize,
 ) -> VelocityGradient<D> {
-    velocity_gradient_impl(k, packed, lists, i, &mut [[0.0; D]; GRAD_KEEP])
+    moments_impl::<true, false, K, N, D>(k, packed, lists, i).0
+}
+
+avx2_dispatch! {
+    /// The kernel-gradient correction of particle `i` ([`super::correction::correction`]),
+    /// compiled for AVX2 where `avx2` is given (bit-identical; see [`Avx2`]).
+    pub fn correction_with, correction_avx2 => correction_one
+        [K: Kernel, N: Neighbours + ?Sized, const D: usize]
+        (k: &K, packed: &[Packed<D>], lists: &N, i: usize) -> Correction<D>
+}
+
+/// [`super::correction::correction`]: the moment sums of [`moments_impl`] without the gradient.
+#[inline(always)]
+pub(super) fn correction_one<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+) -> Correction<D> {
+    moments_impl::<false, true, K, N, D>(k, packed, lists, i).1
+}
+
+avx2_dispatch! {
+    /// [`velocity_gradient`] and [`super::correction::correction`] of particle `i` in one
+    /// neighbour pass (the square root, division and kernel gradient of each pair once; both
+    /// results bit for bit those of the separate passes), compiled for AVX2 where `avx2` is given.
+    pub fn gradient_and_correction_with, gradient_and_correction_avx2 => gradient_and_correction_one
+        [K: Kernel, N: Neighbours + ?Sized, const D: usize]
+        (k: &K, packed: &[Packed<D>], lists: &N, i: usize) -> (VelocityGradient<D>, Correction<D>)
+}
+
+#[inline(always)]
+fn gradient_and_correction_one<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+    k: &K,
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+) -> (VelocityGradient<D>, Correction<D>) {
+    moments_impl::<true, true, K, N, D>(k, packed, lists, i)
 }
 
 /// Lanes of the gradient pass in 3-D (twice as many in 1-D and 2-D), as in the rate pass.
@@ -1436,10 +1475,12 @@ const LANES_G: usize = 4;
 /// limiter sweep; a particle with more such pairs sweeps its list a second time instead.
 const GRAD_KEEP: usize = 160;
 
-/// The running sums of [`velocity_gradient`] for one particle, accumulated pair by pair in list
-/// order: B, the upper triangle of M, the range [dv_lo, dv_hi] of the neighbours' velocity
-/// differences (with 0, the particle itself), and the number of pairs. Small, so that it lives in
-/// registers; the separations kept for the limiter sweep are in a [`GradKeep`] beside it.
+/// The running sums of the moment pass ([`moments_impl`]) for one particle, accumulated pair by
+/// pair in list order: for the velocity gradient B, the upper triangle of M (fluid neighbours),
+/// the range [dv_lo, dv_hi] of the neighbours' velocity differences (with 0, the particle
+/// itself) and the number of pairs; for the kernel-gradient correction its moment matrix `mc`
+/// (every neighbour in the support, full). Small, so that it lives in registers; the separations
+/// kept for the limiter sweep are in a [`GradKeep`] beside it.
 #[derive(Clone, Copy)]
 struct GradSums<const D: usize> {
     b: VelocityGradient<D>,
@@ -1448,10 +1489,13 @@ struct GradSums<const D: usize> {
     dv_hi: [f64; D],
     /// Number of pairs summed (those beyond [`GRAD_KEEP`] are not kept).
     pairs: usize,
+    /// The correction's M_i (wall dummies and axis ghosts included).
+    mc: VelocityGradient<D>,
 }
 
-/// The separations x_i − x_j of the first [`GRAD_KEEP`] pairs summed into a [`GradSums`].
-type GradKeep<const D: usize> = [[f64; D]; GRAD_KEEP];
+/// The separations x_i − x_j of the first [`GRAD_KEEP`] pairs summed into a [`GradSums`]; only
+/// the first [`GradSums::pairs`] are written (no zeroing: measured 3 % of a stage-1 step).
+type GradKeep<const D: usize> = [MaybeUninit<[f64; D]>; GRAD_KEEP];
 
 impl<const D: usize> GradSums<D> {
     /// Adds one pair: `vi`, `vj` the velocities, `w` with V_j ∇_iW_ij = w · `dx`, `dx` = x_i − x_j.
@@ -1472,18 +1516,29 @@ impl<const D: usize> GradSums<D> {
             }
         }
         if self.pairs < GRAD_KEEP {
-            keep[self.pairs] = *dx;
+            keep[self.pairs] = MaybeUninit::new(*dx);
         }
         self.pairs += 1;
     }
+
+    /// The kept separations ([`GradSums::pairs`] ≤ [`GRAD_KEEP`]).
+    #[inline(always)]
+    fn kept<'k>(&self, keep: &'k GradKeep<D>) -> &'k [[f64; D]] {
+        let n = if self.pairs < GRAD_KEEP { self.pairs } else { GRAD_KEEP };
+        // SAFETY: `add` wrote entries 0..n (one per pair summed, in order), and `MaybeUninit<T>`
+        // has the layout of `T`.
+        unsafe { core::slice::from_raw_parts(keep.as_ptr().cast::<[f64; D]>(), n) }
+    }
 }
 
-/// The gradient-estimate pairs of particle `pi` with the `L` neighbours `pj` side by side (the
-/// kernel gradient of every lane by the same expressions, so a pair's value does not depend on its
-/// lane or on `L`), then added to `s` one by one in lane order. Fluid neighbours inside the kernel
-/// support only (wall dummies and coincident points are left out).
+/// The moment-pass pairs of particle `pi` with the `L` neighbours `pj` side by side (the kernel
+/// gradient of every lane by the same expressions, so a pair's value does not depend on its lane
+/// or on `L`), then added to `s` one by one in lane order: with `V` the velocity gradient's sums
+/// (fluid neighbours inside the kernel support: wall dummies and coincident points are left out),
+/// with `C` the correction's moments (every neighbour inside the support, coincident points left
+/// out). The square root, the division and the kernel gradient once per pair for both.
 #[inline(always)]
-fn gradient_lanes<const L: usize, K: Kernel, const D: usize>(
+fn gradient_lanes<const L: usize, const V: bool, const C: bool, K: Kernel, const D: usize>(
     k: &K,
     pi: &Packed<D>,
     pj: &[&Packed<D>; L],
@@ -1499,36 +1554,50 @@ fn gradient_lanes<const L: usize, K: Kernel, const D: usize>(
         }
     }
     let mut inside = [false; L];
+    let mut fluid = [false; L];
     let mut hbar = [0.0; L];
     for l in 0..L {
         hbar[l] = 0.5 * (pi.h + pj[l].h);
         let rmax = SUPPORT * 0.5 * (pi.h + pj[l].h);
         let rmax2 = rmax * rmax;
-        inside[l] = pj[l].wall == 0.0 && r2[l] < rmax2 && r2[l] != 0.0;
-        // Lanes outside get harmless values, never used.
-        r2[l] = if inside[l] { r2[l] } else { rmax2 };
+        inside[l] = r2[l] < rmax2 && r2[l] != 0.0;
+        fluid[l] = inside[l] && pj[l].wall == 0.0;
+        // Lanes not used get harmless values.
+        let used = if C { inside[l] } else { fluid[l] };
+        r2[l] = if used { r2[l] } else { rmax2 };
     }
-    let mut w = [0.0; L];
+    let mut wg = [0.0; L];
+    let mut wc = [0.0; L];
     for l in 0..L {
         let r = sqrt(r2[l]);
-        // One division: 1/(r² h̄) gives 1/h̄ and 1/r.
+        // One division: 1/(r² h̄) gives 1/h̄ and 1/r (as the rate pass forms them).
         let inv = 1.0 / (r2[l] * hbar[l]);
         let h_inv = r2[l] * inv;
         let dw = k.dw_q::<D>(r * h_inv, h_inv);
-        w[l] = pj[l].vol * dw * (r * hbar[l] * inv); // V_j ∇_iW = w · dx
+        let f = r * hbar[l] * inv; // ∇_iW = dw f dx
+                                   // V_j ∇_iW = w · dx, in each sum's own association of the products (the separate passes').
+        wg[l] = pj[l].vol * dw * f;
+        wc[l] = if inside[l] { pj[l].vol * (dw * f) } else { 0.0 };
     }
     for l in 0..L {
-        if inside[l] {
-            s.add(keep, &pi.v, &pj[l].v, w[l], &dx[l]);
+        if V && fluid[l] {
+            s.add(keep, &pi.v, &pj[l].v, wg[l], &dx[l]);
+        }
+        if C {
+            for a in 0..D {
+                for b in 0..D {
+                    s.mc[a][b] -= wc[l] * dx[l][a] * dx[l][b];
+                }
+            }
         }
     }
 }
 
-/// The sums of the gradient estimate of particle `i` over its list in list order: groups of `G`
+/// The sums of the moment pass of particle `i` over its list in list order: groups of `G`
 /// entries through [`gradient_lanes`] side by side; groups with an axis ghost and the tail one by
 /// one.
 #[inline(always)]
-fn gradient_sums<const G: usize, K: Kernel, const D: usize>(
+fn gradient_sums<const G: usize, const V: bool, const C: bool, K: Kernel, const D: usize>(
     k: &K,
     packed: &[Packed<D>],
     entries: &[u32],
@@ -1543,14 +1612,15 @@ fn gradient_sums<const G: usize, K: Kernel, const D: usize>(
         dv_lo: [0.0; D],
         dv_hi: [0.0; D],
         pairs: 0,
+        mc: zero,
     };
     let one = |e: u32, s: &mut GradSums<D>, keep: &mut GradKeep<D>| {
         let j = (e & !GHOST) as usize;
         if e & GHOST != 0 {
             let g = packed[j].mirrored();
-            gradient_lanes::<1, K, D>(k, pi, &[&g], s, keep);
+            gradient_lanes::<1, V, C, K, D>(k, pi, &[&g], s, keep);
         } else {
-            gradient_lanes::<1, K, D>(k, pi, &[&packed[j]], s, keep);
+            gradient_lanes::<1, V, C, K, D>(k, pi, &[&packed[j]], s, keep);
         }
     };
     // The same grouping as [`pair_loop`]'s, written out: a shared closure-based visitor was
@@ -1568,7 +1638,7 @@ fn gradient_sums<const G: usize, K: Kernel, const D: usize>(
             continue;
         }
         let pj: [&Packed<D>; G] = core::array::from_fn(|l| &packed[g[l] as usize]);
-        gradient_lanes::<G, K, D>(k, pi, &pj, &mut s, keep);
+        gradient_lanes::<G, V, C, K, D>(k, pi, &pj, &mut s, keep);
     }
     for &e in groups.remainder() {
         one(e, &mut s, keep);
@@ -1576,28 +1646,49 @@ fn gradient_sums<const G: usize, K: Kernel, const D: usize>(
     s
 }
 
-/// One neighbour pass: the sums B, M and the neighbours' velocity range in lane groups
-/// ([`gradient_sums`]), keeping the separations of the pairs; then G = B M⁻¹ and its limiter from
-/// the kept separations (a second pass over the list only for a particle with more than
-/// [`GRAD_KEEP`] in-support pairs). `keep`: scratch (its contents on entry are not read).
+/// One neighbour pass for particle `i`: the sums in lane groups ([`gradient_sums`]), with `V`
+/// the velocity gradient (B, M and the neighbours' velocity range, keeping the separations of
+/// the pairs; then G = B M⁻¹ and its limiter, [`limited_gradient`]), with `C` the kernel-gradient
+/// correction's moments (then L, [`super::correction::finish`]). What is not asked for is zero
+/// (G) or the identity (L); wall particles get both.
 #[inline(always)]
-fn velocity_gradient_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
+fn moments_impl<const V: bool, const C: bool, K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     k: &K,
     packed: &[Packed<D>],
     lists: &N,
     i: usize,
-    keep: &mut GradKeep<D>,
-) -> VelocityGradient<D> {
-    let pi = &packed[i];
+) -> (VelocityGradient<D>, Correction<D>) {
     let zero = [[0.0; D]; D];
-    if pi.wall != 0.0 {
-        return zero;
+    if packed[i].wall != 0.0 {
+        return (zero, Correction::default());
     }
+    let mut keep: GradKeep<D> = [MaybeUninit::uninit(); GRAD_KEEP];
     let s = if D < 3 {
-        gradient_sums::<{ 2 * LANES_G }, K, D>(k, packed, lists.of(i), i, keep)
+        gradient_sums::<{ 2 * LANES_G }, V, C, K, D>(k, packed, lists.of(i), i, &mut keep)
     } else {
-        gradient_sums::<LANES_G, K, D>(k, packed, lists.of(i), i, keep)
+        gradient_sums::<LANES_G, V, C, K, D>(k, packed, lists.of(i), i, &mut keep)
     };
+    let g = if V {
+        limited_gradient(packed, lists, i, &s, &keep)
+    } else {
+        zero
+    };
+    let c = if C { finish(&s.mc) } else { Correction::default() };
+    (g, c)
+}
+
+/// G = B M⁻¹ of particle `i` from its sums `s`, limited: the limiter's extremes from the
+/// separations kept in `keep` (a second pass over the list only for a particle with more than
+/// [`GRAD_KEEP`] in-support pairs). Zero where M is singular.
+#[inline(always)]
+fn limited_gradient<N: Neighbours + ?Sized, const D: usize>(
+    packed: &[Packed<D>],
+    lists: &N,
+    i: usize,
+    s: &GradSums<D>,
+    keep: &GradKeep<D>,
+) -> VelocityGradient<D> {
+    let zero = [[0.0; D]; D];
     let mut m = s.m;
     for a in 0..D {
         for c in 0..a {
@@ -1634,7 +1725,7 @@ fn velocity_gradient_impl<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         }
     };
     if s.pairs <= GRAD_KEEP {
-        for dx in &keep[..s.pairs] {
+        for dx in s.kept(keep) {
             extremes(dx);
         }
     } else {
