@@ -109,8 +109,10 @@ fn identity<const D: usize>() -> [[f64; D]; D] {
 
 /// The correction of particle `i` from its list: M_i summed over every neighbour inside the
 /// kernel support (W with h̄_ij, the same pairs as the rates; axis ghosts mirrored), in lane
-/// groups in list order (the moment pass of [`super::rates::velocity_gradient`], which sums both
-/// in one sweep: [`super::rates::gradient_and_correction_with`]), then L from M ([`finish`]).
+/// groups in list order, the upper triangle: the fluid neighbours' part is the moment matrix of
+/// [`super::rates::velocity_gradient`] (with the reconstructed viscosity both are summed in one
+/// sweep, [`super::rates::gradient_and_correction_with`]), the wall dummies' a sum of its own,
+/// added at the end; then L from M ([`finish`]).
 /// Wall particles get the identity (they have no rates).
 #[inline]
 pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(

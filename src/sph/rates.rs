@@ -1476,11 +1476,12 @@ const LANES_G: usize = 4;
 const GRAD_KEEP: usize = 160;
 
 /// The running sums of the moment pass ([`moments_impl`]) for one particle, accumulated pair by
-/// pair in list order: for the velocity gradient B, the upper triangle of M (fluid neighbours),
-/// the range [dv_lo, dv_hi] of the neighbours' velocity differences (with 0, the particle
-/// itself) and the number of pairs; for the kernel-gradient correction its moment matrix `mc`
-/// (every neighbour in the support, full). Small, so that it lives in registers; the separations
-/// kept for the limiter sweep are in a [`GradKeep`] beside it.
+/// pair in list order: the upper triangle of M over the fluid neighbours (the velocity
+/// gradient's; the correction's fluid part too); for the velocity gradient B, the range
+/// [dv_lo, dv_hi] of the neighbours' velocity differences (with 0, the particle itself) and the
+/// number of pairs; for the kernel-gradient correction the upper triangle of M over the wall
+/// dummies, `mw` (its M is `m` + `mw`: every neighbour in the support). Small, so that it lives in
+/// registers; the separations kept for the limiter sweep are in a [`GradKeep`] beside it.
 #[derive(Clone, Copy)]
 struct GradSums<const D: usize> {
     b: VelocityGradient<D>,
@@ -1489,8 +1490,8 @@ struct GradSums<const D: usize> {
     dv_hi: [f64; D],
     /// Number of pairs summed (those beyond [`GRAD_KEEP`] are not kept).
     pairs: usize,
-    /// The correction's M_i (wall dummies and axis ghosts included).
-    mc: VelocityGradient<D>,
+    /// The wall dummies' part of the correction's M_i (upper triangle).
+    mw: VelocityGradient<D>,
 }
 
 /// The separations x_i − x_j of the first [`GRAD_KEEP`] pairs summed into a [`GradSums`]; only
@@ -1506,15 +1507,11 @@ impl<const D: usize> GradSums<D> {
             self.dv_lo[a] = if dv < self.dv_lo[a] { dv } else { self.dv_lo[a] };
             self.dv_hi[a] = if dv > self.dv_hi[a] { dv } else { self.dv_hi[a] };
             let wdv = w * dv;
-            let wdx = w * dx[a];
             for c in 0..D {
                 self.b[a][c] += wdv * dx[c];
             }
-            // M is symmetric: its upper triangle here, the lower one copied at the end.
-            for c in a..D {
-                self.m[a][c] -= wdx * dx[c];
-            }
         }
+        add_moment(&mut self.m, w, dx);
         if self.pairs < GRAD_KEEP {
             keep[self.pairs] = MaybeUninit::new(*dx);
         }
@@ -1531,12 +1528,25 @@ impl<const D: usize> GradSums<D> {
     }
 }
 
+/// Adds the moment term −w x_ij ⊗ x_ij (V_j ∇_iW_ij = w `dx`) to the upper triangle of `m` (M is
+/// symmetric: the lower one is copied at the end).
+#[inline(always)]
+fn add_moment<const D: usize>(m: &mut VelocityGradient<D>, w: f64, dx: &[f64; D]) {
+    for a in 0..D {
+        let wdx = w * dx[a];
+        for c in a..D {
+            m[a][c] -= wdx * dx[c];
+        }
+    }
+}
+
 /// The moment-pass pairs of particle `pi` with the `L` neighbours `pj` side by side (the kernel
 /// gradient of every lane by the same expressions, so a pair's value does not depend on its lane
 /// or on `L`), then added to `s` one by one in lane order: with `V` the velocity gradient's sums
 /// (fluid neighbours inside the kernel support: wall dummies and coincident points are left out),
 /// with `C` the correction's moments (every neighbour inside the support, coincident points left
-/// out). The square root, the division and the kernel gradient once per pair for both.
+/// out: the fluid part is the gradient's M, the walls' a sum of their own). The square root, the
+/// division and the kernel gradient once per pair for both.
 #[inline(always)]
 fn gradient_lanes<const L: usize, const V: bool, const C: bool, K: Kernel, const D: usize>(
     k: &K,
@@ -1566,29 +1576,22 @@ fn gradient_lanes<const L: usize, const V: bool, const C: bool, K: Kernel, const
         let used = if C { inside[l] } else { fluid[l] };
         r2[l] = if used { r2[l] } else { rmax2 };
     }
-    let mut wg = [0.0; L];
-    let mut wc = [0.0; L];
+    let mut w = [0.0; L];
     for l in 0..L {
         let r = sqrt(r2[l]);
         // One division: 1/(r² h̄) gives 1/h̄ and 1/r (as the rate pass forms them).
         let inv = 1.0 / (r2[l] * hbar[l]);
         let h_inv = r2[l] * inv;
         let dw = k.dw_q::<D>(r * h_inv, h_inv);
-        let f = r * hbar[l] * inv; // ∇_iW = dw f dx
-                                   // V_j ∇_iW = w · dx, in each sum's own association of the products (the separate passes').
-        wg[l] = pj[l].vol * dw * f;
-        wc[l] = if inside[l] { pj[l].vol * (dw * f) } else { 0.0 };
+        w[l] = pj[l].vol * dw * (r * hbar[l] * inv); // V_j ∇_iW = w · dx
     }
     for l in 0..L {
         if V && fluid[l] {
-            s.add(keep, &pi.v, &pj[l].v, wg[l], &dx[l]);
-        }
-        if C {
-            for a in 0..D {
-                for b in 0..D {
-                    s.mc[a][b] -= wc[l] * dx[l][a] * dx[l][b];
-                }
-            }
+            s.add(keep, &pi.v, &pj[l].v, w[l], &dx[l]);
+        } else if C && fluid[l] {
+            add_moment(&mut s.m, w[l], &dx[l]);
+        } else if C && inside[l] {
+            add_moment(&mut s.mw, w[l], &dx[l]);
         }
     }
 }
@@ -1612,7 +1615,7 @@ fn gradient_sums<const G: usize, const V: bool, const C: bool, K: Kernel, const 
         dv_lo: [0.0; D],
         dv_hi: [0.0; D],
         pairs: 0,
-        mc: zero,
+        mw: zero,
     };
     let one = |e: u32, s: &mut GradSums<D>, keep: &mut GradKeep<D>| {
         let j = (e & !GHOST) as usize;
@@ -1649,8 +1652,8 @@ fn gradient_sums<const G: usize, const V: bool, const C: bool, K: Kernel, const 
 /// One neighbour pass for particle `i`: the sums in lane groups ([`gradient_sums`]), with `V`
 /// the velocity gradient (B, M and the neighbours' velocity range, keeping the separations of
 /// the pairs; then G = B M⁻¹ and its limiter, [`limited_gradient`]), with `C` the kernel-gradient
-/// correction's moments (then L, [`super::correction::finish`]). What is not asked for is zero
-/// (G) or the identity (L); wall particles get both.
+/// correction's moments (then L from M = `m` + `mw`, exactly symmetric, [`super::correction::finish`]).
+/// What is not asked for is zero (G) or the identity (L); wall particles get both.
 #[inline(always)]
 fn moments_impl<const V: bool, const C: bool, K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     k: &K,
@@ -1673,7 +1676,18 @@ fn moments_impl<const V: bool, const C: bool, K: Kernel, N: Neighbours + ?Sized,
     } else {
         zero
     };
-    let c = if C { finish(&s.mc) } else { Correction::default() };
+    let c = if C {
+        let mut mc = zero;
+        for a in 0..D {
+            for c in a..D {
+                mc[a][c] = s.m[a][c] + s.mw[a][c];
+                mc[c][a] = mc[a][c];
+            }
+        }
+        finish(&mc)
+    } else {
+        Correction::default()
+    };
     (g, c)
 }
 
