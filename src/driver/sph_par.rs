@@ -837,13 +837,14 @@ impl<const D: usize> SphSystem<D> {
         let state = (3 * D + 7) as f64 * f + 8.0;
         // Workspace: packed, rate, wall aux; x0, v0, rho0, e0; the positions and smoothing lengths
         // of the last list build; sorted index and neighbour count; velocity gradients with the
-        // reconstructed viscosity.
+        // reconstructed viscosity, kernel-gradient corrections with the correction.
         let ws = (core::mem::size_of::<Packed<D>>()
             + core::mem::size_of::<Rate<D>>()
             + core::mem::size_of::<WallAux<D>>()) as f64
             + (3 * D + 3) as f64 * f
             + 8.0
-            + (self.grad.len() * core::mem::size_of::<VelocityGradient<D>>()) as f64 / n;
+            + (self.grad.len() * core::mem::size_of::<VelocityGradient<D>>()) as f64 / n
+            + (self.corr.len() * core::mem::size_of::<crate::sph::Correction<D>>()) as f64 / n;
         let lists = (self.cap * 4) as f64;
         let cells = (self.cell_start.len() * 4 + self.cell_hmax.len() * 8) as f64 / n;
         state + ws + lists + cells

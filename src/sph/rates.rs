@@ -1507,11 +1507,15 @@ impl<const D: usize> GradSums<D> {
             self.dv_lo[a] = if dv < self.dv_lo[a] { dv } else { self.dv_lo[a] };
             self.dv_hi[a] = if dv > self.dv_hi[a] { dv } else { self.dv_hi[a] };
             let wdv = w * dv;
+            let wdx = w * dx[a];
             for c in 0..D {
                 self.b[a][c] += wdv * dx[c];
             }
+            // M as in [`add_moment`] (upper triangle), interleaved with B.
+            for c in a..D {
+                self.m[a][c] -= wdx * dx[c];
+            }
         }
-        add_moment(&mut self.m, w, dx);
         if self.pairs < GRAD_KEEP {
             keep[self.pairs] = MaybeUninit::new(*dx);
         }
