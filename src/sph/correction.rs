@@ -42,11 +42,10 @@
 //! the space, a sparse free surface) the correction is not applied: L = I, [`Correction::active`]
 //! = 0, deterministically ([`L_MAX`]).
 
-use super::neighbours::{Neighbours, GHOST};
-use super::rates::Packed;
+use super::neighbours::Neighbours;
+use super::rates::{correction_one, Packed};
 use super::viscosity::{mirrored_gradient, right_divide};
-use crate::kernel::{Kernel, SUPPORT};
-use crate::math::sqrt;
+use crate::kernel::Kernel;
 
 /// Which equations use the corrected kernel gradient ([`super::SphParams::gradient_correction`]).
 #[repr(u32)]
@@ -161,9 +160,12 @@ fn identity<const D: usize>() -> [[f64; D]; D] {
 }
 
 /// The correction of particle `i` from its list: M_i summed over every neighbour inside the
-/// kernel support (W with h̄_ij, the same pairs as the rates; axis ghosts mirrored), then
-/// inverted (Cramer's rule, [`right_divide`]); the identity with `active` = 0 where M is singular
-/// or L has an entry beyond [`L_MAX`]. Wall particles get the identity too (they have no rates).
+/// kernel support (W with h̄_ij, the same pairs as the rates; axis ghosts mirrored), in lane
+/// groups in list order, the upper triangle: the fluid neighbours' part is the moment matrix of
+/// [`super::rates::velocity_gradient`] (with the reconstructed viscosity both are summed in one
+/// sweep, [`super::rates::gradient_and_correction_with`]), the wall dummies' a sum of its own,
+/// added at the end; then L from M ([`finish`]).
+/// Wall particles get the identity (they have no rates).
 #[inline]
 pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     k: &K,
@@ -171,18 +173,17 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
     lists: &N,
     i: usize,
 ) -> Correction<D> {
-    let pi = &packed[i];
-    if pi.wall != 0.0 {
-        return Correction::default();
-    }
-    let mut m = [[0.0; D]; D];
-    let mut hr = (pi.h, pi.h);
-    if D < 3 {
-        moment_sums::<8, K, D>(k, packed, lists.of(i), pi, &mut m, &mut hr);
-    } else {
-        moment_sums::<4, K, D>(k, packed, lists.of(i), pi, &mut m, &mut hr);
-    }
-    let Some(l) = right_divide(&identity(), &m) else {
+    correction_one(k, packed, lists, i)
+}
+
+/// The correction from the moment matrix `m` = M_i: L = M⁻¹ (Cramer's rule, [`right_divide`]),
+/// applied; the identity with `active` = 0 where M is singular or L has an entry beyond
+/// [`L_MAX`]. `hr` = (h_min, h_max) of the fluid neighbours inside the support (the particle
+/// itself included) gives the limiter weight ψ ([`limiter`]). The one place where L is formed
+/// from the moments.
+#[inline]
+pub fn finish<const D: usize>(m: &[[f64; D]; D], hr: (f64, f64)) -> Correction<D> {
+    let Some(l) = right_divide(&identity(), m) else {
         return Correction::default();
     };
     let ok = l
@@ -196,84 +197,6 @@ pub fn correction<K: Kernel, N: Neighbours + ?Sized, const D: usize>(
         l,
         active: 1.0,
         psi: limiter(hr.0, hr.1),
-    }
-}
-
-/// M_i over the list `entries` of particle `pi` in list order: groups of `G` entries side by side
-/// ([`moment_lanes`]; the compiler packs the lanes), groups with an axis ghost and the tail one by
-/// one (the sums are those of a loop over single pairs, bit for bit). `hr`: the range (h_min,
-/// h_max) of the fluid neighbours inside the support, widened in place ([`limiter`]).
-#[inline(always)]
-fn moment_sums<const G: usize, K: Kernel, const D: usize>(
-    k: &K,
-    packed: &[Packed<D>],
-    entries: &[u32],
-    pi: &Packed<D>,
-    m: &mut [[f64; D]; D],
-    hr: &mut (f64, f64),
-) {
-    let one = |e: u32, m: &mut [[f64; D]; D], hr: &mut (f64, f64)| {
-        let j = (e & !GHOST) as usize;
-        if e & GHOST != 0 {
-            moment_lanes::<1, K, D>(k, pi, &[&packed[j].mirrored()], m, hr);
-        } else {
-            moment_lanes::<1, K, D>(k, pi, &[&packed[j]], m, hr);
-        }
-    };
-    let mut groups = entries.chunks_exact(G);
-    for g in &mut groups {
-        if g.iter().any(|&e| e & GHOST != 0) {
-            g.iter().for_each(|&e| one(e, m, hr));
-            continue;
-        }
-        let pj: [&Packed<D>; G] = core::array::from_fn(|l| &packed[g[l] as usize]);
-        moment_lanes::<G, K, D>(k, pi, &pj, m, hr);
-    }
-    groups.remainder().iter().for_each(|&e| one(e, m, hr));
-}
-
-/// The moment terms −V_j f x_ij ⊗ x_ij (∇_iW_ij = f x_ij, W with h̄_ij) of `L` neighbours side by
-/// side, added to `m` in lane order; pairs outside the support or coincident add nothing.
-/// The smoothing lengths of the fluid neighbours inside the support widen `hr` = (h_min, h_max).
-#[inline(always)]
-fn moment_lanes<const L: usize, K: Kernel, const D: usize>(
-    k: &K,
-    pi: &Packed<D>,
-    pj: &[&Packed<D>; L],
-    m: &mut [[f64; D]; D],
-    hr: &mut (f64, f64),
-) {
-    let mut dx = [[0.0; D]; L];
-    let mut r2 = [0.0; L];
-    let mut hbar = [0.0; L];
-    let mut w = [0.0; L];
-    for l in 0..L {
-        for a in 0..D {
-            dx[l][a] = pi.x[a] - pj[l].x[a];
-            r2[l] += dx[l][a] * dx[l][a];
-        }
-        hbar[l] = 0.5 * (pi.h + pj[l].h);
-    }
-    for l in 0..L {
-        let rmax = SUPPORT * hbar[l];
-        let inside = r2[l] < rmax * rmax && r2[l] != 0.0;
-        let q2 = if inside { r2[l] } else { rmax * rmax };
-        let r = sqrt(q2);
-        // One division: 1/(r² h̄) gives 1/h̄ and 1/r (as the rate pass forms them).
-        let inv = 1.0 / (q2 * hbar[l]);
-        let h_inv = q2 * inv;
-        let f = k.dw_q::<D>(r * h_inv, h_inv) * (r * hbar[l] * inv);
-        w[l] = if inside { pj[l].vol * f } else { 0.0 };
-        let hj = if inside && pj[l].wall == 0.0 { pj[l].h } else { pi.h };
-        hr.0 = if hj < hr.0 { hj } else { hr.0 };
-        hr.1 = if hj > hr.1 { hj } else { hr.1 };
-    }
-    for l in 0..L {
-        for a in 0..D {
-            for b in 0..D {
-                m[a][b] -= w[l] * dx[l][a] * dx[l][b];
-            }
-        }
     }
 }
 
