@@ -52,6 +52,8 @@ const H_MIN: f64 = 0.2;
 const ALPHA: f64 = 3.0;
 /// Default surface fairing (`Bubble3dParams::fair_weight`, Taubin's λ).
 const FAIR: f64 = 0.33;
+/// Default wall band of the fairing (`Bubble3dParams::fair_band`; 0: the whole surface).
+const FAIR_BAND: f64 = 0.0;
 
 /// Command line: `[k] [standoff_m] [--wall-below] [--h-min <R_max>] [--alpha <a>] [--jet-distance <R_max>]
 /// [--smooth-every <steps>]` (`--h-min 0`: no refinement; `--smooth-every 0`: no smoothing).
@@ -65,6 +67,7 @@ struct Opts {
     jet_distance: f64,
     smooth_every: Option<u32>,
     fair: f64,
+    fair_band: f64,
 }
 
 impl Opts {
@@ -100,6 +103,7 @@ impl Opts {
             jet_distance: flag("--jet-distance")?.unwrap_or(if wall_below { 0.05 } else { 0.15 }),
             smooth_every: flag("--smooth-every")?.map(|v| v as u32),
             fair: flag("--fair")?.unwrap_or(FAIR),
+            fair_band: flag("--fair-band")?.unwrap_or(FAIR_BAND),
         })
     }
 
@@ -129,12 +133,18 @@ impl Opts {
         if self.fair != FAIR {
             c += &format!("/fair_{}", self.fair);
         }
+        if self.fair_band != FAIR_BAND {
+            c += &format!("/fair_band_{}", self.fair_band);
+        }
         if let Some(s) = self.smooth_every {
             c += &format!("/smooth_every_{s}");
         }
         c
     }
 }
+/// Wall-gauge sampling interval [steps] and the gauges' distances from the foot of the charge [R_max].
+const GAUGE_EVERY: u64 = 5;
+const GAUGE_OFFSETS: [f64; 2] = [0.5, 1.0];
 /// Frame interval [-] and the end time [-] (a cycle of the free bubble is ≈ 1.9).
 const FRAME_DT: f64 = 0.04;
 const T_MAX: f64 = 3.0;
@@ -190,6 +200,7 @@ fn setup(o: &Opts) -> Res<Run> {
         p.smooth_every = s;
     }
     p.fair_weight = o.fair;
+    p.fair_band = o.fair_band;
     // an icosphere vertex pointing at the wall, the mesh mirror-symmetric about x = 0, the plane of
     // the wall normal and gravity (for the wall below, any plane through the axis)
     let in_plane = if o.wall_below { [0.0, 1.0, 0.0] } else { UP.map(|a| -a) };
@@ -273,8 +284,9 @@ fn gap_si(g: f64, l: f64) -> f64 {
     }
 }
 
-/// One history row (SI): t, V, centroid, energy, Kelvin impulse, gas pressure, wall gap, jet gap.
-fn history_row(run: &Run) -> Vec<f64> {
+/// One history row (SI): t, V, centroid, energy, Kelvin impulse, gas pressure, wall gap, jet gap,
+/// largest speed, triangles, then the wall gauges `gauge` (NaN between their samples).
+fn history_row(run: &Run, gauge: &[f64]) -> Vec<f64> {
     let (d, sc) = (run.b.st.diag, run.sc);
     let l = sc.length;
     let ki = l * l * l * (sc.density * sc.pressure).sqrt();
@@ -289,6 +301,7 @@ fn history_row(run: &Run) -> Vec<f64> {
         d.max_speed * sc.velocity,
         (run.b.tri.len() / 3) as f64,
     ]);
+    row.extend_from_slice(gauge);
     row
 }
 
@@ -304,10 +317,112 @@ struct Outcome {
     end: String,
     drift_e: f64,
     p_dev: f64,
+    gauge: Gauge,
+}
+
+/// The wall-pressure gauge: the pressure on the wall at the foot of the charge and at
+/// [`GAUGE_OFFSETS`] R_max from it (along "up" beside the vertical wall, along +y for the wall
+/// below), every [`GAUGE_EVERY`] steps, from the field of the state (`bem3d::field`).
+struct Gauge {
+    /// Gauge points [m].
+    points_m: Vec<[f64; 3]>,
+    /// Sample times [ms].
+    t_ms: Vec<f64>,
+    /// Pressure [Pa] per gauge (NaN where the field call failed).
+    p: Vec<Vec<f64>>,
+}
+
+impl Gauge {
+    fn new(run: &Run, wall_below: bool) -> Res<Gauge> {
+        let along = if wall_below { [0.0, 1.0, 0.0] } else { UP };
+        let pts = run
+            .b
+            .wall_gauge_points([0.0; 3], along, &GAUGE_OFFSETS)
+            .ok_or("wall gauge without a wall")?;
+        let points_m: Vec<[f64; 3]> = pts.iter().map(|q| q.map(|c| c * run.sc.length)).collect();
+        let p = vec![vec![]; points_m.len()];
+        Ok(Gauge {
+            points_m,
+            t_ms: vec![],
+            p,
+        })
+    }
+
+    /// Samples the gauge at the current state; returns the pressures (NaN on a failed call, e.g. a
+    /// point inside the bubble).
+    fn sample(&mut self, run: &Run) -> Vec<f64> {
+        let mut out = vec![undex::bem3d::field::Field3dSample::default(); self.points_m.len()];
+        let vals: Vec<f64> = match run.b.field_at_si(&run.sc, &self.points_m, &mut out) {
+            Ok(()) => out.iter().map(|s| s.pressure).collect(),
+            Err(_) => vec![f64::NAN; self.points_m.len()],
+        };
+        self.t_ms.push(run.b.st.t * run.sc.time * 1e3);
+        for (series, v) in self.p.iter_mut().zip(&vals) {
+            series.push(*v);
+        }
+        vals
+    }
+
+    /// Raw peak (Pa, ms) of gauge `g` and the peak of its 5-sample centred running median (which
+    /// removes isolated spikes of a few samples from a film thinner than a panel and keeps a pulse
+    /// at least three samples wide).
+    fn peaks(&self, g: usize) -> ((f64, f64), (f64, f64)) {
+        let v = &self.p[g];
+        let best = |w: &[f64]| {
+            w.iter()
+                .enumerate()
+                .filter(|(_, x)| x.is_finite())
+                .fold((f64::NAN, f64::NAN), |b, (i, &x)| {
+                    if b.0.is_nan() || x > b.0 {
+                        (x, self.t_ms[i])
+                    } else {
+                        b
+                    }
+                })
+        };
+        let med: Vec<f64> = (0..v.len())
+            .map(|i| {
+                let mut w: Vec<f64> = v[i.saturating_sub(2)..(i + 3).min(v.len())]
+                    .iter()
+                    .copied()
+                    .filter(|x| x.is_finite())
+                    .collect();
+                w.sort_by(f64::total_cmp);
+                w.get(w.len() / 2).copied().unwrap_or(f64::NAN)
+            })
+            .collect();
+        (best(v), best(&med))
+    }
+
+    fn summary(&self) -> JsonObject {
+        let mut o = JsonObject::new()
+            .with("every_steps", GAUGE_EVERY as usize)
+            .with("offsets_r_max", GAUGE_OFFSETS.to_vec())
+            .with("filter", "5-sample centred running median")
+            .with("samples", self.t_ms.len());
+        for (g, pt) in self.points_m.iter().enumerate() {
+            let ((raw, t_raw), (filt, t_filt)) = self.peaks(g);
+            let name = if g == 0 {
+                "foot".to_string()
+            } else {
+                format!("at_{}_r_max", GAUGE_OFFSETS[g - 1])
+            };
+            o = o.with(
+                &name,
+                JsonObject::new()
+                    .with("point_m", pt.to_vec())
+                    .with("peak_pa", raw)
+                    .with("t_peak_ms", t_raw)
+                    .with("peak_filtered_pa", filt)
+                    .with("t_peak_filtered_ms", t_filt),
+            );
+        }
+        o
+    }
 }
 
 /// Steps until the jet, the guard, the film check or T_MAX; writes frames, history and progress.
-fn integrate(run: &mut Run, dir: &CaseDir) -> Res<Outcome> {
+fn integrate(run: &mut Run, dir: &CaseDir, gauge: Gauge) -> Res<Outcome> {
     let mut series = FrameSeries::with_prefix(dir.path(), "bubble3d", "surface")?;
     let cols = [
         "t_ms",
@@ -325,6 +440,9 @@ fn integrate(run: &mut Run, dir: &CaseDir) -> Res<Outcome> {
         "jet_gap_m",
         "max_speed_mps",
         "triangles",
+        "p_wall_foot_pa",
+        "p_wall_0.5r_pa",
+        "p_wall_1r_pa",
     ];
     let mut csv = CsvWriter::create_commented(
         dir.file("history.csv"),
@@ -345,11 +463,17 @@ fn integrate(run: &mut Run, dir: &CaseDir) -> Res<Outcome> {
         end: String::new(),
         drift_e: 0.0,
         p_dev: 0.0,
+        gauge,
     };
     let (mut next_frame, mut last_frame) = (0.0, None);
     loop {
         let d = run.b.st.diag;
-        csv.row(&history_row(run))?;
+        let g = if run.b.st.steps % GAUGE_EVERY == 0 || run.b.st.jet_fired == 1 {
+            o.gauge.sample(run)
+        } else {
+            vec![f64::NAN; o.gauge.points_m.len()]
+        };
+        csv.row(&history_row(run, &g))?;
         o.t_ms.push(d.t * run.sc.time * 1e3);
         o.r_eq.push(d.r_eq * run.sc.length);
         let n = run.b.p.wall_normal;
@@ -438,7 +562,8 @@ fn main() -> Res<()> {
         p.delta,
         gamma(&p)
     );
-    let o = integrate(&mut run, &dir)?;
+    let gauge = Gauge::new(&run, opts.wall_below)?;
+    let o = integrate(&mut run, &dir, gauge)?;
     let st = run.b.st;
     let toward_wall = p.wall_normal.map(|a| -a);
     let fired = st.jet_fired == 1;
@@ -479,6 +604,8 @@ fn main() -> Res<()> {
         .with("refine_alpha", run.b.refine.map(|r| r.alpha))
         .with("refinement_passes", run.b.refinements)
         .with("jet_distance", p.jet_distance)
+        .with("fair_weight", p.fair_weight)
+        .with("fair_band", p.fair_band)
         .with("nodes", run.b.phi.len())
         .with("icosphere_divisions", k)
         .with("standoff_m", gamma(&p) * sc.length)
@@ -507,6 +634,7 @@ fn main() -> Res<()> {
         .with("t_end_ms", st.t * sc.time * 1e3)
         .with("end", o.end.as_str())
         .with("wall_time_s", wall_s)
+        .with("wall_gauge", o.gauge.summary())
         .write(dir.file("summary.json"))?;
     plot(&o, &dir)?;
     println!(
@@ -538,7 +666,8 @@ fn main() -> Res<()> {
     Ok(())
 }
 
-/// `bubble3d.png`: equivalent radius (top) and centroid drift (bottom) against time.
+/// `bubble3d.png`: equivalent radius (top) and centroid drift (bottom) against time;
+/// `wall_gauge.png`: the wall gauges' pressure.
 fn plot(o: &Outcome, dir: &CaseDir) -> Res<()> {
     let r_mm: Vec<f64> = o.r_eq.iter().map(|r| r * 1e3).collect();
     let top = LinePlot::new("bubble3d: equivalent radius (3V/4π)^(1/3)")
@@ -551,5 +680,25 @@ fn plot(o: &Outcome, dir: &CaseDir) -> Res<()> {
         .line("toward the wall", &o.t_ms[..], &o.drift_wall[..])
         .line("up (+z, against gravity)", &o.t_ms[..], &o.drift_up[..]);
     write_panels(&[top, bottom], 1000, 480, dir.file("bubble3d.png"))?;
+    let g = &o.gauge;
+    let mut lp = LinePlot::new("bubble3d: wall pressure (field of the 3-D BEM state)")
+        .x_label("t [ms]")
+        .y_label("p [kPa]");
+    for (k, series) in g.p.iter().enumerate() {
+        let name = if k == 0 {
+            "foot of the charge".to_string()
+        } else {
+            format!("{} R_max from it", GAUGE_OFFSETS[k - 1])
+        };
+        let (t, v): (Vec<f64>, Vec<f64>) = g
+            .t_ms
+            .iter()
+            .zip(series)
+            .filter(|(_, p)| p.is_finite())
+            .map(|(t, p)| (*t, p * 1e-3))
+            .unzip();
+        lp = lp.line(&name, t, v);
+    }
+    write_panels(&[lp], 1000, 480, dir.file("wall_gauge.png"))?;
     Ok(())
 }

@@ -1056,3 +1056,60 @@ fn refined_near_wall_bubble_against_axisymmetric_bem() {
     }
     assert!(b[4] < -0.99, "jet direction · wall normal = {}", b[4]);
 }
+
+/// The wall-pressure gauge of the `bubble3d` example (`Bubble3dRun::wall_gauge_points` +
+/// `Bubble3dRun::field_at_si`): a moving bubble near a wall below it with gravity along the wall
+/// normal (axisymmetric: R = 0.5, φ = −0.1, ε = 2, γ = 1.5, δ = 0.3), the gauges at the foot of the
+/// centre and 0.5, 1 R_max from it, against the axisymmetric BEM's field of the same state
+/// (`bem::field_pressure`, 81 nodes, its own solve, image and φ_t problem): the dynamic pressure
+/// p − p∞ + ρ g z within 1 % at 320 triangles and closer at 500 (the flat-triangle error, as in
+/// `tests/bem3d_field.rs`'s single-state check).
+#[test]
+fn wall_gauge_matches_the_axisymmetric_wall_load() {
+    use undex::bem::scaling::BemScaling;
+    use undex::bem::{field_pressure, field_pressure_workspace_len, init_sphere, BemFieldSample, BemParams};
+    use undex::bem3d::field::Field3dSample;
+    let (r0, phi0, eps, gamma, delta) = (0.5f64, -0.1, 2.0, 1.5, 0.3);
+    let sc = BemScaling::from_si(1.0, 1.0, 0.0, 1.0).unwrap(); // nondimensional
+    let axis = [0.0, 0.0, 1.0];
+    let mut errs = vec![];
+    for k in [4usize, 5] {
+        let p = Bubble3dParams::near_wall(eps, 1.4, r0, gamma, delta, axis, axis);
+        let mut run = Run3::icosphere(p, k, r0, axis.map(|a| -a), [0.0, 1.0, 0.0]).unwrap();
+        run.phi.fill(phi0);
+        // along a direction off every mesh plane of symmetry
+        let pts = run
+            .wall_gauge_points([0.0; 3], [0.7f64.cos(), 0.7f64.sin(), 0.4], &[0.5, 1.0])
+            .unwrap();
+        assert!(pts.iter().all(|q| (q[2] + gamma).abs() < 1e-15), "{pts:?}");
+        let mut out = vec![Field3dSample::default(); 3];
+        run.field_at_si(&sc, &pts, &mut out).unwrap();
+        let rz: Vec<[f64; 2]> = pts.iter().map(|q| [q[0].hypot(q[1]), q[2]]).collect();
+        assert!((rz[1][0] - 0.5).abs() < 1e-14 && (rz[2][0] - 1.0).abs() < 1e-14);
+        let pa = BemParams::near_wall(eps, 1.4, r0, gamma, delta);
+        let na = 81;
+        let (mut r, mut z, mut ph) = (vec![0.0; na], vec![0.0; na], vec![0.0; na]);
+        init_sphere(r0, 0.0, phi0, &mut r, &mut z, &mut ph).unwrap();
+        let mut axi = [BemFieldSample::default(); 3];
+        let mut wsa = vec![0.0; field_pressure_workspace_len(na, 3)];
+        field_pressure(&pa, &sc, &r, &z, &ph, &rz, &mut axi, &mut wsa).unwrap();
+        let hyd = delta * delta * gamma; // −δ² z on the wall, alike in both
+        let e = out
+            .iter()
+            .zip(&axi)
+            .map(|(s, a)| ((s.pressure - 1.0 - hyd) / (a.pressure - 1.0 - hyd) - 1.0).abs())
+            .fold(0.0f64, f64::max);
+        println!(
+            "wall gauge, {} triangles: dynamic p − p∞ (foot, 0.5, 1) 3-D {:.5} {:.5} {:.5}, axisymmetric {:.5} {:.5} {:.5}; max rel. error {e:.3e}",
+            run.tri.len() / 3,
+            out[0].pressure - 1.0 - hyd,
+            out[1].pressure - 1.0 - hyd,
+            out[2].pressure - 1.0 - hyd,
+            axi[0].pressure - 1.0 - hyd,
+            axi[1].pressure - 1.0 - hyd,
+            axi[2].pressure - 1.0 - hyd
+        );
+        errs.push(e);
+    }
+    assert!(errs[0] < 1e-2 && errs[1] < errs[0], "{errs:?}");
+}

@@ -93,8 +93,14 @@ pub struct Bubble3dParams {
     /// Taubin weight λ ∈ [0, 0.5] of the surface fairing that runs with the tangential smoothing
     /// (0: none; [`Self::benchmark`] 0): two Laplacian passes of the node's normal offset and of φ,
     /// λ then μ = λ/(0.1 λ − 1), which damp the node-to-node sawtooth and keep smooth shapes
-    /// (no shrinking; Taubin 1995) [-].
+    /// (no shrinking; Taubin 1995) [-]. With it the enclosed volume is restored after the smoothing
+    /// and fairing by a uniform normal offset (Desbrun et al. 1999's volume restoration).
     pub fair_weight: f64,
+    /// Wall band of the fairing [-] (≥ 0; 0: the whole surface; ignored without a wall): the
+    /// fairing weight of a node is `fair_weight` where its wall gap is below `fair_band`, tapers
+    /// linearly to 0 at `2 fair_band` and is 0 beyond, so that only the nearly flat surface facing
+    /// the wall, where the node-to-node sawtooth grows, is faired and the jet is left alone.
+    pub fair_band: f64,
 }
 
 impl Bubble3dParams {
@@ -120,6 +126,7 @@ impl Bubble3dParams {
             has_wall: 0,
             smooth_every: 5,
             fair_weight: 0.0,
+            fair_band: 0.0,
         }
     }
 
@@ -191,9 +198,10 @@ impl Bubble3dParams {
             }
         }
         finite(self.fair_weight, "fair_weight")?;
-        if !(0.0..=0.5).contains(&self.fair_weight) {
+        finite(self.fair_band, "fair_band")?;
+        if !(0.0..=0.5).contains(&self.fair_weight) || self.fair_band < 0.0 {
             return Err(Error::InvalidParameter {
-                what: "fair_weight must be in [0, 0.5]",
+                what: "fair_weight must be in [0, 0.5] and fair_band ≥ 0",
             });
         }
         if self.smooth_weight > 1.0 || self.has_wall > 1 {
@@ -214,6 +222,12 @@ impl Bubble3dParams {
     #[inline]
     pub fn gas_energy(&self, v: f64) -> f64 {
         adiabatic_gas_energy(self.epsilon, self.v_ref, self.lambda, v)
+    }
+
+    /// Signed distance of `x` from the wall plane (positive in the water).
+    #[inline]
+    fn gap(&self, x: &[f64; 3]) -> f64 {
+        dot(&sub(x, &self.wall_point), &self.wall_normal)
     }
 
     /// Reflection of `x` in the wall plane.
@@ -861,12 +875,7 @@ pub fn step(
     s.steps += 1;
     on_y0(&mut w, |yx, yp, w| {
         if p.smooth_every > 0 && s.steps % p.smooth_every as u64 == 0 && p.smooth_weight > 0.0 {
-            smooth_tangential(p, tri, yx, yp, w)?;
-            if p.fair_weight > 0.0 {
-                let lam = p.fair_weight;
-                fair_pass(p, tri, yx, yp, w, lam)?;
-                fair_pass(p, tri, yx, yp, w, lam / (0.1 * lam - 1.0))?;
-            }
+            regularise(p, tri, yx, yp, w)?;
         }
         solve_state(p, &mut s, tri, yx, yp, w)
     })?;
@@ -910,59 +919,77 @@ fn combine(x: &[f64], phi: &[f64], k: &[f64], c: f64, out: &mut [f64]) {
 /// Wall gap below which the smoothing is limited (the axisymmetric BEM's `FILM_BAND`, 0.05 R_max).
 const FILM_BAND: f64 = 0.05;
 
+/// The neighbourhood sums both mesh passes use, from the current surface: node normals, gradients
+/// and area sums ([`node_geometry`]), then in `w.tmp` the area-weighted sum of the triangle
+/// centroids (3n) and the smallest wall gap over the node's triangles (n, `f64::MAX` without a
+/// wall), in `w.acc` the area-weighted sum of the triangles' mean φ (n). (`w.acc` is free after the
+/// RK stages.)
+fn node_stencil(p: &Bubble3dParams, tri: &[u32], x: &[f64], phi: &[f64], w: &mut Work<'_>) -> Result<()> {
+    let n = phi.len();
+    let mesh = Mesh::new(x, tri)?;
+    node_geometry(&mesh, phi, w);
+    let (c, gmin) = w.tmp.split_at_mut(3 * n);
+    c.fill(0.0);
+    gmin[..n].fill(f64::MAX);
+    w.acc[..n].fill(0.0);
+    for t in 0..mesh.n_triangles() {
+        let idx = mesh.triangle(t);
+        let a = mesh.panel(t);
+        let nn = cross(&sub(&a[1], &a[0]), &sub(&a[2], &a[0]));
+        let area2 = sqrt(dot(&nn, &nn));
+        let g3 = if p.has_wall != 0 {
+            a.iter().map(|xi| p.gap(xi)).fold(f64::MAX, f64::min)
+        } else {
+            f64::MAX
+        };
+        let pm = (phi[idx[0]] + phi[idx[1]] + phi[idx[2]]) / 3.0;
+        for &i in &idx {
+            for k in 0..3 {
+                c[3 * i + k] += area2 * (a[0][k] + a[1][k] + a[2][k]) / 3.0;
+            }
+            w.acc[i] += area2 * pm;
+            gmin[i] = gmin[i].min(g3);
+        }
+    }
+    Ok(())
+}
+
+/// The film limiter of both mesh passes: with a wall, the move `d` of a node at `xi` whose
+/// neighbourhood's smallest gap `gm` is below [`FILM_BAND`] is shortened (not turned) so that the
+/// node keeps at least that gap.
+fn film_limit(p: &Bubble3dParams, xi: &[f64; 3], gm: f64, d: [f64; 3]) -> [f64; 3] {
+    if p.has_wall == 0 {
+        return d;
+    }
+    let g = p.gap(xi);
+    let toward = dot(&d, &p.wall_normal);
+    if gm < FILM_BAND && toward < 0.0 && g + toward < gm {
+        let s = ((gm - g) / toward).clamp(0.0, 1.0);
+        d.map(|v| s * v)
+    } else {
+        d
+    }
+}
+
 /// Area-weighted tangential Laplacian smoothing with relaxation `p.smooth_weight` (module doc), φ
-/// carried along with the surface gradient. Uses `w.tmp` (3n offsets, then n gaps), `w.nrm`,
-/// `w.grad`, `w.wsum`.
+/// carried along with the surface gradient; the neighbourhood of [`node_stencil`].
 ///
-/// **Film limiter** (the axisymmetric BEM's, [`crate::bem::bubble`]): with a wall, a node whose
-/// gap is below [`FILM_BAND`] keeps at least the smallest gap of itself and its neighbours before
-/// the smoothing (its offset is shortened, not turned): on the high-curvature rim of a thin film
-/// the tangent-plane move cuts the chord toward the wall, which step after step closed the film
-/// numerically.
+/// **Film limiter** (the axisymmetric BEM's, [`crate::bem::bubble`]; [`film_limit`]): with a wall,
+/// a node whose gap is below [`FILM_BAND`] keeps at least the smallest gap of itself and its
+/// neighbours before the smoothing: on the high-curvature rim of a thin film the tangent-plane
+/// move cuts the chord toward the wall, which step after step closed the film numerically.
 fn smooth_tangential(p: &Bubble3dParams, tri: &[u32], x: &mut [f64], phi: &mut [f64], w: &mut Work<'_>) -> Result<()> {
     let n = phi.len();
     let omega = p.smooth_weight;
-    let gap_of = |xi: &[f64; 3]| dot(&sub(xi, &p.wall_point), &p.wall_normal);
-    {
-        let mesh = Mesh::new(x, tri)?;
-        node_geometry(&mesh, phi, w);
-        let (c, gmin) = w.tmp.split_at_mut(3 * n);
-        c.fill(0.0);
-        gmin[..n].fill(f64::MAX);
-        w.wsum.fill(0.0);
-        for t in 0..mesh.n_triangles() {
-            let a = mesh.panel(t);
-            let nn = cross(&sub(&a[1], &a[0]), &sub(&a[2], &a[0]));
-            let area2 = sqrt(dot(&nn, &nn));
-            let g3 = if p.has_wall != 0 {
-                a.iter().map(gap_of).fold(f64::MAX, f64::min)
-            } else {
-                f64::MAX
-            };
-            for &i in &mesh.triangle(t) {
-                for k in 0..3 {
-                    c[3 * i + k] += area2 * (a[0][k] + a[1][k] + a[2][k]) / 3.0;
-                }
-                w.wsum[i] += area2;
-                gmin[i] = gmin[i].min(g3);
-            }
-        }
-    }
+    node_stencil(p, tri, x, phi, w)?;
     for i in 0..n {
         let xi = at3(x, i);
         let ci: [f64; 3] = core::array::from_fn(|k| w.tmp[3 * i + k] / w.wsum[i]);
         let nv = at3(w.nrm, i);
         let d = sub(&ci, &xi);
         let dn = dot(&d, &nv);
-        let mut dt: [f64; 3] = core::array::from_fn(|k| omega * (d[k] - dn * nv[k]));
-        if p.has_wall != 0 {
-            let (g, gm) = (gap_of(&xi), w.tmp[3 * n + i]);
-            let toward = dot(&dt, &p.wall_normal);
-            if gm < FILM_BAND && toward < 0.0 && g + toward < gm {
-                let s = ((gm - g) / toward).clamp(0.0, 1.0);
-                dt = dt.map(|v| s * v);
-            }
-        }
+        let dt: [f64; 3] = core::array::from_fn(|k| omega * (d[k] - dn * nv[k]));
+        let dt = film_limit(p, &xi, w.tmp[3 * n + i], dt);
         let gt = tangential_gradient(w, i);
         phi[i] += dot(&gt, &dt);
         for k in 0..3 {
@@ -1059,14 +1086,25 @@ pub fn refine_at_wall(
     Ok((nn, nt))
 }
 
+/// Weight (0 … 1) of the fairing at a node with wall gap `gap` ([`Bubble3dParams::fair_band`]):
+/// 1 within the band, a linear taper to 0 at twice the band, 0 beyond; 1 everywhere without a
+/// wall or a band.
+fn fair_taper(p: &Bubble3dParams, gap: f64) -> f64 {
+    if p.has_wall == 0 || p.fair_band <= 0.0 {
+        1.0
+    } else {
+        (2.0 - gap / p.fair_band).clamp(0.0, 1.0)
+    }
+}
+
 /// One pass of the surface fairing ([`Bubble3dParams::fair_weight`]): every node moved by `lam`
 /// times the normal part of the offset to the area-weighted centroid of its triangles, φ by `lam`
 /// times the offset of the area-weighted mean of φ over them (the linear element's mean), both
-/// with the old geometry; the film limiter of [`smooth_tangential`]. Taubin 1995 ("A signal
-/// processing approach to fair surface design", SIGGRAPH): the pair λ, μ = λ/(0.1 λ − 1) has the
-/// pass band k < 0.1 of the (normalised) Laplacian, so the sawtooth (k ≈ 1–2) is damped by a
-/// factor ≈ 0.6–0.8 per pair at λ = 0.33 and the sphere's curvature (k ≈ h²) is kept. Uses `w.tmp`
-/// (3n centroids, n means), `w.grad` (n gaps), `w.nrm`, `w.wsum`.
+/// with the old geometry and scaled by [`fair_taper`]; the film limiter of [`smooth_tangential`].
+/// Taubin 1995 ("A signal processing approach to fair surface design", SIGGRAPH): the pair λ,
+/// μ = λ/(0.1 λ − 1) has the pass band k < 0.1 of the (normalised) Laplacian, so the sawtooth
+/// (k ≈ 1–2) is damped by a factor ≈ 0.6–0.8 per pair at λ = 0.33 and the sphere's curvature
+/// (k ≈ h²) is kept. The neighbourhood of [`node_stencil`].
 fn fair_pass(
     p: &Bubble3dParams,
     tri: &[u32],
@@ -1076,55 +1114,108 @@ fn fair_pass(
     lam: f64,
 ) -> Result<()> {
     let n = phi.len();
-    let gap_of = |xi: &[f64; 3]| dot(&sub(xi, &p.wall_point), &p.wall_normal);
-    {
-        let mesh = Mesh::new(x, tri)?;
-        node_geometry(&mesh, phi, w);
-        let (c, pbar) = w.tmp.split_at_mut(3 * n);
-        c.fill(0.0);
-        pbar[..n].fill(0.0);
-        w.grad[..n].fill(f64::MAX);
-        w.wsum.fill(0.0);
-        for t in 0..mesh.n_triangles() {
-            let idx = mesh.triangle(t);
-            let a = mesh.panel(t);
-            let nn = cross(&sub(&a[1], &a[0]), &sub(&a[2], &a[0]));
-            let area2 = sqrt(dot(&nn, &nn));
-            let g3 = if p.has_wall != 0 {
-                a.iter().map(gap_of).fold(f64::MAX, f64::min)
-            } else {
-                f64::MAX
-            };
-            let pm = (phi[idx[0]] + phi[idx[1]] + phi[idx[2]]) / 3.0;
-            for &i in &idx {
-                for k in 0..3 {
-                    c[3 * i + k] += area2 * (a[0][k] + a[1][k] + a[2][k]) / 3.0;
-                }
-                pbar[i] += area2 * pm;
-                w.wsum[i] += area2;
-                w.grad[i] = w.grad[i].min(g3);
-            }
-        }
-    }
+    node_stencil(p, tri, x, phi, w)?;
     for i in 0..n {
         let xi = at3(x, i);
+        let li = lam * fair_taper(p, p.gap(&xi));
+        if li == 0.0 {
+            continue;
+        }
         let nv = at3(w.nrm, i);
         let dn = (0..3)
             .map(|k| (w.tmp[3 * i + k] / w.wsum[i] - xi[k]) * nv[k])
             .sum::<f64>();
-        let mut dx: [f64; 3] = core::array::from_fn(|k| lam * dn * nv[k]);
-        if p.has_wall != 0 {
-            let (g, gm) = (gap_of(&xi), w.grad[i]);
-            let toward = dot(&dx, &p.wall_normal);
-            if gm < FILM_BAND && toward < 0.0 && g + toward < gm {
-                let s = ((gm - g) / toward).clamp(0.0, 1.0);
-                dx = dx.map(|v| s * v);
-            }
-        }
+        let dx = film_limit(p, &xi, w.tmp[3 * n + i], core::array::from_fn(|k| li * dn * nv[k]));
         for k in 0..3 {
             x[3 * i + k] += dx[k];
         }
-        phi[i] += lam * (w.tmp[3 * n + i] / w.wsum[i] - phi[i]);
+        phi[i] += li * (w.acc[i] / w.wsum[i] - phi[i]);
+    }
+    Ok(())
+}
+
+/// Iterations at most of [`restore_volume`] (each shrinks the volume error by the relative change
+/// of the surface's area under the offset, ≈ 10⁻³; round-off is reached in 3–4).
+const VOLUME_ITERATIONS: usize = 8;
+
+/// Restores the enclosed volume `v0` after the mesh passes by a uniform offset `d` along the node
+/// normals of every node outside the film band (with a wall, nodes whose gap is below
+/// [`FILM_BAND`] stay where the film limiter put them), the volume restoration of Desbrun, Meyer,
+/// Schröder & Barr 1999 ("Implicit fairing of irregular meshes using diffusion and curvature flow",
+/// SIGGRAPH, §5.3) done as a normal offset instead of their scaling about the centroid (which would
+/// move the nodes facing the wall toward it). `d` solves `V(d) = v0` by the chord method with the
+/// slope `dV/dd = Σ_i |Σ_t 2A_t n_t| / 6` (the exact derivative at `d = 0`), to round-off; φ moves
+/// with the node as `φ += q d` (`q` = ∂φ/∂n of the step's start state, `w.q`). Uses `w.tmp` (3n),
+/// `w.nrm`.
+fn restore_volume(
+    p: &Bubble3dParams,
+    tri: &[u32],
+    x: &mut [f64],
+    phi: &mut [f64],
+    w: &mut Work<'_>,
+    v0: f64,
+) -> Result<()> {
+    let n = phi.len();
+    w.tmp[..3 * n].fill(0.0);
+    {
+        let mesh = Mesh::new(x, tri)?;
+        for t in 0..mesh.n_triangles() {
+            let a = mesh.panel(t);
+            let nn = cross(&sub(&a[1], &a[0]), &sub(&a[2], &a[0]));
+            for &i in &mesh.triangle(t) {
+                for k in 0..3 {
+                    w.tmp[3 * i + k] += nn[k];
+                }
+            }
+        }
+    }
+    let movable = |xi: &[f64; 3]| p.has_wall == 0 || p.gap(xi) >= FILM_BAND;
+    let mut slope = 0.0;
+    for i in 0..n {
+        let nv = at3(w.tmp, i);
+        let len = sqrt(dot(&nv, &nv));
+        let on = movable(&at3(x, i)) && len > 0.0;
+        for k in 0..3 {
+            w.nrm[3 * i + k] = if on { nv[k] / len } else { 0.0 };
+        }
+        if on {
+            slope += len / 6.0;
+        }
+    }
+    if !(slope > 0.0) {
+        return Ok(());
+    }
+    let mut d_total = 0.0;
+    for _ in 0..VOLUME_ITERATIONS {
+        let (v, _) = volume_moments(&Mesh::new(x, tri)?);
+        let d = (v0 - v) / slope;
+        if !(abs(v0 - v) > 4.0 * f64::EPSILON * abs(v0)) || !d.is_finite() {
+            break;
+        }
+        for (xk, nk) in x.iter_mut().zip(w.nrm.iter()) {
+            *xk += d * nk;
+        }
+        d_total += d;
+    }
+    for i in 0..n {
+        if w.nrm[3 * i] != 0.0 || w.nrm[3 * i + 1] != 0.0 || w.nrm[3 * i + 2] != 0.0 {
+            phi[i] += w.q[i] * d_total;
+        }
+    }
+    Ok(())
+}
+
+/// The mesh passes of a smoothing step: the tangential smoothing, then with
+/// [`Bubble3dParams::fair_weight`] the Taubin pair of fairing passes and the volume restoration to
+/// the volume before the passes.
+fn regularise(p: &Bubble3dParams, tri: &[u32], x: &mut [f64], phi: &mut [f64], w: &mut Work<'_>) -> Result<()> {
+    let v0 = volume_moments(&Mesh::new(x, tri)?).0;
+    smooth_tangential(p, tri, x, phi, w)?;
+    if p.fair_weight > 0.0 {
+        let lam = p.fair_weight;
+        fair_pass(p, tri, x, phi, w, lam)?;
+        fair_pass(p, tri, x, phi, w, lam / (0.1 * lam - 1.0))?;
+        restore_volume(p, tri, x, phi, w, v0)?;
     }
     Ok(())
 }
@@ -1228,4 +1319,95 @@ pub fn potential_at(
         *o = u;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bem3d::{sphere_counts, sphere_mesh, SphereBase};
+
+    /// A 320-triangle unit icosphere with uncorrelated radial node noise of ±2 % and a φ of the
+    /// same kind, `q` = the radial coordinate (any smooth field): `(tri, x, phi, q)`.
+    fn rough_sphere(
+        c: [f64; 3],
+    ) -> (
+        std::vec::Vec<u32>,
+        std::vec::Vec<f64>,
+        std::vec::Vec<f64>,
+        std::vec::Vec<f64>,
+    ) {
+        let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 4).unwrap();
+        let (mut x, mut tri) = (std::vec![0.0; 3 * nn], std::vec![0u32; 3 * nt]);
+        sphere_mesh(SphereBase::Icosahedron, 4, 1.0, [0.0; 3], &mut x, &mut tri).unwrap();
+        let mut phi = std::vec![0.0; nn];
+        let mut q = std::vec![0.0; nn];
+        for i in 0..nn {
+            let h = libm::sin(12.9898 * i as f64 + 0.3) * 43758.5453; // a hash in [−1, 1]
+            let s = 2.0 * (h - libm::floor(h)) - 1.0;
+            for k in 0..3 {
+                x[3 * i + k] = c[k] + (1.0 + 0.02 * s) * x[3 * i + k];
+            }
+            phi[i] = -0.2 + 0.01 * s;
+            q[i] = 0.3 + 0.1 * x[3 * i + 2];
+        }
+        (tri, x, phi, q)
+    }
+
+    /// Volume restoration (Desbrun et al. 1999, as a normal offset): the volume of a rough sphere
+    /// after the smoothing and the Taubin pair equals the volume before to round-off, free and next
+    /// to a wall (nodes in the film band held, the fairing in a wall band); without the
+    /// restoration the same passes change it by far more (the test can fail).
+    #[test]
+    fn fairing_keeps_the_volume_to_round_off() {
+        let mut free = Bubble3dParams::benchmark(100.0, 1.4, 1.0);
+        free.fair_weight = 0.33;
+        let mut wall = Bubble3dParams::near_wall(100.0, 1.4, 1.0, 1.04, 0.2, [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]);
+        wall.fair_weight = 0.33;
+        wall.fair_band = 0.3;
+        for p in [free, wall] {
+            let (tri, x0, phi0, q) = rough_sphere([0.0; 3]);
+            let n = phi0.len();
+            let mut ws = std::vec![0.0; workspace_len(n)];
+            let v0 = volume_moments(&Mesh::new(&x0, &tri).unwrap()).0;
+            let (mut x, mut phi) = (x0.clone(), phi0.clone());
+            let (mut xu, mut phu) = (x0.clone(), phi0.clone());
+            {
+                let mut w = split_work(&mut ws, n).unwrap();
+                w.q.copy_from_slice(&q);
+                regularise(&p, &tri, &mut x, &mut phi, &mut w).unwrap();
+                // the same passes without the restoration
+                smooth_tangential(&p, &tri, &mut xu, &mut phu, &mut w).unwrap();
+                fair_pass(&p, &tri, &mut xu, &mut phu, &mut w, 0.33).unwrap();
+                fair_pass(&p, &tri, &mut xu, &mut phu, &mut w, 0.33 / (0.033 - 1.0)).unwrap();
+            }
+            let v1 = volume_moments(&Mesh::new(&x, &tri).unwrap()).0;
+            let vu = volume_moments(&Mesh::new(&xu, &tri).unwrap()).0;
+            std::println!(
+                "wall {}: V0 {v0:.15}, restored {:+.2e}, unrestored {:+.2e} (relative)",
+                p.has_wall,
+                v1 / v0 - 1.0,
+                vu / v0 - 1.0
+            );
+            assert!((v1 / v0 - 1.0).abs() < 1e-14, "restored volume {v1} against {v0}");
+            assert!(
+                (vu / v0 - 1.0).abs() > 1e-5,
+                "the passes changed the volume only by {}",
+                vu / v0 - 1.0
+            );
+            // the roughness is damped: the rms radial deviation shrinks (a pair damps uncorrelated
+            // node noise, k ≈ 1, by ≈ 0.9 and the sawtooth, k ≈ 2, by ≈ 0.6)
+            let rough = |x: &[f64]| {
+                let r: std::vec::Vec<f64> = x
+                    .chunks(3)
+                    .map(|v| sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+                    .collect();
+                let m = r.iter().sum::<f64>() / r.len() as f64;
+                sqrt(r.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / r.len() as f64)
+            };
+            if p.has_wall == 0 {
+                std::println!("rms radial deviation {:.4e} → {:.4e}", rough(&x0), rough(&x));
+                assert!(rough(&x) < 0.95 * rough(&x0), "{} vs {}", rough(&x), rough(&x0));
+            }
+        }
+    }
 }

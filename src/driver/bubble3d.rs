@@ -1,8 +1,11 @@
 //! A 3-D BEM bubble run held in `Vec`s ([`crate::bem3d::bubble`] on an [`oriented_icosphere`]): the
 //! one set-up of `examples/bubble3d.rs` and `tests/bem3d_bubble.rs`, with optional local refinement
-//! next to the wall after every step ([`Bubble3dRun::refine`]).
+//! next to the wall after every step ([`Bubble3dRun::refine`]) and the field at host points
+//! ([`Bubble3dRun::field_at_si`], e.g. a wall-pressure gauge at [`Bubble3dRun::wall_gauge_points`]).
 
+use crate::bem::scaling::BemScaling;
 use crate::bem3d::bubble::{refine_at_wall, refresh, start, step, workspace_len};
+use crate::bem3d::field::{field_at_si, field_workspace_len, Field3dSample};
 use crate::bem3d::{
     oriented_icosphere, refine_scratch_len, sphere_counts, Bubble3dParams, Bubble3dState, SphereBase, WallRefine,
 };
@@ -141,5 +144,42 @@ impl Bubble3dRun {
             refresh(&self.p, &mut self.st, &self.tri, &self.x, &self.phi, &mut self.ws)?;
         }
         Ok(changed)
+    }
+
+    /// The field (φ, ∇φ, ∂φ/∂t, pressure; SI with the scales `sc`) of the current state at the
+    /// host points `points_m` [m, the run's frame × `sc.length`] into `out` (one sample each):
+    /// [`field_at_si`] (both boundary problems of the state solved afresh, ≈ half a step's cost,
+    /// then one pass over the panels per point; its workspace allocated here). All or nothing.
+    pub fn field_at_si(&self, sc: &BemScaling, points_m: &[[f64; 3]], out: &mut [Field3dSample]) -> Result<()> {
+        let mut ws = vec![0.0; field_workspace_len(self.phi.len(), points_m.len())];
+        field_at_si(&self.p, sc, &self.tri, &self.x, &self.phi, points_m, out, &mut ws)
+    }
+
+    /// Wall-gauge points [-]: the foot on the wall of the point `c` (the charge centre: the
+    /// origin of [`Self::icosphere`]) and the wall points at the distances `offsets` from it along
+    /// `along` projected on the wall plane (unit length after the projection). `None` without a
+    /// wall or when `along` is normal to the wall.
+    pub fn wall_gauge_points(&self, c: [f64; 3], along: [f64; 3], offsets: &[f64]) -> Option<Vec<[f64; 3]>> {
+        let p = &self.p;
+        if p.has_wall == 0 {
+            return None;
+        }
+        let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let n = p.wall_normal;
+        let h = dot(&core::array::from_fn(|k| c[k] - p.wall_point[k]), &n);
+        let foot: [f64; 3] = core::array::from_fn(|k| c[k] - h * n[k]);
+        let an = dot(&along, &n);
+        let t: [f64; 3] = core::array::from_fn(|k| along[k] - an * n[k]);
+        let tl = dot(&t, &t).sqrt();
+        if !(tl > 1e-12) {
+            return None;
+        }
+        let mut pts = vec![foot];
+        pts.extend(
+            offsets
+                .iter()
+                .map(|&d| core::array::from_fn(|k| foot[k] + d * t[k] / tl)),
+        );
+        Some(pts)
     }
 }
