@@ -33,7 +33,7 @@ use std::f64::consts::PI;
 use undex::bem::scaling::{setup_si, BemScaling, SiBubbleParams};
 use undex::bem3d::bubble::{node_rates, normal_derivative};
 use undex::bem3d::{Bubble3dParams, WallRefine};
-use undex::driver::bubble3d::Bubble3dRun;
+use undex::driver::bubble3d::{Bubble3dRun, JetRefine};
 use undex::driver::cases::{CaseConfig, Resolution};
 use undex::driver::output::plot::write_panels;
 use undex::driver::output::{CaseDir, CsvWriter, FrameSeries, JsonObject, LinePlot, StageProgress, VtpWriter};
@@ -52,6 +52,12 @@ const H_MIN: f64 = 0.2;
 const ALPHA: f64 = 3.0;
 /// Default surface fairing (`Bubble3dParams::fair_weight`, Taubin's λ).
 const FAIR: f64 = 0.33;
+/// Refinement at the jet (`--jet-h-min h`, `driver::bubble3d::JetRefine`; off by default): the
+/// share of the inward-speed range above the mean that marks a node, the contrast (largest / mean)
+/// from which a jet stands out, and the soft triangle cap.
+const JET_SPEED_FRACTION: f64 = 0.5;
+const JET_CONTRAST: f64 = 1.5;
+const JET_MAX_TRIANGLES: usize = 2000;
 /// Default wall band of the fairing (`Bubble3dParams::fair_band`; 0: the whole surface).
 const FAIR_BAND: f64 = 0.0;
 
@@ -68,6 +74,7 @@ struct Opts {
     smooth_every: Option<u32>,
     fair: f64,
     fair_band: f64,
+    jet_h_min: f64,
 }
 
 impl Opts {
@@ -104,6 +111,7 @@ impl Opts {
             smooth_every: flag("--smooth-every")?.map(|v| v as u32),
             fair: flag("--fair")?.unwrap_or(FAIR),
             fair_band: flag("--fair-band")?.unwrap_or(FAIR_BAND),
+            jet_h_min: flag("--jet-h-min")?.unwrap_or(0.0),
         })
     }
 
@@ -135,6 +143,9 @@ impl Opts {
         }
         if self.fair_band != FAIR_BAND {
             c += &format!("/fair_band_{}", self.fair_band);
+        }
+        if self.jet_h_min > 0.0 {
+            c += &format!("/jet_h_min_{}", self.jet_h_min);
         }
         if let Some(s) = self.smooth_every {
             c += &format!("/smooth_every_{s}");
@@ -210,6 +221,14 @@ fn setup(o: &Opts) -> Res<Run> {
             h_min: o.h_min,
             alpha: o.alpha,
         });
+    }
+    if o.jet_h_min > 0.0 {
+        b.jet_refine = Some(JetRefine {
+            h_min: o.jet_h_min,
+            speed_fraction: JET_SPEED_FRACTION,
+            contrast: JET_CONTRAST,
+        });
+        b.max_triangles = JET_MAX_TRIANGLES;
     }
     Ok(Run { b, sc: s.scaling })
 }

@@ -4,10 +4,11 @@
 //! ([`Bubble3dRun::field_at_si`], e.g. a wall-pressure gauge at [`Bubble3dRun::wall_gauge_points`]).
 
 use crate::bem::scaling::BemScaling;
-use crate::bem3d::bubble::{refine_at_wall, refresh, start, step, workspace_len};
+use crate::bem3d::bubble::{node_rates, refine_at_wall, refresh, start, step, workspace_len};
 use crate::bem3d::field::{field_at_si, field_workspace_len, Field3dSample};
 use crate::bem3d::{
-    oriented_icosphere, refine_scratch_len, sphere_counts, Bubble3dParams, Bubble3dState, SphereBase, WallRefine,
+    node_normals, oriented_icosphere, refine_marked, refine_scratch_len, sphere_counts, Bubble3dParams, Bubble3dState,
+    EdgeSplit, SphereBase, WallRefine,
 };
 use crate::error::Result;
 use std::vec;
@@ -35,6 +36,23 @@ pub struct Bubble3dRun {
     pub max_triangles: usize,
     /// Refinement passes that changed the mesh so far.
     pub refinements: usize,
+    /// Local refinement at the jet after every step (None: none), before the wall refinement.
+    pub jet_refine: Option<JetRefine>,
+}
+
+/// Local refinement where the jet forms: after a step, one pass of longest-edge bisection
+/// (`refine_marked`, edge midpoints) of the triangles larger than `h_min` (the size `√(4A/√3)`
+/// of [`WallRefine`]) with a corner whose inward normal speed `−u·n` is at least
+/// `m + speed_fraction (M − m)` (`m`, `M` the mean and largest over the nodes), and only while a
+/// jet stands out, `M ≥ contrast · m` with `m > 0` (a uniform collapse refines nothing).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JetRefine {
+    /// Smallest triangle size the criterion asks for [-].
+    pub h_min: f64,
+    /// Share of the range of inward normal speeds above the mean that marks a node [-] (0 … 1).
+    pub speed_fraction: f64,
+    /// Largest over mean inward normal speed above which the jet criterion acts [-] (> 1).
+    pub contrast: f64,
 }
 
 /// Refinement passes at most after one step (each pass shrinks the longest edge of a refined
@@ -57,6 +75,7 @@ impl Bubble3dRun {
             refine: None,
             max_triangles: usize::MAX,
             refinements: 0,
+            jet_refine: None,
         };
         start(
             &run.p,
@@ -83,8 +102,10 @@ impl Bubble3dRun {
         Self::new(p, tri, x, r0)
     }
 
-    /// One RK4 step ([`step`]), then, with [`Self::refine`], the refinement next to the wall
-    /// ([`Self::refine_at_wall`]). On an error of the step the run is as it was.
+    /// One RK4 step ([`step`]), then, with [`Self::jet_refine`], one pass of the refinement at
+    /// the jet ([`Self::refine_at_jet`]) and, with [`Self::refine`], the refinement next to the
+    /// wall ([`Self::refine_at_wall`]), and the velocity of a refined surface. On an error of the
+    /// step the run is as it was.
     pub fn step(&mut self) -> Result<()> {
         step(
             &self.p,
@@ -94,7 +115,95 @@ impl Bubble3dRun {
             &mut self.phi,
             &mut self.ws,
         )?;
-        self.refine_at_wall().map(|_| ())
+        self.refine_at_jet()?;
+        self.refine_at_wall()?;
+        if self.st.velocity_valid != 1 {
+            self.ws.resize(workspace_len(self.phi.len()), 0.0);
+            refresh(&self.p, &mut self.st, &self.tri, &self.x, &self.phi, &mut self.ws)?;
+        }
+        Ok(())
+    }
+
+    /// Per-triangle marks of [`Self::jet_refine`] from the velocity of the current state (None:
+    /// no jet criterion, no velocity, or no jet standing out).
+    fn jet_marks(&self) -> Result<Option<Vec<bool>>> {
+        let Some(j) = self.jet_refine else {
+            return Ok(None);
+        };
+        if self.st.velocity_valid != 1 {
+            return Ok(None);
+        }
+        let (n, nt) = (self.phi.len(), self.tri.len() / 3);
+        let (mut vel, mut dpdt, mut nrm) = (vec![0.0; 3 * n], vec![0.0; n], vec![0.0; 3 * n]);
+        node_rates(&self.st, &self.ws, &mut vel, &mut dpdt)?;
+        node_normals(&self.x, n, &self.tri, nt, &mut nrm)?;
+        let un: Vec<f64> = (0..n)
+            .map(|i| -(0..3).map(|k| vel[3 * i + k] * nrm[3 * i + k]).sum::<f64>())
+            .collect();
+        let mean = un.iter().sum::<f64>() / n as f64;
+        let top = un.iter().copied().fold(f64::MIN, f64::max);
+        if !(mean > 0.0 && top >= j.contrast * mean) {
+            return Ok(None);
+        }
+        let lim = mean + j.speed_fraction * (top - mean);
+        let h2min = j.h_min * j.h_min;
+        let marks = (0..nt)
+            .map(|t| {
+                let idx = [0, 1, 2].map(|c| self.tri[3 * t + c] as usize);
+                let a = idx.map(|i| [self.x[3 * i], self.x[3 * i + 1], self.x[3 * i + 2]]);
+                let e1: [f64; 3] = core::array::from_fn(|k| a[1][k] - a[0][k]);
+                let e2: [f64; 3] = core::array::from_fn(|k| a[2][k] - a[0][k]);
+                let c = [
+                    e1[1] * e2[2] - e1[2] * e2[1],
+                    e1[2] * e2[0] - e1[0] * e2[2],
+                    e1[0] * e2[1] - e1[1] * e2[0],
+                ];
+                let h2 = 2.0 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt() / 3.0f64.sqrt();
+                h2 > h2min && idx.iter().any(|&i| un[i] >= lim)
+            })
+            .collect();
+        Ok(Some(marks))
+    }
+
+    /// One pass of [`Self::jet_refine`] (if set and a jet stands out), within
+    /// [`Self::max_triangles`]; returns whether the mesh changed (the velocity is then stale: the
+    /// caller refreshes).
+    pub fn refine_at_jet(&mut self) -> Result<bool> {
+        let Some(marks) = self.jet_marks()? else {
+            return Ok(false);
+        };
+        let (nn, nt) = (self.phi.len(), self.tri.len() / 3);
+        if nt >= self.max_triangles || !marks.iter().any(|&m| m) {
+            return Ok(false);
+        }
+        self.x.resize(3 * (nn + 3 * nt / 2), 0.0);
+        self.phi.resize(nn + 3 * nt / 2, 0.0);
+        self.tri.resize(12 * nt, 0);
+        let sl = refine_scratch_len(nt);
+        let (mut keys, mut mids) = (vec![0u64; sl], vec![0u32; sl]);
+        let res = refine_marked(
+            &mut self.x,
+            &mut self.phi,
+            nn,
+            &mut self.tri,
+            nt,
+            EdgeSplit::Midpoint,
+            &mut keys,
+            &mut mids,
+            |t, _| marks[t],
+        );
+        let (nn2, nt2) = res.unwrap_or((nn, nt));
+        self.x.truncate(3 * nn2);
+        self.phi.truncate(nn2);
+        self.tri.truncate(3 * nt2);
+        res?;
+        if nt2 == nt {
+            return Ok(false);
+        }
+        self.st.n_nodes = nn2;
+        self.st.velocity_valid = 0;
+        self.refinements += 1;
+        Ok(true)
     }
 
     /// Refines next to the wall ([`refine_at_wall`] with [`Self::refine`]) until no triangle asks
