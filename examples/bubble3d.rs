@@ -16,18 +16,23 @@
 //! in `tests/bem3d_bubble.rs` use).
 //!
 //! Run: `cargo run --release --example bubble3d [k] [standoff_m] [--wall-below] [--h-min h]
-//! [--alpha a] [--fair λ] [--smooth-every n] [--jet-distance d]` (icosphere divisions k, 20 k²
+//! [--alpha a] [--fair λ] [--fair-band b] [--jet-h-min h] [--smooth-every n] [--jet-distance d]` (icosphere divisions k, 20 k²
 //! triangles at the start, default 4 = 320 triangles; the stand-off default is the seed's 0.19 m;
 //! `--wall-below`: the wall under the charge, the axisymmetric BEM's geometry, for the comparison
 //! with `examples/bubble.rs`; local refinement next to the wall `bem3d::WallRefine` with
 //! h_min = 0.2 R_max and α = 3 by default, `--h-min 0` for none; the surface fairing
-//! `Bubble3dParams::fair_weight` 0.33 by default; non-default choices write to sub-folders of
+//! `Bubble3dParams::fair_weight` 0.33 by default over the whole surface (`--fair-band b`: only
+//! within the wall gap b, tapering to 0 at 2b), the volume restored after it; `--jet-h-min h`:
+//! also refine at the jet (`driver::bubble3d::JetRefine`) down to h; non-default choices write to sub-folders of
 //! `output/bubble3d/`, e.g. `standoff_<m>/`, `wall_below/`, `k5/`). Writes `output/bubble3d/`: `bubble3d_surface.pvd` + `bubble3d/
 //! surface_NNNNN.vtp` (points in m; point data `phi` [m²/s], `velocity` [m/s], `un` outward normal
 //! velocity [m/s], `pressure` [Pa]: the liquid-side pressure on the surface from the unsteady
 //! Bernoulli equation with the node rates, p = p∞ − ρ(∂φ/∂t + ½|u|²) − ρ g z, which by the dynamic
 //! boundary condition equals the gas pressure; `summary.json` records the largest deviation), `wall.vtp`,
-//! `history.csv`, `summary.json`, `bubble3d.png` (equivalent radius and centroid drift) and `log.txt`.
+//! `history.csv` (with the wall-pressure gauge: the foot of the charge on the wall and the wall
+//! points 0.5 and 1 R_max from it, every 5 steps), `summary.json` (the gauges' raw and median-
+//! filtered peaks), `bubble3d.png` (equivalent radius and centroid drift), `wall_gauge.png` and
+//! `log.txt`.
 
 use std::f64::consts::PI;
 use undex::bem::scaling::{setup_si, BemScaling, SiBubbleParams};
@@ -54,10 +59,11 @@ const ALPHA: f64 = 3.0;
 const FAIR: f64 = 0.33;
 /// Refinement at the jet (`--jet-h-min h`, `driver::bubble3d::JetRefine`; off by default): the
 /// share of the inward-speed range above the mean that marks a node, the contrast (largest / mean)
-/// from which a jet stands out, and the soft triangle cap.
+/// and the speed (√(Δp/ρ) ≈ 10.5 m/s units) from which a jet stands out, and the soft triangle cap.
 const JET_SPEED_FRACTION: f64 = 0.5;
-const JET_CONTRAST: f64 = 1.5;
-const JET_MAX_TRIANGLES: usize = 2000;
+const JET_CONTRAST: f64 = 2.0;
+const JET_MIN_SPEED: f64 = 2.0;
+const JET_MAX_TRIANGLES: usize = 1500;
 /// Default wall band of the fairing (`Bubble3dParams::fair_band`; 0: the whole surface).
 const FAIR_BAND: f64 = 0.0;
 
@@ -227,6 +233,7 @@ fn setup(o: &Opts) -> Res<Run> {
             h_min: o.jet_h_min,
             speed_fraction: JET_SPEED_FRACTION,
             contrast: JET_CONTRAST,
+            min_speed: JET_MIN_SPEED,
         });
         b.max_triangles = JET_MAX_TRIANGLES;
     }
@@ -337,6 +344,9 @@ struct Outcome {
     drift_e: f64,
     p_dev: f64,
     gauge: Gauge,
+    /// p∞ at the charge [Pa] and the time scale [ms] (for the gauge plot).
+    p_inf: f64,
+    t_scale_ms: f64,
 }
 
 /// The wall-pressure gauge: the pressure on the wall at the foot of the charge and at
@@ -382,15 +392,15 @@ impl Gauge {
         vals
     }
 
-    /// Raw peak (Pa, ms) of gauge `g` and the peak of its 5-sample centred running median (which
-    /// removes isolated spikes of a few samples from a film thinner than a panel and keeps a pulse
-    /// at least three samples wide).
-    fn peaks(&self, g: usize) -> ((f64, f64), (f64, f64)) {
+    /// Raw peak (Pa, ms) of gauge `g` over the samples from `t_from` [ms] on, and the peak of its
+    /// 5-sample centred running median (which removes isolated spikes of a few samples, e.g. from
+    /// a film thinner than a panel, and keeps a pulse at least three samples wide).
+    fn peaks(&self, g: usize, t_from: f64) -> ((f64, f64), (f64, f64)) {
         let v = &self.p[g];
         let best = |w: &[f64]| {
             w.iter()
                 .enumerate()
-                .filter(|(_, x)| x.is_finite())
+                .filter(|(i, x)| x.is_finite() && self.t_ms[*i] >= t_from)
                 .fold((f64::NAN, f64::NAN), |b, (i, &x)| {
                     if b.0.is_nan() || x > b.0 {
                         (x, self.t_ms[i])
@@ -413,14 +423,19 @@ impl Gauge {
         (best(v), best(&med))
     }
 
-    fn summary(&self) -> JsonObject {
+    /// The gauges for `summary.json`: per gauge the point and the peaks over the whole run (the
+    /// incompressible start's transient: the gas sphere released at rest) and over the collapse,
+    /// from `t_collapse` [ms] (t(R_max)) on.
+    fn summary(&self, t_collapse: f64) -> JsonObject {
         let mut o = JsonObject::new()
             .with("every_steps", GAUGE_EVERY as usize)
             .with("offsets_r_max", GAUGE_OFFSETS.to_vec())
             .with("filter", "5-sample centred running median")
-            .with("samples", self.t_ms.len());
+            .with("samples", self.t_ms.len())
+            .with("collapse_from_ms", t_collapse);
         for (g, pt) in self.points_m.iter().enumerate() {
-            let ((raw, t_raw), (filt, t_filt)) = self.peaks(g);
+            let ((raw, t_raw), (filt, t_filt)) = self.peaks(g, f64::NEG_INFINITY);
+            let ((craw, tc_raw), (cfilt, tc_filt)) = self.peaks(g, t_collapse);
             let name = if g == 0 {
                 "foot".to_string()
             } else {
@@ -433,7 +448,11 @@ impl Gauge {
                     .with("peak_pa", raw)
                     .with("t_peak_ms", t_raw)
                     .with("peak_filtered_pa", filt)
-                    .with("t_peak_filtered_ms", t_filt),
+                    .with("t_peak_filtered_ms", t_filt)
+                    .with("collapse_peak_pa", craw)
+                    .with("t_collapse_peak_ms", tc_raw)
+                    .with("collapse_peak_filtered_pa", cfilt)
+                    .with("t_collapse_peak_filtered_ms", tc_filt),
             );
         }
         o
@@ -483,6 +502,8 @@ fn integrate(run: &mut Run, dir: &CaseDir, gauge: Gauge) -> Res<Outcome> {
         drift_e: 0.0,
         p_dev: 0.0,
         gauge,
+        p_inf: run.sc.pressure_si(1.0),
+        t_scale_ms: run.sc.time * 1e3,
     };
     let (mut next_frame, mut last_frame) = (0.0, None);
     loop {
@@ -625,6 +646,7 @@ fn main() -> Res<()> {
         .with("jet_distance", p.jet_distance)
         .with("fair_weight", p.fair_weight)
         .with("fair_band", p.fair_band)
+        .with("jet_refine_h_min", run.b.jet_refine.map(|j| j.h_min))
         .with("nodes", run.b.phi.len())
         .with("icosphere_divisions", k)
         .with("standoff_m", gamma(&p) * sc.length)
@@ -653,7 +675,7 @@ fn main() -> Res<()> {
         .with("t_end_ms", st.t * sc.time * 1e3)
         .with("end", o.end.as_str())
         .with("wall_time_s", wall_s)
-        .with("wall_gauge", o.gauge.summary())
+        .with("wall_gauge", o.gauge.summary(o.t_r_max * sc.time * 1e3))
         .write(dir.file("summary.json"))?;
     plot(&o, &dir)?;
     println!(
@@ -700,24 +722,32 @@ fn plot(o: &Outcome, dir: &CaseDir) -> Res<()> {
         .line("up (+z, against gravity)", &o.t_ms[..], &o.drift_up[..]);
     write_panels(&[top, bottom], 1000, 480, dir.file("bubble3d.png"))?;
     let g = &o.gauge;
-    let mut lp = LinePlot::new("bubble3d: wall pressure (field of the 3-D BEM state)")
-        .x_label("t [ms]")
-        .y_label("p [kPa]");
-    for (k, series) in g.p.iter().enumerate() {
-        let name = if k == 0 {
-            "foot of the charge".to_string()
-        } else {
-            format!("{} R_max from it", GAUGE_OFFSETS[k - 1])
-        };
-        let (t, v): (Vec<f64>, Vec<f64>) = g
-            .t_ms
-            .iter()
-            .zip(series)
-            .filter(|(_, p)| p.is_finite())
-            .map(|(t, p)| (*t, p * 1e-3))
-            .unzip();
-        lp = lp.line(&name, t, v);
-    }
-    write_panels(&[lp], 1000, 480, dir.file("wall_gauge.png"))?;
+    let panel = |title: &str, t_from: f64| {
+        let mut lp = LinePlot::new(title).x_label("t [ms]").y_label("p [kPa]");
+        for (k, series) in g.p.iter().enumerate() {
+            let name = if k == 0 {
+                "foot of the charge".to_string()
+            } else {
+                format!("{} R_max from it", GAUGE_OFFSETS[k - 1])
+            };
+            let (t, v): (Vec<f64>, Vec<f64>) = g
+                .t_ms
+                .iter()
+                .zip(series)
+                .filter(|(t, p)| p.is_finite() && **t >= t_from)
+                .map(|(t, p)| (*t, p * 1e-3))
+                .unzip();
+            lp = lp.line(&name, t, v);
+        }
+        lp
+    };
+    let all = panel(
+        "bubble3d: wall pressure (field of the 3-D BEM state)",
+        f64::NEG_INFINITY,
+    );
+    let late = panel("wall pressure from 2 ms on (after the start's transient)", 2.0)
+        .hline(o.p_inf * 1e-3, "p∞")
+        .vline(o.t_r_max * o.t_scale_ms, "t(R_max)");
+    write_panels(&[all, late], 1000, 480, dir.file("wall_gauge.png"))?;
     Ok(())
 }

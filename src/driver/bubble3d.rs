@@ -44,7 +44,9 @@ pub struct Bubble3dRun {
 /// (`refine_marked`, edge midpoints) of the triangles larger than `h_min` (the size `√(4A/√3)`
 /// of [`WallRefine`]) with a corner whose inward normal speed `−u·n` is at least
 /// `m + speed_fraction (M − m)` (`m`, `M` the mean and largest over the nodes), and only while a
-/// jet stands out, `M ≥ contrast · m` with `m > 0` (a uniform collapse refines nothing).
+/// jet stands out, `M ≥ contrast · m` with `m > 0` (a uniform collapse refines nothing) and
+/// `M ≥ min_speed` (the slow flow about the maximum, where the contrast means nothing, refines
+/// nothing).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JetRefine {
     /// Smallest triangle size the criterion asks for [-].
@@ -53,6 +55,8 @@ pub struct JetRefine {
     pub speed_fraction: f64,
     /// Largest over mean inward normal speed above which the jet criterion acts [-] (> 1).
     pub contrast: f64,
+    /// Largest inward normal speed above which the jet criterion acts [-].
+    pub min_speed: f64,
 }
 
 /// Refinement passes at most after one step (each pass shrinks the longest edge of a refined
@@ -142,7 +146,7 @@ impl Bubble3dRun {
             .collect();
         let mean = un.iter().sum::<f64>() / n as f64;
         let top = un.iter().copied().fold(f64::MIN, f64::max);
-        if !(mean > 0.0 && top >= j.contrast * mean) {
+        if !(mean > 0.0 && top >= j.contrast * mean && top >= j.min_speed) {
             return Ok(None);
         }
         let lim = mean + j.speed_fraction * (top - mean);
