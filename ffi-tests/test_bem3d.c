@@ -283,6 +283,9 @@ static void test_bubble_dynamics(void) {
     bad.lambda = 1.0;
     CHECK_STATUS(undex_bem3d_bubble_step(&bad, &st, t, nt, v, phi, nn, ws, wl), UNDEX_STATUS_INVALID_PARAMETER);
     bad = p;
+    bad.fair_band = -1.0; /* the fairing's wall band must be >= 0 */
+    CHECK_STATUS(undex_bem3d_bubble_step(&bad, &st, t, nt, v, phi, nn, ws, wl), UNDEX_STATUS_INVALID_PARAMETER);
+    bad = p;
     bad.has_wall = 1; /* the plane z = 0 through the bubble: the film check refuses the step */
     CHECK_STATUS(undex_bem3d_bubble_step(&bad, &st, t, nt, v, phi, nn, ws, wl), UNDEX_STATUS_FILM_CLOSED);
     CHECK_STATUS(undex_bem3d_bubble_start(&p, t, nt, -1.0, c, 0.0, v, phi, nn, ws, wl, &st), UNDEX_STATUS_NON_POSITIVE);

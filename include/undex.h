@@ -892,9 +892,17 @@ typedef struct UndexBubble3dParams {
      * Taubin weight λ ∈ [0, 0.5] of the surface fairing that runs with the tangential smoothing
      * (0: none; [`Self::benchmark`] 0): two Laplacian passes of the node's normal offset and of φ,
      * λ then μ = λ/(0.1 λ − 1), which damp the node-to-node sawtooth and keep smooth shapes
-     * (no shrinking; Taubin 1995) [-].
+     * (no shrinking; Taubin 1995) [-]. With it the enclosed volume is restored after the smoothing
+     * and fairing by a uniform normal offset (Desbrun et al. 1999's volume restoration).
      */
     double fair_weight;
+    /**
+     * Wall band of the fairing [-] (≥ 0; 0: the whole surface; ignored without a wall): the
+     * fairing weight of a node is `fair_weight` where its wall gap is below `fair_band`, tapers
+     * linearly to 0 at `2 fair_band` and is 0 beyond, so that only the nearly flat surface facing
+     * the wall, where the node-to-node sawtooth grows, is faired and the jet is left alone.
+     */
+    double fair_band;
 } UndexBubble3dParams;
 
 /**

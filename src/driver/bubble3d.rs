@@ -284,7 +284,7 @@ impl Bubble3dRun {
         let an = dot(&along, &n);
         let t: [f64; 3] = core::array::from_fn(|k| along[k] - an * n[k]);
         let tl = dot(&t, &t).sqrt();
-        if !(tl > 1e-12) {
+        if tl.is_nan() || tl <= 1e-12 {
             return None;
         }
         let mut pts = vec![foot];
