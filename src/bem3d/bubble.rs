@@ -30,7 +30,9 @@
 //! * **Surface fairing** (optional, [`Bubble3dParams::fair_weight`]): with the smoothing, Taubin's
 //!   (1995) λ|μ pair of Laplacian passes of the normal offset and φ, which damps the node-to-node
 //!   sawtooth of a nearly flat surface next to a wall (the role of the axisymmetric BEM's five-point
-//!   filter) without shrinking smooth shapes.
+//!   filter) without shrinking smooth shapes; optionally only within a wall band
+//!   ([`Bubble3dParams::fair_band`]). After the passes the enclosed volume is restored to round-off
+//!   by a uniform normal offset (Desbrun et al. 1999's volume restoration, `restore_volume`).
 //! * **Local refinement next to the wall** ([`refine_at_wall`], [`WallRefine`]): triangles larger
 //!   than `max(h_min, alpha · gap)` are bisected by the conforming longest-edge scheme of
 //!   [`super::mesh::refine_marked`] (Rivara 1984) at the edge midpoints, so the refined polyhedron
