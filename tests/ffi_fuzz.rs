@@ -1432,7 +1432,6 @@ fn fuzz_structure(rng: &mut Rng) -> (Vec<f64>, Vec<u32>) {
 #[test]
 fn bem3d_rigid_entry_points() {
     use undex::bem3d::bubble::{start_rigid, step_rigid, workspace_len_rigid};
-    use undex::bem3d::rigid::{cache_len, prepare};
     use undex::bem3d::{sphere_counts, sphere_mesh, Bubble3dParams, Bubble3dState, RigidSurface, SphereBase};
     use undex::ffi::bem3d as b;
     let mut rng = Rng(seed() ^ 31);
@@ -1451,31 +1450,10 @@ fn bem3d_rigid_entry_points() {
         }
         let (rv, rt) = fuzz_structure(&mut rng);
         let (nr, nrt) = (rv.len() / 3, rt.len() / 3);
-        let want = nr * nr + 4;
-        let cl = if rng.below(8) == 0 { want + 1 } else { want };
-        let mut cache = vec![SENTINEL; cl];
-        // SAFETY: buffers of the stated lengths.
-        let s = unsafe { b::undex_bem3d_rigid_prepare(&p, rv.as_ptr(), nr, rt.as_ptr(), nrt, cache.as_mut_ptr(), cl) };
-        check("bem3d rigid prepare", case, s, &cache);
-        if s != Status::Ok {
-            assert!(
-                cache.iter().all(|x| x.to_bits() == SENTINEL.to_bits()),
-                "prepare wrote, case {case}"
-            );
+        let Some((cache, cl)) = fuzz3_rigid_prepare(&mut rng, case, &mut p, &rv, &rt) else {
             continue;
-        }
-        let mut core_cache = vec![0.0; cache_len(nr).unwrap()];
-        prepare(&p, &rv, &rt, &mut core_cache).unwrap();
-        assert!(
-            same_bits(&cache, &core_cache),
-            "prepare differs from the core, case {case}"
-        );
+        };
         ok_prepare += 1;
-        match rng.below(8) {
-            0 => cache[rng.below(cl as u64) as usize] = rng.any(),
-            1 => p.wall_point[2] -= 0.5, // another wall than the one prepared
-            _ => {}
-        }
         let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 1).unwrap();
         let (mut v, mut t) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
         sphere_mesh(SphereBase::Icosahedron, 1, 0.2, [0.0; 3], &mut v, &mut t).unwrap();
@@ -1577,72 +1555,151 @@ fn bem3d_rigid_entry_points() {
             "step differs, case {case}"
         );
         ok_step += 1;
-        let n_out = if rng.below(6) == 0 { nr + 1 } else { nr };
-        let mut pr = vec![SENTINEL; n_out];
-        // SAFETY: as above.
-        let s = unsafe { b::undex_bem3d_bubble_rigid_potential(&st, ws.as_ptr(), ws_len, nn, pr.as_mut_ptr(), n_out) };
-        check("bem3d rigid potential", case, s, &pr);
-        if s == Status::Ok {
-            let mut cp = vec![0.0; nr];
-            undex::bem3d::bubble::rigid_potential(&cst, nr, &cws, &mut cp).unwrap();
-            assert!(same_bits(&pr, &cp), "rigid potential differs, case {case}");
-        } else {
-            assert!(
-                pr.iter().all(|x| x.to_bits() == SENTINEL.to_bits()),
-                "potential wrote, case {case}"
-            );
-        }
-        // refresh of the same nodes (φ perturbed at one node, possibly to garbage): as the core
-        let mut phi2 = phi.clone();
-        phi2[rng.below(nn as u64) as usize] = if rng.below(4) == 0 { rng.any() } else { 0.01 };
-        let (st_keep, ws_keep) = (st, ws.clone());
-        // SAFETY: buffers of the stated lengths.
-        let s = unsafe {
-            b::undex_bem3d_bubble_refresh_rigid(
-                &p,
-                &rig,
-                &mut st,
-                t.as_ptr(),
-                nt,
-                v.as_ptr(),
-                phi2.as_ptr(),
-                nn,
-                ws.as_mut_ptr(),
-                ws_len,
-            )
-        };
-        assert_ne!(s, Status::Panic, "refresh, case {case}");
-        let cs = undex::bem3d::bubble::refresh_rigid(&p, Some(&r), &mut cst, &t, &cv, &phi2, &mut cws[..ws_len]);
-        assert_eq!(
-            s,
-            cs.as_ref().map_or_else(|e| e.status(), |_| Status::Ok),
-            "refresh status, case {case}"
+        fuzz3_rigid_potential(&mut rng, case, (&st, &ws, nn, nr), (&cst, &cws));
+        fuzz3_rigid_refresh(
+            &mut rng,
+            case,
+            (&p, &rig, &r),
+            (&mut st, &mut ws, &v, &phi, &t),
+            (&mut cst, &mut cws, &cv),
         );
-        if s == Status::Ok {
-            assert!(
-                st == cst && same_bits(&ws, &cws[..ws_len]),
-                "refresh differs, case {case}"
-            );
-        } else {
-            // the state and the committed velocity, ∂φ/∂n and structure potential are as they were
-            let committed = |st: &undex::bem3d::Bubble3dState, w: &[f64]| {
-                let (mut q, mut u, mut d, mut pr) = (vec![0.0; nn], vec![0.0; 3 * nn], vec![0.0; nn], vec![0.0; nr]);
-                undex::bem3d::bubble::normal_derivative(st, w, &mut q).unwrap();
-                undex::bem3d::bubble::node_rates(st, w, &mut u, &mut d).unwrap();
-                undex::bem3d::bubble::rigid_potential(st, nr, w, &mut pr).unwrap();
-                [q, u, d, pr].concat()
-            };
-            assert!(st == st_keep, "refresh wrote the state, case {case}");
-            assert!(
-                same_bits(&committed(&st, &ws), &committed(&st_keep, &ws_keep)),
-                "refresh changed the committed velocity, case {case}"
-            );
-        }
         fuzz3_rigid_field(&mut rng, case, &p, &rig, (&rv, &rt, &cache), (&v, &phi, &t));
         fuzz3_refine(&mut rng, case, &p, st, &v, &phi, &t);
     }
     println!("bem3d rigid family: {total} cases, {ok_prepare} prepared, {ok_step} OK steps");
     assert!(ok_step > 0, "no OK step");
+}
+
+/// Prepares a structure's cache through the C ABI (its length sometimes one too long) and against
+/// the core, bit for bit; then sometimes corrupts an entry or moves the wall. `None` where the C
+/// call failed (the cache untouched).
+fn fuzz3_rigid_prepare(
+    rng: &mut Rng,
+    case: usize,
+    p: &mut undex::bem3d::Bubble3dParams,
+    rv: &[f64],
+    rt: &[u32],
+) -> Option<(Vec<f64>, usize)> {
+    use undex::bem3d::rigid::{cache_len, prepare};
+    use undex::ffi::bem3d as b;
+    let (nr, nrt) = (rv.len() / 3, rt.len() / 3);
+    let want = nr * nr + 4;
+    let cl = if rng.below(8) == 0 { want + 1 } else { want };
+    let mut cache = vec![SENTINEL; cl];
+    // SAFETY: buffers of the stated lengths.
+    let s = unsafe { b::undex_bem3d_rigid_prepare(p, rv.as_ptr(), nr, rt.as_ptr(), nrt, cache.as_mut_ptr(), cl) };
+    check("bem3d rigid prepare", case, s, &cache);
+    if s != Status::Ok {
+        assert!(
+            cache.iter().all(|x| x.to_bits() == SENTINEL.to_bits()),
+            "prepare wrote, case {case}"
+        );
+        return None;
+    }
+    let mut core_cache = vec![0.0; cache_len(nr).unwrap()];
+    prepare(p, rv, rt, &mut core_cache).unwrap();
+    assert!(
+        same_bits(&cache, &core_cache),
+        "prepare differs from the core, case {case}"
+    );
+    match rng.below(8) {
+        0 => cache[rng.below(cl as u64) as usize] = rng.any(),
+        1 => p.wall_point[2] -= 0.5, // another wall than the one prepared
+        _ => {}
+    }
+    Some((cache, cl))
+}
+
+/// The structure potential of a stepped state through the C ABI (its output sometimes one too
+/// long) against the core's state `cst` / workspace `cws`, bit for bit; a failure writes nothing.
+fn fuzz3_rigid_potential(
+    rng: &mut Rng,
+    case: usize,
+    (st, ws, nn, nr): (&undex::bem3d::Bubble3dState, &[f64], usize, usize),
+    (cst, cws): (&undex::bem3d::Bubble3dState, &[f64]),
+) {
+    use undex::ffi::bem3d as b;
+    let n_out = if rng.below(6) == 0 { nr + 1 } else { nr };
+    let mut pr = vec![SENTINEL; n_out];
+    // SAFETY: buffers of the stated lengths.
+    let s = unsafe { b::undex_bem3d_bubble_rigid_potential(st, ws.as_ptr(), ws.len(), nn, pr.as_mut_ptr(), n_out) };
+    check("bem3d rigid potential", case, s, &pr);
+    if s == Status::Ok {
+        let mut cp = vec![0.0; nr];
+        undex::bem3d::bubble::rigid_potential(cst, nr, cws, &mut cp).unwrap();
+        assert!(same_bits(&pr, &cp), "rigid potential differs, case {case}");
+    } else {
+        assert!(
+            pr.iter().all(|x| x.to_bits() == SENTINEL.to_bits()),
+            "potential wrote, case {case}"
+        );
+    }
+}
+
+/// A refresh of the stepped nodes with φ perturbed at one node (possibly to garbage) through the C
+/// ABI against the core: equal on success; on failure the state and the committed velocity,
+/// ∂φ/∂n and structure potential are as they were.
+#[allow(clippy::type_complexity)]
+fn fuzz3_rigid_refresh(
+    rng: &mut Rng,
+    case: usize,
+    (p, rig, r): (
+        &undex::bem3d::Bubble3dParams,
+        &undex::ffi::bem3d::Rigid3d,
+        &undex::bem3d::RigidSurface<'_>,
+    ),
+    (st, ws, v, phi, t): (&mut undex::bem3d::Bubble3dState, &mut Vec<f64>, &[f64], &[f64], &[u32]),
+    (cst, cws, cv): (&mut undex::bem3d::Bubble3dState, &mut Vec<f64>, &[f64]),
+) {
+    use undex::ffi::bem3d as b;
+    let (nn, nt, ws_len) = (phi.len(), t.len() / 3, ws.len());
+    let nr = r.n_nodes();
+    // refresh of the same nodes (φ perturbed at one node, possibly to garbage): as the core
+    let mut phi2 = phi.to_vec();
+    phi2[rng.below(nn as u64) as usize] = if rng.below(4) == 0 { rng.any() } else { 0.01 };
+    let (st_keep, ws_keep) = (*st, ws.clone());
+    // SAFETY: buffers of the stated lengths.
+    let s = unsafe {
+        b::undex_bem3d_bubble_refresh_rigid(
+            p,
+            rig,
+            st,
+            t.as_ptr(),
+            nt,
+            v.as_ptr(),
+            phi2.as_ptr(),
+            nn,
+            ws.as_mut_ptr(),
+            ws_len,
+        )
+    };
+    assert_ne!(s, Status::Panic, "refresh, case {case}");
+    let cs = undex::bem3d::bubble::refresh_rigid(p, Some(r), cst, t, cv, &phi2, &mut cws[..ws_len]);
+    assert_eq!(
+        s,
+        cs.as_ref().map_or_else(|e| e.status(), |_| Status::Ok),
+        "refresh status, case {case}"
+    );
+    if s == Status::Ok {
+        assert!(
+            *st == *cst && same_bits(ws, &cws[..ws_len]),
+            "refresh differs, case {case}"
+        );
+    } else {
+        // the state and the committed velocity, ∂φ/∂n and structure potential are as they were
+        let committed = |st: &undex::bem3d::Bubble3dState, w: &[f64]| {
+            let (mut q, mut u, mut d, mut pr) = (vec![0.0; nn], vec![0.0; 3 * nn], vec![0.0; nn], vec![0.0; nr]);
+            undex::bem3d::bubble::normal_derivative(st, w, &mut q).unwrap();
+            undex::bem3d::bubble::node_rates(st, w, &mut u, &mut d).unwrap();
+            undex::bem3d::bubble::rigid_potential(st, nr, w, &mut pr).unwrap();
+            [q, u, d, pr].concat()
+        };
+        assert!(*st == st_keep, "refresh wrote the state, case {case}");
+        assert!(
+            same_bits(&committed(st, ws), &committed(&st_keep, &ws_keep)),
+            "refresh changed the committed velocity, case {case}"
+        );
+    }
 }
 
 /// The field at a garbage or plain host point and the load on the structure through the C ABI
