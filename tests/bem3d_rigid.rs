@@ -534,12 +534,21 @@ fn field_beside_a_structure_matches_the_weiss_field() {
     assert!(op > 1.7 && og > 1.7, "{op} {og}");
 }
 
-/// ∂φ/∂t of the field with a structure against the change of φ at a host point over one step of
-/// the stepper with the structure: `(φ(t₁) − φ(t₀))/Δt = ½(φ_t(t₀) + φ_t(t₁)) + O(Δt²)` (the moving
-/// mesh's O(h²) error is the larger term, as in `tests/bem3d_field.rs`).
-#[test]
-fn field_time_derivative_beside_a_structure_matches_the_step() {
-    use undex::bem3d::field::{flow_workspace_len_rigid, Flow3d};
+/// The set-up of the time-derivative tests: a bubble of radius 0.3 (320-triangle icosphere) started
+/// growing (φ = −R Ṙ on its surface, Ṙ = 0.2) beside a rigid sphere of radius 0.5 centred 1 below it.
+struct GrowingBeside {
+    p: Bubble3dParams,
+    vr: Vec<f64>,
+    tr: Vec<u32>,
+    cache: Vec<f64>,
+    x: Vec<f64>,
+    tri: Vec<u32>,
+    phi: Vec<f64>,
+    ws: Vec<f64>,
+    st: Bubble3dState,
+}
+
+fn growing_beside_a_sphere() -> GrowingBeside {
     let r0 = 0.3;
     let p = Bubble3dParams::benchmark(2.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * r0 * r0 * r0);
     let (vr, tr) = oct_sphere(8, 0.5, [0.0, 0.0, -1.0]);
@@ -553,7 +562,6 @@ fn field_time_derivative_beside_a_structure_matches_the_step() {
     let mut phi = vec![0.0; nn];
     let mut ws = vec![0.0; workspace_len_rigid(nn, nr).unwrap()];
     let mut st = Bubble3dState::default();
-    // a growing bubble: φ = −R Ṙ on its surface, Ṙ = 0.2
     start_rigid(
         &p,
         Some(&rigid),
@@ -567,6 +575,38 @@ fn field_time_derivative_beside_a_structure_matches_the_step() {
         &mut ws,
     )
     .unwrap();
+    GrowingBeside {
+        p,
+        vr,
+        tr,
+        cache,
+        x,
+        tri,
+        phi,
+        ws,
+        st,
+    }
+}
+
+/// ∂φ/∂t of the field with a structure against the change of φ at a host point over one step of
+/// the stepper with the structure: `(φ(t₁) − φ(t₀))/Δt = ½(φ_t(t₀) + φ_t(t₁)) + O(Δt²)` (the moving
+/// mesh's O(h²) error is the larger term, as in `tests/bem3d_field.rs`).
+#[test]
+fn field_time_derivative_beside_a_structure_matches_the_step() {
+    use undex::bem3d::field::{flow_workspace_len_rigid, Flow3d};
+    let GrowingBeside {
+        p,
+        vr,
+        tr,
+        cache,
+        mut x,
+        tri,
+        mut phi,
+        mut ws,
+        mut st,
+    } = growing_beside_a_sphere();
+    let (nn, nr) = (phi.len(), vr.len() / 3);
+    let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
     let y = [0.45, 0.1, -0.2];
     let mut fws = vec![0.0; flow_workspace_len_rigid(nn, nr).unwrap()];
     let s0 = Flow3d::new_rigid(&p, Some(&rigid), &tri, &x, &phi, &mut fws)
@@ -635,32 +675,19 @@ fn structure_surface_velocity_matches_the_weiss_field() {
 #[test]
 fn structure_time_derivative_matches_the_step() {
     use undex::bem3d::field::{flow_workspace_len_rigid, Flow3d};
-    let r0 = 0.3;
-    let p = Bubble3dParams::benchmark(2.0, 1.4, 4.0 / 3.0 * std::f64::consts::PI * r0 * r0 * r0);
-    let (vr, tr) = oct_sphere(8, 0.5, [0.0, 0.0, -1.0]);
-    let nr = vr.len() / 3;
-    let mut cache = vec![0.0; cache_len(nr).unwrap()];
-    prepare(&p, &vr, &tr, &mut cache).unwrap();
+    let GrowingBeside {
+        p,
+        vr,
+        tr,
+        cache,
+        mut x,
+        tri,
+        mut phi,
+        mut ws,
+        mut st,
+    } = growing_beside_a_sphere();
+    let (nn, nr) = (phi.len(), vr.len() / 3);
     let rigid = RigidSurface::new(&p, &vr, &tr, &cache).unwrap();
-    let (nn, nt) = sphere_counts(SphereBase::Icosahedron, 4).unwrap();
-    let (mut x, mut tri) = (vec![0.0; 3 * nn], vec![0u32; 3 * nt]);
-    sphere_mesh(SphereBase::Icosahedron, 4, r0, [0.0; 3], &mut x, &mut tri).unwrap();
-    let mut phi = vec![0.0; nn];
-    let mut ws = vec![0.0; workspace_len_rigid(nn, nr).unwrap()];
-    let mut st = Bubble3dState::default();
-    start_rigid(
-        &p,
-        Some(&rigid),
-        &tri,
-        r0,
-        [0.0; 3],
-        -r0 * 0.2,
-        &mut st,
-        &mut x,
-        &mut phi,
-        &mut ws,
-    )
-    .unwrap();
     let mut fws = vec![0.0; flow_workspace_len_rigid(nn, nr).unwrap()];
     let (u, mut pr) = (vec![0.0; 3 * nr], vec![0.0; nr]);
     let mut u = u;
